@@ -10,7 +10,7 @@
 
 #include "bench.h"
 #include "cli_common.h"
-#include "meshdenoise/aso.h"
+#include "meshdenoise/methods.h"
 #include "meshdenoise/errors.h"
 
 namespace meshdenoise::cli::bench {
@@ -97,37 +97,6 @@ std::vector<MethodSpec> expand(const std::string& label, const std::string& meth
   return out;
 }
 
-// --------------------------------------------------------------------------- method parameters
-
-using Setter = std::function<void(const std::string&, const std::string&)>;
-
-VertexUpdateScheme scheme_of(const std::string& v, const std::string& what) {
-  if (v == "zhang") return VertexUpdateScheme::Zhang2018;
-  if (v == "sun") return VertexUpdateScheme::Sun2007;
-  throw UsageError(what + ": '" + v + "' is not zhang or sun");
-}
-
-bool vertex_key(VertexUpdateOptions& o, const std::string& key, const std::string& v,
-                const std::string& what) {
-  if (key == "vertex-iterations") o.iterations = to_int(v, what);
-  else if (key == "vertex-update") o.scheme = scheme_of(v, what);
-  else if (key == "vertex-fidelity") o.fidelity = to_double(v, what);
-  else return false;
-  return true;
-}
-
-LinearSolver solver_of(const std::string& v, const std::string& what) {
-  if (v == "cg") return LinearSolver::ConjugateGradient;
-  if (v == "cholesky") return LinearSolver::Cholesky;
-  throw UsageError(what + ": '" + v + "' is not cg or cholesky");
-}
-
-void unknown(const std::string& method, const std::string& key, const std::string& context,
-             const char* keys) {
-  throw UsageError(context + ": method " + method + " has no parameter '" + key + "' (it has: " +
-                   keys + ")");
-}
-
 }  // namespace
 
 std::string mesh_base_name(const std::string& mesh) {
@@ -143,98 +112,30 @@ std::string mesh_base_name(const std::string& mesh) {
 
 MethodOptions build_method(const MethodSpec& spec, const std::string& kind,
                            const std::string& context) {
-  const std::string& m = spec.method;
-  std::string preset = kind == "smooth" ? "smooth" : "cad";
-  for (const auto& [key, value] : spec.params)
-    if (key == "preset" && value != "auto") preset = value;
-  if (preset != "cad" && preset != "smooth")
-    throw UsageError(context + ": preset '" + preset + "' is not cad, smooth or auto");
-
-  MethodOptions options;
+  // Keys are the library's parameter names (meshdenoise/methods.h), plus preset=NAME|auto for a
+  // method with presets; auto picks the mesh's kind (cad or smooth).
   try {
-    options = m == "aso" ? MethodOptions(AsoOptions::preset(preset)) : method_defaults(m);
+    const MethodInfo& m = method_info(spec.method);
+    std::string preset;
+    if (!m.presets.empty()) preset = m.presets.front().name;
+    for (const auto& [key, value] : spec.params) {
+      if (key != "preset") continue;
+      if (m.presets.empty())
+        throw UsageError(context + ": method " + spec.method + " has no presets");
+      preset = value == "auto" ? kind : value;
+    }
+    MethodOptions options = method_defaults(spec.method, preset);
+    for (const auto& [key, value] : spec.params)
+      if (key != "preset") set_parameter_text(options, key, value);
+    for (const auto& [key, value] : spec.params)
+      if (key != "preset" && !parameter_applies(options, key))
+        throw UsageError(context + ": " + key + " applies only with " +
+                         std::string(find_parameter(m, key)->applies_when));
+    validate(options);
+    return options;
   } catch (const InvalidParameterError& e) {
     throw UsageError(context + ": " + e.what());
   }
-  for (const auto& [key, v] : spec.params) {
-    const std::string what = context + ": " + key;
-    if (auto* o = std::get_if<AsoOptions>(&options)) {
-      if (key == "preset") continue;
-      if (key == "alpha") o->alpha = to_double(v, what);
-      else if (key == "sigma") o->sigma = to_double(v, what);
-      else if (key == "penalty") o->penalty = to_double(v, what);
-      else if (key == "iterations") o->max_iterations = to_int(v, what);
-      else if (key == "tolerance") o->tolerance = to_double(v, what);
-      else if (key == "weights") {
-        if (v != "dynamic" && v != "fixed") throw UsageError(what + ": '" + v + "' is not dynamic or fixed");
-        o->dynamic_weights = v == "dynamic";
-      } else if (key == "anisotropic") o->anisotropic = to_bool(v, what);
-      else if (key == "operator") {
-        if (v == "second-order") o->regularizer = RegularizerOperator::SecondOrder;
-        else if (v == "gradient") o->regularizer = RegularizerOperator::Gradient;
-        else if (v == "laplace") o->regularizer = RegularizerOperator::Laplace;
-        else throw UsageError(what + ": '" + v + "' is not second-order, gradient or laplace");
-      } else if (key == "solver") o->solver = solver_of(v, what);
-      else if (!vertex_key(o->vertex, key, v, what))
-        unknown(m, key, context, "preset, alpha, sigma, penalty, iterations, tolerance, weights, "
-                "anisotropic, operator, solver, vertex-iterations, vertex-update, vertex-fidelity");
-    } else if (auto* o = std::get_if<TvOptions>(&options)) {
-      if (key == "alpha") o->alpha = to_double(v, what);
-      else if (key == "penalty") o->penalty = to_double(v, what);
-      else if (key == "iterations") o->max_iterations = to_int(v, what);
-      else if (key == "tolerance") o->tolerance = to_double(v, what);
-      else if (key == "solver") o->solver = solver_of(v, what);
-      else if (!vertex_key(o->vertex, key, v, what))
-        unknown(m, key, context, "alpha, penalty, iterations, tolerance, solver, vertex-iterations, "
-                "vertex-update, vertex-fidelity");
-    } else if (auto* o = std::get_if<BnfLocalOptions>(&options)) {
-      if (key == "sigma-s") o->sigma_s = to_double(v, what);
-      else if (key == "sigma-c") o->sigma_c = to_double(v, what);
-      else if (key == "iterations") o->normal_iterations = to_int(v, what);
-      else if (!vertex_key(o->vertex, key, v, what))
-        unknown(m, key, context, "sigma-s, sigma-c, iterations, vertex-iterations, vertex-update, "
-                "vertex-fidelity");
-    } else if (auto* o = std::get_if<BnfGlobalOptions>(&options)) {
-      if (key == "lambda") o->lambda = to_double(v, what);
-      else if (key == "sigma-s") o->sigma_s = to_double(v, what);
-      else if (key == "sigma-c") o->sigma_c = to_double(v, what);
-      else if (!vertex_key(o->vertex, key, v, what))
-        unknown(m, key, context, "lambda, sigma-s, sigma-c, vertex-iterations, vertex-update, "
-                "vertex-fidelity");
-    } else if (auto* o = std::get_if<L0Options>(&options)) {
-      if (key == "lambda") o->lambda = to_double(v, what);
-      else if (key == "beta-min") o->beta_min = to_double(v, what);
-      else if (key == "beta-max") o->beta_max = to_double(v, what);
-      else if (key == "beta-rate") o->beta_rate = to_double(v, what);
-      else if (key == "regularizer") o->regularizer = to_double(v, what);
-      else if (key == "update-operator") o->update_operator = to_bool(v, what);
-      else if (key == "solver") o->solver = solver_of(v, what);
-      else
-        unknown(m, key, context, "lambda, beta-min, beta-max, beta-rate, regularizer, "
-                "update-operator, solver");
-    } else if (auto* o = std::get_if<RhmOptions>(&options)) {
-      if (key == "iterations") o->iterations = to_int(v, what);
-      else if (key == "radius") o->radius = to_double(v, what);
-      else if (key == "sigma-s") o->sigma_s = to_double(v, what);
-      else if (key == "fairing") o->fairing = to_double(v, what);
-      else if (key == "fairing-decay") o->fairing_decay = to_double(v, what);
-      else if (key == "vertex-iterations") o->vertex_iterations = to_int(v, what);
-      else
-        unknown(m, key, context, "iterations, radius, sigma-s, fairing, fairing-decay, "
-                "vertex-iterations");
-    }
-  }
-  std::visit(
-      [&](const auto& o) {
-        try {
-          o.validate();
-          if constexpr (requires { o.vertex.validate(); }) o.vertex.validate();
-        } catch (const InvalidParameterError& e) {
-          throw UsageError(context + ": " + e.what());
-        }
-      },
-      options);
-  return options;
 }
 
 // ------------------------------------------------------------------------------------- parsing

@@ -44,6 +44,7 @@ Command register_noise(CLI::App& parent);
 Command register_eval(CLI::App& parent);
 Command register_info(CLI::App& parent);
 Command register_demo(CLI::App& parent);
+Command register_methods(CLI::App& parent);
 
 /// One JSON object, members in insertion order. Strings are escaped; doubles are printed with 17
 /// significant digits (round-trip exact); NaN and infinities become null.
@@ -102,7 +103,8 @@ class ProgressDisplay {
   Clock::time_point last_draw_;
 };
 
-/// All fields of the method's options struct, enums by their CLI names (cmd_denoise.cpp).
+/// Every parameter of the method by its JSON name (snake_name), null where it does not apply
+/// (cli_parameters.cpp).
 JsonObject method_parameters_json(const MethodOptions& options);
 
 /// alpha, sigma, penalty where the method has them, and alpha_bbox = the paper-convention

@@ -16,10 +16,6 @@ namespace {
 using SpRow = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 using Block3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw InvalidParameterError(what);
-}
-
 // Assembles M = diag(c) + D^T diag(m) D into a pattern fixed at construction: the pattern of D
 // never changes, so every (row of D, pair of its entries) maps to a fixed slot of M.
 class NormalMatrix {
@@ -118,31 +114,29 @@ void normalize_rows(const Block3& X, Vectors& N) {
 
 }  // namespace
 
-void AsoOptions::validate() const {
-  require(alpha > 0 && alpha <= 1e8, "alpha must be in (0, 1e8], got " + std::to_string(alpha));
-  require(sigma > 0 && sigma <= 1e3, "sigma must be in (0, 1000], got " + std::to_string(sigma));
-  require(penalty > 0 && penalty <= 1e6,
-          "penalty (r) must be in (0, 1e6], got " + std::to_string(penalty));
-  require(max_iterations >= 1 && max_iterations <= 100000,
-          "iterations (K) must be in [1, 100000], got " + std::to_string(max_iterations));
-  require(tolerance >= 0 && tolerance < 1,
-          "tolerance (epsilon) must be in [0, 1), got " + std::to_string(tolerance));
+void AsoOptions::validate() const { check_parameters(*this, method); }
+
+const std::vector<Preset<AsoOptions>>& AsoOptions::presets() {
+  static const std::vector<Preset<AsoOptions>> table = [] {
+    AsoOptions smooth;
+    smooth.alpha = 8.0;
+    smooth.sigma = 3.0;
+    smooth.penalty = 0.8;
+    return std::vector<Preset<AsoOptions>>{
+        {"cad", "sharp features (CAD parts): the defaults", AsoOptions{}},
+        {"smooth", "organic shapes and scans", smooth}};
+  }();
+  return table;
 }
 
 AsoOptions AsoOptions::preset(std::string_view name) {
-  AsoOptions o;
-  if (name == "cad") {
-    o.alpha = 4.0;
-    o.sigma = 0.7;
-  } else if (name == "smooth") {
-    o.alpha = 8.0;
-    o.sigma = 3.0;
-    o.penalty = 0.8;
-  } else {
-    throw InvalidParameterError("unknown ASO preset '" + std::string(name) +
-                                "' (expected cad or smooth)");
+  std::string names;
+  for (const auto& p : presets()) {
+    if (p.name == name) return p.options;
+    names += (names.empty() ? "" : " or ") + std::string(p.name);
   }
-  return o;
+  throw InvalidParameterError("unknown ASO preset '" + std::string(name) + "' (expected " +
+                              names + ")");
 }
 
 double alpha_bbox_equivalent(double alpha, const Vertices& V, const Faces& F) {
@@ -152,6 +146,7 @@ double alpha_bbox_equivalent(double alpha, const Vertices& V, const Faces& F) {
 NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
+  check_topology(topo, V, F, "aso_filter_normals");
   const Eigen::Index nf = F.rows();
   // Unit mean edge length: areas scale by 1/l^2, lengths by 1/l; normals are unchanged.
   const double l = mean_edge_length(V, F);
@@ -163,7 +158,7 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
 
   FaceOperator op(o.regularizer, Vs, F, topo);
   const Eigen::VectorXd& m = op.measure();
-  const double sigma = o.anisotropic ? o.sigma : std::numeric_limits<double>::infinity();
+  const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
   Eigen::VectorXd w;
   edge_weights(topo, Nin, sigma, w);
   const SpRow* D = &op.matrix(w);
@@ -182,7 +177,7 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
   Block3 X = Nin, rhs(nf, 3), P = Block3::Zero(rows, 3), lambda = P, DN = P, Y = P;
   Vectors N = Nin, Nprev = Vectors::Zero(nf, 3);
   NormalFilterResult result;
-  for (int k = 1; k <= o.max_iterations; ++k) {
+  for (int k = 1; k <= o.iterations; ++k) {
     // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
     const SpRow& M = normal_matrix.assemble(*D, rm, fidelity);
 #pragma omp parallel for schedule(static)
@@ -205,7 +200,7 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
       lambda.row(i) += r * gap;
       res2 += m(i) * gap.squaredNorm();
     }
-    if (o.dynamic_weights && o.anisotropic) {
+    if (!o.fixed_weights && !o.isotropic) {
       edge_weights(topo, N, sigma, w);
       D = &op.matrix(w);
     }
@@ -217,7 +212,7 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
     result.change = change;
     result.residual = std::sqrt(res2 / measure_sum);
     result.iterations = k;
-    if (progress) progress({"normals", k, o.max_iterations, result.change});
+    if (progress) progress({"normals", k, o.iterations, result.change});
     if (result.change < o.tolerance) break;
     Nprev = N;
   }

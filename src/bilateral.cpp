@@ -8,29 +8,12 @@
 #include <string>
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/neighborhoods.h"
 
 namespace meshdenoise {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidParameterError(message);
-}
-
-void validate_vertex(const VertexUpdateOptions& v, const std::string& owner) {
-  require(v.iterations >= 1 && v.iterations <= 10000,
-          owner + ".vertex.iterations must be in [1, 10000], got " + std::to_string(v.iterations));
-  require(v.fidelity >= 0 && std::isfinite(v.fidelity),
-          owner + ".vertex.fidelity must be in [0, inf), got " + std::to_string(v.fidelity));
-}
-
-void check_inputs(const Vertices& V, const Faces& F, const Topology& topo, const char* who) {
-  if (topo.num_faces != F.rows() || topo.num_vertices != V.rows())
-    throw InvalidParameterError(std::string(who) +
-                                ": the topology was built for a different mesh (face or vertex "
-                                "count differs)");
-}
 
 std::vector<Vec3> rows_of(const Vectors& M) {
   std::vector<Vec3> out(static_cast<size_t>(M.rows()));
@@ -64,121 +47,15 @@ std::vector<double> spatial_weights(const Vertices& V, const Faces& F, const Top
 
 }  // namespace
 
-void BnfLocalOptions::validate() const {
-  require(sigma_c > 0 && sigma_c <= 100,
-          "BnfLocalOptions.sigma_c must be in (0, 100], got " + std::to_string(sigma_c));
-  require(sigma_s > 0 && sigma_s <= 10,
-          "BnfLocalOptions.sigma_s must be in (0, 10], got " + std::to_string(sigma_s));
-  require(normal_iterations >= 1 && normal_iterations <= 10000,
-          "BnfLocalOptions.normal_iterations must be in [1, 10000], got " +
-              std::to_string(normal_iterations));
-  validate_vertex(vertex, "BnfLocalOptions");
-}
+void BnfLocalOptions::validate() const { check_parameters(*this, method); }
 
-void BnfGlobalOptions::validate() const {
-  require(lambda > 0 && lambda < 1,
-          "BnfGlobalOptions.lambda must be in (0, 1), got " + std::to_string(lambda));
-  require(sigma_c > 0 && sigma_c <= 100,
-          "BnfGlobalOptions.sigma_c must be in (0, 100], got " + std::to_string(sigma_c));
-  require(sigma_s > 0 && sigma_s <= 10,
-          "BnfGlobalOptions.sigma_s must be in (0, 10], got " + std::to_string(sigma_s));
-  validate_vertex(vertex, "BnfGlobalOptions");
-}
+void BnfGlobalOptions::validate() const { check_parameters(*this, method); }
 
-FaceRings face_vertex_rings(const Faces& F, const Topology& topo) {
-  const int nf = static_cast<int>(F.rows()), nv = topo.num_vertices;
-  const std::vector<int>& vo = topo.vertex_face_offsets;
-  const std::vector<int>& vf = topo.vertex_faces;
-  // Split the faces around every vertex into fans: groups connected across manifold edges that
-  // contain the vertex. fan[s] labels incidence slot s of vertex_faces; slot[3f+k] is the slot of
-  // face f at its corner k.
-  std::vector<int> fan(vf.size(), -1), slot(static_cast<size_t>(nf) * 3, -1);
-#pragma omp parallel
-  {
-    std::vector<int> queue;
-#pragma omp for schedule(dynamic, 512)
-    for (int v = 0; v < nv; ++v) {
-      const int begin = vo[v], end = vo[v + 1];
-      auto corner_of = [&](int g) {
-        int k = 0;
-        while (k < 3 && F(g, k) != v) ++k;
-        return k;
-      };
-      auto slot_of = [&](int g) {
-        for (int s = begin; s < end; ++s)
-          if (vf[s] == g) return s;
-        return -1;
-      };
-      for (int s = begin; s < end; ++s) {
-        const int g = vf[s];
-        const int k = corner_of(g);
-        if (k < 3 && slot[3 * g + k] < 0) slot[3 * g + k] = s;
-      }
-      int label = 0;
-      for (int s0 = begin; s0 < end; ++s0) {
-        if (fan[s0] >= 0) continue;
-        fan[s0] = label;
-        queue.assign(1, s0);
-        for (size_t q = 0; q < queue.size(); ++q) {
-          const int g = vf[queue[q]];
-          const int k = corner_of(g);
-          if (k == 3) continue;
-          for (int side = 1; side <= 2; ++side) {  // the two edges of g that contain v
-            const int h = topo.face_neighbors(g, (k + side) % 3);
-            const int sh = h >= 0 ? slot_of(h) : -1;
-            if (sh >= 0 && fan[sh] < 0) {
-              fan[sh] = label;
-              queue.push_back(sh);
-            }
-          }
-        }
-        ++label;
-      }
-    }
-  }
-  // Ring of f: the union of f's fans at its three corners, without f.
-  FaceRings rings;
-  rings.offsets.assign(static_cast<size_t>(nf) + 1, 0);
-  rings.faces.reserve(static_cast<size_t>(nf) * 13);
-  std::vector<int> ring;
-  for (int f = 0; f < nf; ++f) {
-    ring.clear();
-    for (int k = 0; k < 3; ++k) {
-      const int s = slot[3 * f + k];
-      if (s < 0) continue;  // repeated vertex index: the first corner covers it
-      const int v = F(f, k);
-      for (int t = vo[v]; t < vo[v + 1]; ++t)
-        if (fan[t] == fan[s] && vf[t] != f) ring.push_back(vf[t]);
-    }
-    std::sort(ring.begin(), ring.end());
-    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-    rings.faces.insert(rings.faces.end(), ring.begin(), ring.end());
-    rings.offsets[f + 1] = static_cast<int>(rings.faces.size());
-  }
-  return rings;
-}
-
-double mean_centroid_distance(const Vertices& V, const Faces& F, const Topology& topo) {
-  const Vectors C = face_centroids(V, F);
-  double sum = 0;
-  long long count = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int g = topo.face_neighbors(f, k);
-      if (g > f) {
-        sum += (C.row(f) - C.row(g)).norm();
-        ++count;
-      }
-    }
-  if (count > 0 && sum > 0) return sum / static_cast<double>(count);
-  const double l = mean_edge_length(V, F) / std::sqrt(3.0);
-  return l > 0 ? l : 1.0;
-}
-
-Vectors bnf_local_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
-                                 const BnfLocalOptions& o, const ProgressCallback& progress) {
+NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
+                                            const Topology& topo, const BnfLocalOptions& o,
+                                            const ProgressCallback& progress) {
   o.validate();
-  check_inputs(V, F, topo, "bnf_local_filter_normals");
+  check_topology(topo, V, F, "bnf_local_filter_normals");
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
   const std::vector<double> spatial = spatial_weights(V, F, topo, rings, o.sigma_c);
@@ -187,7 +64,8 @@ Vectors bnf_local_filter_normals(const Vertices& V, const Faces& F, const Topolo
   const double inv_s = 1.0 / (2.0 * o.sigma_s * o.sigma_s);
 
   std::vector<Vec3> N = rows_of(face_normals(V, F)), next(N.size());
-  for (int it = 0; it < o.normal_iterations; ++it) {
+  NormalFilterResult result;
+  for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nf; ++i) {
       Vec3 s = Vec3::Zero();
@@ -201,9 +79,12 @@ Vectors bnf_local_filter_normals(const Vertices& V, const Faces& F, const Topolo
     double change = 0;
     for (int i = 0; i < nf; ++i) change += A(i) * (next[i] - N[i]).squaredNorm();
     N.swap(next);
-    if (progress) progress({"normals", it + 1, o.normal_iterations, change / area_sum});
+    result.iterations = it + 1;
+    result.change = result.residual = change / area_sum;
+    if (progress) progress({"normals", it + 1, o.iterations, result.residual});
   }
-  return matrix_of(N);
+  result.normals = matrix_of(N);
+  return result;
 }
 
 namespace {
@@ -283,10 +164,11 @@ double dot(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 }  // namespace
 
-Vectors bnf_global_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
-                                  const BnfGlobalOptions& o) {
+NormalFilterResult bnf_global_filter_normals(const Vertices& V, const Faces& F,
+                                             const Topology& topo, const BnfGlobalOptions& o,
+                                             const ProgressCallback& progress) {
   o.validate();
-  check_inputs(V, F, topo, "bnf_global_filter_normals");
+  check_topology(topo, V, F, "bnf_global_filter_normals");
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
   const std::vector<Vec3> N0 = rows_of(face_normals(V, F));
@@ -363,13 +245,20 @@ Vectors bnf_global_filter_normals(const Vertices& V, const Faces& F, const Topol
     }
     beta = rz_next / rz;
     rz = rz_next;
+    if (progress) progress({"normals", it + 1, kMaxCgIterations, std::sqrt(rr / b_norm2)});
   }
 
   for (int i = 0; i < nf; ++i) {
     const double len = x[i].norm();
     x[i] = len > 0 ? Vec3(x[i] / len) : N0[i];
   }
-  return matrix_of(x);
+  NormalFilterResult result;
+  result.normals = matrix_of(x);
+  result.iterations = 1;
+  result.residual = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0.0;
+  for (int i = 0; i < nf; ++i) result.change += A(i) * (x[i] - N0[i]).squaredNorm();
+  result.change /= std::max(A.sum(), 1e-300);
+  return result;
 }
 
 }  // namespace meshdenoise

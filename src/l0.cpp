@@ -220,35 +220,25 @@ double l0_energy(const Vertices& P, const Vertices& P0, const std::vector<Quad>&
 }  // namespace
 
 void L0Options::validate() const {
-  auto fail = [](const std::string& field, const std::string& range, double value) {
-    throw InvalidParameterError("L0Options::" + field + " = " + std::to_string(value) +
-                                " is out of range " + range);
-  };
-  if (!(lambda > 0 && lambda <= 100)) fail("lambda", "(0, 100]", lambda);
-  if (!(beta_max > 0 && beta_max <= 1e12)) fail("beta_max", "(beta_min, 1e12]", beta_max);
-  if (!(beta_min > 0 && beta_min < beta_max)) fail("beta_min", "(0, beta_max)", beta_min);
-  if (!(beta_rate > 1 && beta_rate <= 100)) fail("beta_rate", "(1, 100]", beta_rate);
-  if (!(regularizer >= 0 && regularizer <= 100)) fail("regularizer", "[0, 100]", regularizer);
-  if (!(cg_tolerance >= 1e-16 && cg_tolerance <= 1e-3))
-    fail("cg_tolerance", "[1e-16, 1e-3]", cg_tolerance);
-  if (!(cg_max_iterations >= 1 && cg_max_iterations <= 1000000))
-    fail("cg_max_iterations", "[1, 1000000]", cg_max_iterations);
+  check_parameters(*this, method);
+  if (!(beta_min < beta_max))
+    throw InvalidParameterError("l0: beta-min = " + format_number(beta_min) +
+                                " must be below beta-max = " + format_number(beta_max));
   if (count_rounds(beta_min, beta_max, beta_rate) > kMaxRounds)
-    fail("beta_rate", "(1, 100] with at most 10000 rounds from beta_min to beta_max", beta_rate);
+    throw InvalidParameterError("l0: beta-rate = " + format_number(beta_rate) + " gives more than " +
+                                std::to_string(kMaxRounds) + " rounds from beta-min to beta-max");
 }
 
-Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
-                    const L0Options& options, const ProgressCallback& progress, L0Report* report) {
+L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+                    const L0Options& options, const ProgressCallback& progress) {
   options.validate();
-  if (topo.num_vertices != V.rows() || topo.num_faces != F.rows())
-    throw InvalidMeshError("l0_denoise: topology built for " + std::to_string(topo.num_vertices) +
-                           " vertices / " + std::to_string(topo.num_faces) +
-                           " faces does not match the mesh (" + std::to_string(V.rows()) + " / " +
-                           std::to_string(F.rows()) + ")");
-  if (report) *report = L0Report{};
+  check_topology(topo, V, F, "l0_denoise");
+  L0Result result;
+  result.V = V;
+  L0Report* report = &result.report;
   const int n = static_cast<int>(V.rows());
   const double lbar = mean_edge_length(V, F);
-  if (n == 0 || !(lbar > 0) || !std::isfinite(lbar)) return V;
+  if (n == 0 || !(lbar > 0) || !std::isfinite(lbar)) return result;
 
   // Work in units of l̄ about the centroid: the method is then exactly scale invariant and the
   // round-off is the same for any placement of the mesh.
@@ -262,14 +252,12 @@ Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
 
   std::vector<Coef> coef;
   compute_coefficients(P0, quads, coef);
-  if (report) {
-    report->mean_edge_length = lbar;
-    report->mean_dihedral_angle = gamma;
-    report->lambda = lambda;
-    report->operator_edges = static_cast<int>(quads.size());
-    report->initial_l0_energy = l0_energy(P0, P0, quads, coef, lambda, final_threshold);
-  }
-  if (quads.empty()) return V;
+  report->mean_edge_length = lbar;
+  report->mean_dihedral_angle = gamma;
+  report->lambda = lambda;
+  report->operator_edges = static_cast<int>(quads.size());
+  report->initial_l0_energy = l0_energy(P0, P0, quads, coef, lambda, final_threshold);
+  if (quads.empty()) return result;
 
   SystemMatrix system(n, quads);
   PositionSolver solver(options);
@@ -280,7 +268,7 @@ Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
   double beta = options.beta_min;
   double a = options.regularizer * gamma;
   for (int round = 0; round < total; ++round, beta *= options.beta_rate, a *= 0.5) {
-    if (options.update_operator && round > 0) compute_coefficients(P, quads, coef);
+    if (!options.fixed_operator && round > 0) compute_coefficients(P, quads, coef);
 
     // Threshold step: delta minimises beta |Dp - delta|^2 + lambda |delta|_0 edge by edge.
     const double threshold = lambda / beta;
@@ -305,7 +293,7 @@ Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
                              std::to_string(round + 1));
 
     const double residual = std::sqrt((next - P).squaredNorm() / n);
-    if (report) {
+    if (options.record_rounds) {
       L0Round r;
       r.beta = beta;
       r.alpha = a;
@@ -313,17 +301,20 @@ Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
       r.energy_before = penalty_energy(P, P0, quads, coef, delta, a, beta, lambda, nonzero);
       r.energy_after = penalty_energy(next, P0, quads, coef, delta, a, beta, lambda, nonzero);
       std::vector<Coef> coef_next;
-      if (options.update_operator) compute_coefficients(next, quads, coef_next);
-      r.l0_energy = l0_energy(next, P0, quads, options.update_operator ? coef_next : coef, lambda,
+      if (!options.fixed_operator) compute_coefficients(next, quads, coef_next);
+      r.l0_energy = l0_energy(next, P0, quads, !options.fixed_operator ? coef_next : coef, lambda,
                               final_threshold);
       r.residual = residual;
       r.solver_iterations = iterations;
       report->rounds.push_back(r);
     }
     P = std::move(next);
+    result.iterations = round + 1;
+    result.residual = residual;
     if (progress) progress(Progress{"positions", round + 1, total, residual});
   }
-  return (P * lbar).rowwise() + centre;
+  result.V = (P * lbar).rowwise() + centre;
+  return result;
 }
 
 }  // namespace meshdenoise

@@ -10,7 +10,7 @@
 
 #include <omp.h>
 
-#include "meshdenoise/bilateral.h"
+#include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/vertex_update.h"
 
@@ -18,10 +18,6 @@ namespace meshdenoise {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidParameterError(message);
-}
 
 // The paper's Tukey biweight, (1 - x^2/s^2)^2 for x <= s, else 0.
 inline double tukey(double x2, double s2) {
@@ -66,28 +62,12 @@ VertexRings vertex_rings(const Topology& topo) {
 
 }  // namespace
 
-void RhmOptions::validate() const {
-  require(iterations >= 1 && iterations <= 10000,
-          "RhmOptions.iterations must be in [1, 10000], got " + std::to_string(iterations));
-  require(radius > 0 && radius <= 20,
-          "RhmOptions.radius must be in (0, 20], got " + std::to_string(radius));
-  require(sigma_s > 0 && sigma_s <= 2,
-          "RhmOptions.sigma_s must be in (0, 2], got " + std::to_string(sigma_s));
-  require(fairing >= 0 && fairing <= 1,
-          "RhmOptions.fairing must be in [0, 1], got " + std::to_string(fairing));
-  require(fairing_decay >= 0 && fairing_decay <= 1,
-          "RhmOptions.fairing_decay must be in [0, 1], got " + std::to_string(fairing_decay));
-  require(vertex_iterations >= 1 && vertex_iterations <= 1000,
-          "RhmOptions.vertex_iterations must be in [1, 1000], got " +
-              std::to_string(vertex_iterations));
-}
+void RhmOptions::validate() const { check_parameters(*this, method); }
 
-Vertices rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
-                     const RhmOptions& o, const ProgressCallback& progress) {
+PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
+                           const RhmOptions& o, const ProgressCallback& progress) {
   o.validate();
-  if (topo.num_faces != F.rows() || topo.num_vertices != V0.rows())
-    throw InvalidParameterError(
-        "rhm_denoise: the topology was built for a different mesh (face or vertex count differs)");
+  check_topology(topo, V0, F, "rhm_denoise");
   const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V0.rows());
   // Connectivity never changes: the growth steps (vertex rings that never cross a boundary or
   // non-manifold edge) and the fairing rings are built once.
@@ -102,6 +82,7 @@ Vertices rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
   std::vector<std::vector<int>> queues(threads), touched(threads);
 
   Vertices V = V0, faired(V0.rows(), 3);
+  PositionResult result;
   std::vector<Vec3> C(nf), N(nf), filtered(nf);
   std::vector<double> A(nf);
   Vectors targets(nf, 3);
@@ -169,7 +150,7 @@ Vertices rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
       change += A[f] * (filtered[f] - N[f]).squaredNorm();
       area_sum += A[f];
     }
-    V = update_vertices(V, F, topo, targets, sun);
+    V = update_vertices(V, F, topo, targets, sun).V;
 
     // Isotropic fairing towards the edge-length-weighted one-ring barycentre (Jacobi).
     if (factor > 0) {
@@ -190,9 +171,12 @@ Vertices rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
       V.swap(faired);
     }
     factor *= o.fairing_decay;
-    if (progress) progress({"normals", it + 1, o.iterations, change / std::max(area_sum, 1e-300)});
+    result.iterations = it + 1;
+    result.residual = change / std::max(area_sum, 1e-300);
+    if (progress) progress({"normals", it + 1, o.iterations, result.residual});
   }
-  return V;
+  result.V = std::move(V);
+  return result;
 }
 
 }  // namespace meshdenoise

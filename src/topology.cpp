@@ -150,4 +150,12 @@ OrientationReport orient_consistently(const Vertices& V, Faces& F, const Topolog
   return report;
 }
 
+void check_topology(const Topology& topo, const Vertices& V, const Faces& F, std::string_view who) {
+  if (topo.num_vertices != V.rows() || topo.num_faces != F.rows())
+    throw InvalidParameterError(std::string(who) + ": the topology was built for " +
+                                std::to_string(topo.num_vertices) + " vertices / " +
+                                std::to_string(topo.num_faces) + " faces, the mesh has " +
+                                std::to_string(V.rows()) + " / " + std::to_string(F.rows()));
+}
+
 }  // namespace meshdenoise

@@ -6,16 +6,22 @@ AsoOptions TvOptions::as_aso() const {
   AsoOptions o;
   o.alpha = alpha;
   o.penalty = penalty;
-  o.max_iterations = max_iterations;
+  o.iterations = iterations;
   o.tolerance = tolerance;
   o.solver = solver;
   o.regularizer = RegularizerOperator::Gradient;
-  o.anisotropic = false;
-  o.dynamic_weights = false;
+  o.isotropic = true;
+  o.fixed_weights = true;
   o.vertex = vertex;
   return o;
 }
 
-void TvOptions::validate() const { as_aso().validate(); }
+void TvOptions::validate() const { check_parameters(*this, method); }
+
+NormalFilterResult tv_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+                                     const TvOptions& options, const ProgressCallback& progress) {
+  options.validate();
+  return aso_filter_normals(V, F, topo, options.as_aso(), progress);
+}
 
 }  // namespace meshdenoise

@@ -122,22 +122,20 @@ Vertices sun2007(const Vertices& V0, const Faces& F, const Topology& topo, const
 
 }  // namespace
 
-void VertexUpdateOptions::validate() const {
-  if (iterations < 1 || iterations > 10000)
-    throw InvalidParameterError("vertex update iterations must be in [1, 10000], got " +
-                                std::to_string(iterations));
-  if (!(fidelity >= 0) || !std::isfinite(fidelity))
-    throw InvalidParameterError("vertex update fidelity must be finite and >= 0, got " +
-                                std::to_string(fidelity));
-}
+void VertexUpdateOptions::validate() const { check_parameters(*this, "vertex update"); }
 
-Vertices update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
-                         const Vectors& target_normals, const VertexUpdateOptions& options,
-                         const ProgressCallback& progress) {
+PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
+                               const Vectors& target_normals, const VertexUpdateOptions& options,
+                               const ProgressCallback& progress) {
   validate(options, F, target_normals);
-  if (options.scheme == VertexUpdateScheme::Zhang2018)
-    return zhang2018(V0, F, topo, target_normals, options, progress);
-  return sun2007(V0, F, topo, target_normals, options, progress);
+  check_topology(topo, V0, F, "update_vertices");
+  PositionResult result;
+  result.V = options.scheme == VertexUpdateScheme::Zhang2018
+                 ? zhang2018(V0, F, topo, target_normals, options, progress)
+                 : sun2007(V0, F, topo, target_normals, options, progress);
+  result.iterations = options.iterations;
+  result.residual = normal_deviation(result.V, F, target_normals);
+  return result;
 }
 
 }  // namespace meshdenoise

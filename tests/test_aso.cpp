@@ -99,7 +99,7 @@ TEST(Aso, SameInputSameOutput) {
 TEST(Aso, CholeskyAndConjugateGradientsAgree) {
   const TriMesh m = noisy_cube();
   AsoOptions o = AsoOptions::preset("cad");
-  o.max_iterations = 10;
+  o.iterations = 10;
   const DenoiseResult cg = denoise(m, o);
   o.solver = LinearSolver::Cholesky;
   const DenoiseResult chol = denoise(m, o);
@@ -111,7 +111,7 @@ TEST(Aso, FixedWeightsDifferFromDynamic) {
   const TriMesh m = noisy_cube();
   AsoOptions o = AsoOptions::preset("cad");
   const double dynamic_err = normal_error(denoise(m, o).V, clean.V, clean.F).msae;
-  o.dynamic_weights = false;
+  o.fixed_weights = true;
   const double fixed_err = normal_error(denoise(m, o).V, clean.V, clean.F).msae;
   EXPECT_NE(dynamic_err, fixed_err);
   EXPECT_LT(dynamic_err, fixed_err);  // the paper's Fig. 2 claim, on a noisy cube
@@ -149,7 +149,7 @@ TEST(Aso, InvalidParametersAreRejected) {
   o.sigma = 0;
   EXPECT_THROW(denoise(m, o), InvalidParameterError);
   o = AsoOptions{};
-  o.max_iterations = 0;
+  o.iterations = 0;
   EXPECT_THROW(denoise(m, o), InvalidParameterError);
   o = AsoOptions{};
   o.vertex.iterations = 0;
@@ -200,7 +200,7 @@ TEST(VertexUpdate, GroundTruthNormalsReproduceFandisk) {
   const TriMesh clean = read_mesh((dir / "clean.obj").string());
   const Topology t = build_topology(noisy.F, static_cast<int>(noisy.V.rows()));
   const Vertices X =
-      update_vertices(noisy.V, noisy.F, t, face_normals(clean.V, clean.F), VertexUpdateOptions{});
+      update_vertices(noisy.V, noisy.F, t, face_normals(clean.V, clean.F), VertexUpdateOptions{}).V;
   EXPECT_LT(normal_error(X, clean.V, clean.F).msae, 1e-5);
   const double ev2 = vertex_error({X, noisy.F}, clean).ev2;
   EXPECT_LT(ev2, 0.02 * mean_edge_length(clean.V, clean.F));

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "meshdenoise/bilateral.h"
+#include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
@@ -118,10 +119,10 @@ TEST(BnfLocal, OneIterationMatchesTheFormula) {
   const TriMesh m = noisy_sphere(1);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   BnfLocalOptions o;
-  o.normal_iterations = 1;
+  o.iterations = 1;
   o.sigma_s = 0.4;
   o.sigma_c = 1.3;
-  const Vectors N = bnf_local_filter_normals(m.V, m.F, t, o);
+  const Vectors N = bnf_local_filter_normals(m.V, m.F, t, o).normals;
 
   const Vectors N0 = face_normals(m.V, m.F), C = face_centroids(m.V, m.F);
   const Eigen::VectorXd A = face_areas(m.V, m.F);
@@ -143,7 +144,7 @@ TEST(BnfGlobal, MatchesADenseSolveOfTheModel) {
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   BnfGlobalOptions o;
   o.lambda = 0.05;
-  const Vectors N = bnf_global_filter_normals(m.V, m.F, t, o);
+  const Vectors N = bnf_global_filter_normals(m.V, m.F, t, o).normals;
 
   const int nf = static_cast<int>(m.F.rows());
   const Vectors N0 = face_normals(m.V, m.F), C = face_centroids(m.V, m.F);
@@ -265,8 +266,8 @@ TEST_P(BilateralMethods, NonManifoldFinDoesNotBendThePlane) {
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   ASSERT_EQ(t.num_nonmanifold_edges, 1);
   const Vectors N = GetParam() == "bnf-local"
-                        ? bnf_local_filter_normals(m.V, m.F, t, BnfLocalOptions{})
-                        : bnf_global_filter_normals(m.V, m.F, t, BnfGlobalOptions{});
+                        ? bnf_local_filter_normals(m.V, m.F, t, BnfLocalOptions{}).normals
+                        : bnf_global_filter_normals(m.V, m.F, t, BnfGlobalOptions{}).normals;
   for (Eigen::Index f = 0; f < nf; ++f)
     EXPECT_LT((N.row(f) - Eigen::RowVector3d(0, 0, 1)).norm(), 1e-12) << "face " << f;
   EXPECT_LT((N.row(nf) - face_normals(m.V, m.F).row(nf)).norm(), 1e-12);
@@ -286,12 +287,12 @@ TEST(BnfOptions, ValidateNamesTheField) {
   l.sigma_s = 0;
   EXPECT_THROW(l.validate(), InvalidParameterError);
   l = {};
-  l.normal_iterations = 0;
+  l.iterations = 0;
   try {
     l.validate();
     FAIL();
   } catch (const InvalidParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("normal_iterations"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("bnf-local: iterations"), std::string::npos);
   }
   BnfGlobalOptions g;
   g.lambda = 1.0;

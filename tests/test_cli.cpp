@@ -284,7 +284,7 @@ TEST_F(Cli, EverySubcommandHelpShowsDefaults) {
   const std::map<std::string, std::vector<std::string>> expected = {
       {"denoise", {"--method", "=aso", "--preset", "=cad", "--alpha", "--sigma", "--penalty",
                    "--iterations", "--vertex-iterations", "--fixed-weights", "--operator",
-                   "--vertex-update", "--lambda", "--sigma-s", "--sigma-c", "--normal-iterations",
+                   "--vertex-update", "--lambda", "--sigma-s", "--sigma-c", "--solver", "--cg-tolerance",
                    "--json", "--quiet", "Default: aso cad"}},
       {"noise", {"--level", "--direction", "=normal", "--impulsive", "=1", "--seed"}},
       {"eval", {"--reference", "--json"}},
@@ -388,17 +388,19 @@ TEST_F(Cli, ExplicitOptionsOverrideThePreset) {
   EXPECT_EQ(num(d, "penalty"), smooth.penalty);
   EXPECT_LE(num(d, "iterations"), 3);
   const Json& p = d["parameters"];
-  EXPECT_EQ(num(p, "max_iterations"), 3);
+  EXPECT_EQ(num(p, "iterations"), 3);
   EXPECT_EQ(p["operator"].string, "gradient");
-  EXPECT_FALSE(p["dynamic_weights"].boolean);
-  EXPECT_EQ(p["vertex_update"]["scheme"].string, "sun");
-  EXPECT_EQ(num(p["vertex_update"], "iterations"), 2);
+  EXPECT_TRUE(p["fixed_weights"].boolean);
+  EXPECT_FALSE(p["isotropic"].boolean);
+  EXPECT_EQ(p["vertex_update"].string, "sun");
+  EXPECT_EQ(num(p, "vertex_iterations"), 2);
+  EXPECT_EQ(p["vertex_fidelity"].type, Json::Null);  // applies to zhang only
 }
 
 TEST_F(Cli, EveryBaselineRunsWithItsOwnOptions) {
   make_cube_pair(4);
   const std::vector<std::pair<std::string, std::string>> runs = {
-      {"bnf-local", "--sigma-s 0.3 --sigma-c 1.5 --normal-iterations 4 --vertex-iterations 3"},
+      {"bnf-local", "--sigma-s 0.3 --sigma-c 1.5 --iterations 4 --vertex-iterations 3"},
       {"bnf-global", "--lambda 0.05 --sigma-s 0.3"},
       {"tv", "--alpha 10 --penalty 2 --iterations 5"},
       {"l0", "--lambda 0.03 --beta-rate 2"},
@@ -422,7 +424,7 @@ TEST_F(Cli, EveryBaselineRunsWithItsOwnOptions) {
   const Json l = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("x.obj") +
                           " --method bnf-local --sigma-s 0.3 --iterations 2 --json");
   EXPECT_EQ(num(l["parameters"], "sigma_s"), 0.3);
-  EXPECT_EQ(num(l["parameters"], "normal_iterations"), 2);
+  EXPECT_EQ(num(l["parameters"], "iterations"), 2);
 }
 
 TEST_F(Cli, InfoCountsDefects) {
@@ -504,8 +506,9 @@ TEST_F(Cli, BadInputFailsCleanlyWithoutOutput) {
   expect_error("noise " + in + " -o " + out + " --level -1", "level", 2);
   expect_error("noise " + in + " -o " + out + " --level 0.2 --direction up", "--direction", 2);
   expect_error("noise " + in + " -o " + out + " --level 0.2 --seed -1", "--seed", 2);
-  expect_error("denoise " + in + " -o " + out + " --method bnf-local --iterations 2 "
-               "--normal-iterations 3", "--normal-iterations", 2);
+  expect_error("denoise " + in + " -o " + out + " --method l0 --solver cholesky "
+               "--cg-tolerance 1e-8", "--cg-tolerance applies only with --solver cg", 2);
+  expect_error("denoise " + in + " -o " + out + " --iterations 2.5", "not an integer", 2);
   expect_error("denoise " + in + " -o " + out + " --method l0 --lambda 1000", "lambda", 2);
   expect_error("denoise " + in + " -o " + out + " --method rhm --radius nan", "radius", 2);
   expect_error("demo -o " + out + " --resolution 2", "resolution", 2);

@@ -83,9 +83,11 @@ Vertices add_noise(const TriMesh& m, double level, unsigned seed) {
   return V;
 }
 
-Vertices run(const Vertices& V, const Faces& F, const L0Options& o = {},
-             L0Report* report = nullptr) {
-  return l0_denoise(V, F, build_topology(F, static_cast<int>(V.rows())), o, {}, report);
+Vertices run(const Vertices& V, const Faces& F, L0Options o = {}, L0Report* report = nullptr) {
+  o.record_rounds = report != nullptr;
+  L0Result r = l0_denoise(V, F, build_topology(F, static_cast<int>(V.rows())), o);
+  if (report) *report = std::move(r.report);
+  return std::move(r.V);
 }
 
 }  // namespace
@@ -108,25 +110,25 @@ TEST(L0, OptionsValidate) {
   expect_field(o, "lambda");
   o = {};
   o.beta_min = 2e3;
-  expect_field(o, "beta_min");
+  expect_field(o, "beta-min");
   o = {};
   o.beta_max = 1e13;
-  expect_field(o, "beta_max");
+  expect_field(o, "beta-max");
   o = {};
   o.beta_rate = 1;
-  expect_field(o, "beta_rate");
+  expect_field(o, "beta-rate");
   o = {};
   o.beta_rate = 1.0001;  // 2.4e5 rounds
-  expect_field(o, "beta_rate");
+  expect_field(o, "beta-rate");
   o = {};
   o.regularizer = -1;
   expect_field(o, "regularizer");
   o = {};
   o.cg_tolerance = 0.1;
-  expect_field(o, "cg_tolerance");
+  expect_field(o, "cg-tolerance");
   o = {};
   o.cg_max_iterations = 0;
-  expect_field(o, "cg_max_iterations");
+  expect_field(o, "cg-max-iterations");
 }
 
 TEST(L0, PaperScheduleHasFortyRounds) {
@@ -134,8 +136,9 @@ TEST(L0, PaperScheduleHasFortyRounds) {
   const Vertices V = add_noise(m, 0.1, 3);
   std::vector<Progress> seen;
   const ProgressCallback cb = [&](const Progress& p) { seen.push_back(p); };
-  L0Report report;
-  l0_denoise(V, m.F, build_topology(m.F, static_cast<int>(V.rows())), {}, cb, &report);
+  L0Options o;
+  o.record_rounds = true;
+  const L0Report report = l0_denoise(V, m.F, build_topology(m.F, static_cast<int>(V.rows())), o, cb).report;
   ASSERT_EQ(seen.size(), 40u);  // beta = 1e-3 * sqrt(2)^k < 1e3: k = 0..39
   for (size_t k = 0; k < seen.size(); ++k) {
     EXPECT_EQ(seen[k].stage, "positions");
@@ -242,7 +245,7 @@ TEST(L0, EnergyDecreases) {
   const Vertices V = add_noise(m, 0.2, 4);
   for (const bool update : {true, false}) {
     L0Options o;
-    o.update_operator = update;
+    o.fixed_operator = !update;
     L0Report report;
     run(V, m.F, o, &report);
     ASSERT_EQ(report.rounds.size(), 40u);
@@ -307,7 +310,7 @@ TEST(L0, TopologyMismatchThrows) {
   const TriMesh m = cube(2);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   const Vertices fewer = m.V.topRows(m.V.rows() - 1);
-  EXPECT_THROW(l0_denoise(fewer, m.F, t, {}), InvalidMeshError);
+  EXPECT_THROW(l0_denoise(fewer, m.F, t, {}), InvalidParameterError);
 }
 
 // Published noisy/clean pair (methods.md section 4 noise). The paper's lambda (the default) is

@@ -44,7 +44,7 @@ Eigen::VectorXd angles(const Vectors& a, const Vectors& b) {
 
 Vertices run(const TriMesh& m, const RhmOptions& o = {}) {
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
-  return rhm_denoise(m.V, m.F, t, o);
+  return rhm_denoise(m.V, m.F, t, o).V;
 }
 
 const std::string kData = MESHDENOISE_DATA_DIR;
@@ -146,7 +146,7 @@ TEST(Rhm, NonManifoldFlapDoesNotBendThePlane) {
   m.F.row(nf) << a, b, static_cast<int>(nv);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   ASSERT_EQ(t.num_nonmanifold_edges, 1);
-  const Vertices V = rhm_denoise(m.V, m.F, t, RhmOptions{});
+  const Vertices V = rhm_denoise(m.V, m.F, t, RhmOptions{}).V;
   const Vectors N = face_normals(V, m.F);
   for (Eigen::Index f = 0; f < nf; ++f)
     EXPECT_LT((N.row(f) - Eigen::RowVector3d(0, 0, 1)).norm(), 1e-12) << "face " << f;

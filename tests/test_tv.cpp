@@ -73,7 +73,7 @@ TEST(Tv, DeterministicAndEnergyDecreases) {
   EXPECT_LT(after, 0.5 * before) << before << " -> " << after;
   // More iterations do not raise the objective much beyond the 10-iteration value.
   TvOptions few = o;
-  few.max_iterations = 10;
+  few.iterations = 10;
   const double after10 = tv_energy(m, denoise(m, few).normals, o.alpha);
   EXPECT_LT(after, after10 * 1.02);
 }

@@ -9,61 +9,84 @@
 #pragma once
 
 #include <string_view>
+#include <vector>
 
+#include "meshdenoise/linear_solver.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/operators.h"
+#include "meshdenoise/parameters.h"
 #include "meshdenoise/progress.h"
+#include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
 #include "meshdenoise/vertex_update.h"
 
 namespace meshdenoise {
 
-enum class LinearSolver {
-  /// Warm-started conjugate gradients on the N-step (fast; matches Cholesky to ~5 digits).
-  ConjugateGradient,
-  /// Sparse Cholesky (LDL^T); symbolic analysis once, numeric refactorisation per iteration.
-  Cholesky,
-};
-
 struct AsoOptions {
-  /// alpha (paper's α): fidelity weight of model (3), at unit mean edge length. Default 4.
-  /// Larger keeps more of the input. Range (0, 1e8].
+  static constexpr std::string_view method = "aso";
+  static constexpr std::string_view title =
+      "ASO: anisotropic second-order normal filtering (Liu et al. 2019)";
+
+  // Defaults are preset "cad"; the meaning, range and unit of each field are in parameters().
   double alpha = 4.0;
-  /// sigma (paper's σ): width of the Gaussian edge weight (1) on normal differences. Default 0.8.
-  /// Small values keep noise as false features; large ones approach isotropic smoothing.
-  /// Range (0, 1e3]; use dynamic_weights=false with a huge sigma for unweighted operators.
-  double sigma = 0.8;
-  /// r: ALM penalty (not given by the paper). Default 1. Range (0, 1e6].
+  double sigma = 0.7;
   double penalty = 1.0;
-  /// K: maximum ALM iterations. Default 70. Range [1, 100000].
-  int max_iterations = 70;
-  /// ε: stop when sum_t a_t |N_t^k - N_t^(k-1)|^2 < ε, a_t = area fraction (mean squared change).
-  /// Default 1e-5. Range [0, 1).
+  int iterations = 70;
   double tolerance = 1e-5;
-  /// Recompute the weights from the current normals after every iteration (paper's default). If
-  /// false they are fixed from the input normals (the paper's Fig. 2 ablation).
-  bool dynamic_weights = true;
-  /// Weighted regulariser: ASO's second-order operator, or the section 4.3 ablations.
+  bool fixed_weights = false;
+  bool isotropic = false;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
-  /// Weighted (anisotropic) operator. False gives w = 1 everywhere (TV of Zhang et al. 2015a).
-  bool anisotropic = true;
   LinearSolver solver = LinearSolver::ConjugateGradient;
-  /// Vertex stage; default Zhang et al. 2018, 30 iterations.
-  VertexUpdateOptions vertex;
+  VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
-  /// Throws InvalidParameterError naming the field and its range.
-  void validate() const;
-  /// Named presets: "cad" (sharp features) and "smooth" (organic shapes, scans). Throws
-  /// InvalidParameterError for an unknown name. See docs/methods/aso.md for how they were chosen.
+  static const std::vector<Parameter<AsoOptions>>& parameters();
+  /// Named starting points: "cad" (sharp features, the default) and "smooth" (organic shapes,
+  /// scans). docs/methods/aso.md says how they were chosen.
+  static const std::vector<Preset<AsoOptions>>& presets();
+  /// presets() by name. Throws InvalidParameterError for an unknown name.
   static AsoOptions preset(std::string_view name);
+  /// Throws InvalidParameterError naming the parameter and its range.
+  void validate() const;
 };
 
-struct NormalFilterResult {
-  Vectors normals;         ///< #F x 3 filtered unit normals (zero rows for degenerate faces)
-  int iterations = 0;      ///< ALM iterations performed
-  double residual = 0;     ///< final primal residual sqrt(sum_l m_l |P_l - D(N)_l|^2 / sum_l m_l)
-  double change = 0;       ///< final mean squared change of the normals (the stopping measure)
-};
+inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
+  static const std::vector<Parameter<AsoOptions>> table = [] {
+    using O = AsoOptions;
+    std::vector<Parameter<O>> t{
+        parameter(&O::alpha, {.name = "alpha", .symbol = "α",
+                              .doc = "fidelity weight of model (3); larger keeps more of the input",
+                              .unit = "at unit mean edge length", .range = open_closed(0, 1e8)}),
+        parameter(&O::sigma, {.name = "sigma", .symbol = "σ",
+                              .doc = "width of the edge weight exp(-|n1-n2|^2/2σ^2); small keeps "
+                                     "features (and noise), large smooths isotropically",
+                              .range = open_closed(0, 1e3)}),
+        parameter(&O::penalty, {.name = "penalty", .symbol = "r",
+                                .doc = "ALM penalty (not given by the paper)",
+                                .range = open_closed(0, 1e6)}),
+        parameter(&O::iterations, {.name = "iterations", .symbol = "K",
+                                   .doc = "maximum ALM iterations", .range = closed(1, 100000)}),
+        parameter(&O::tolerance,
+                  {.name = "tolerance", .symbol = "ε",
+                   .doc = "stop when the area-weighted mean squared normal change is below this",
+                   .range = closed_open(0, 1)}),
+        parameter(&O::fixed_weights,
+                  {.name = "fixed-weights",
+                   .doc = "weights from the input normals only, no dynamic re-weighting (the "
+                          "paper's Fig. 2 ablation)"}),
+        parameter(&O::isotropic, {.name = "isotropic",
+                                  .doc = "unweighted operator (w = 1 everywhere) instead of the "
+                                         "anisotropic one"}),
+        parameter(&O::regularizer,
+                  {.name = "operator",
+                   .doc = "regulariser: ASO's second-order operator, or the section 4.3 "
+                          "ablations"}),
+        parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
+    };
+    append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    return t;
+  }();
+  return table;
+}
 
 /// Filters the face normals of (V, F) by the L1 model with the chosen operator and ALM.
 /// F must be consistently oriented (see orient_consistently). Throws InvalidParameterError.

@@ -2,28 +2,12 @@
 // vertex update, timings and a report of what was found in the mesh.
 #pragma once
 
-#include <string>
-#include <string_view>
-#include <variant>
 
-#include "meshdenoise/aso.h"
-#include "meshdenoise/bilateral.h"
-#include "meshdenoise/l0.h"
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/methods.h"
 #include "meshdenoise/progress.h"
-#include "meshdenoise/rhm.h"
-#include "meshdenoise/tv.h"
 
 namespace meshdenoise {
-
-/// The method and its parameters; the alternative chosen selects the method.
-using MethodOptions =
-    std::variant<AsoOptions, BnfLocalOptions, BnfGlobalOptions, TvOptions, L0Options, RhmOptions>;
-
-/// CLI name of a method: "aso", "bnf-local", "bnf-global", "tv", "l0", "rhm".
-std::string_view method_name(const MethodOptions& options);
-/// Default options of the method with that CLI name. Throws InvalidParameterError.
-MethodOptions method_defaults(std::string_view name);
 
 struct DenoiseResult {
   Vertices V;               ///< #V x 3 denoised positions, input frame and scale

@@ -8,47 +8,85 @@
 // the scale) on a scaled mesh. L0 acts on positions: there is no separate vertex update.
 #pragma once
 
+#include <string_view>
 #include <vector>
 
-#include "meshdenoise/aso.h"  // LinearSolver
+#include "meshdenoise/linear_solver.h"
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/parameters.h"
 #include "meshdenoise/progress.h"
+#include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
 
 namespace meshdenoise {
 
 struct L0Options {
-  /// lambda as a multiple of l̄^2 x gamma, gamma the input's mean dihedral angle (radians,
-  /// interior edges). Default 0.02 (the paper's; a popular public implementation uses ten times
-  /// that, 0.2). Range (0, 100].
+  static constexpr std::string_view method = "l0";
+  static constexpr std::string_view title = "L0 minimisation (He and Schaefer 2013)";
+
+  /// 0.02 is the paper's value; a popular public implementation uses ten times that, 0.2.
   double lambda = 0.02;
-  /// beta_0: starting beta. Default 1e-3 (paper). Range (0, beta_max).
   double beta_min = 1e-3;
-  /// beta_max: the loop runs while beta < beta_max. Default 1e3 (paper). Range (beta_min, 1e12].
   double beta_max = 1e3;
-  /// kappa: beta multiplier per round. Default sqrt(2) (paper), giving 40 rounds with the default
-  /// beta range. Range (1, 100]; the range of beta may need at most 10000 rounds.
+  /// sqrt(2), the paper's: 40 rounds over the default beta range.
   double beta_rate = 1.4142135623730951;
-  /// Regulariser weight a (the paper's alpha) as a multiple of gamma, halved every round.
-  /// Default 0.1 (paper). Range [0, 100]; 0 disables the regulariser R.
   double regularizer = 0.1;
-  /// Recompute the coefficients of D from the current positions at the start of every round
-  /// (true, default: D is a function of the geometry; the paper linearises it at the previous
-  /// iterate) or keep the coefficients computed once from the input (false).
-  bool update_operator = true;
-  /// Solver of the #V x #V position system, three right-hand sides. ConjugateGradient (default):
-  /// Jacobi-preconditioned CG warm-started from the previous round, to a relative residual of
-  /// cg_tolerance per coordinate (agrees with Cholesky to about 1e-8 l̄); a round it cannot
-  /// finish within cg_max_iterations is solved by Cholesky instead. Cholesky: LDL^T, pattern
-  /// analysed once, refactorised every round (exact, about three times slower on 35K vertices).
+  /// D is a function of the geometry; the paper linearises it at the previous iterate, which is
+  /// what the default (false) does every round.
+  bool fixed_operator = false;
+  /// ConjugateGradient: Jacobi-preconditioned CG warm-started from the previous round, agreeing
+  /// with Cholesky to about 1e-8 l̄; a round it cannot finish within cg_max_iterations is solved
+  /// by Cholesky instead. Cholesky: about three times slower on 35K vertices.
   LinearSolver solver = LinearSolver::ConjugateGradient;
-  /// ConjugateGradient only: relative residual |b - Ap| / |b|, every coordinate. Default 1e-10.
-  /// Range [1e-16, 1e-3].
   double cg_tolerance = 1e-10;
-  /// ConjugateGradient only: iteration cap per coordinate and round. Default 5000. Range [1, 1e6].
   int cg_max_iterations = 5000;
+  /// Diagnostics, not a method parameter: fill L0Report::rounds (costs energy evaluations).
+  bool record_rounds = false;
+
+  static const std::vector<Parameter<L0Options>>& parameters();
+  /// Throws InvalidParameterError naming the parameter and its range, or beta_min >= beta_max,
+  /// or more than 10000 rounds.
   void validate() const;
 };
+
+inline const std::vector<Parameter<L0Options>>& L0Options::parameters() {
+  using O = L0Options;
+  static const std::vector<Parameter<O>> table = [] {
+    std::vector<Parameter<O>> t{
+      parameter(&O::lambda, {.name = "lambda", .symbol = "λ",
+                             .doc = "weight of |D(p)|_0; larger removes more",
+                             .unit = "mean edge length^2 x mean dihedral angle (rad)",
+                             .range = open_closed(0, 100)}),
+      parameter(&O::beta_min, {.name = "beta-min", .symbol = "β_0", .doc = "starting beta",
+                               .range = open_closed(0, 1e12)}),
+      parameter(&O::beta_max, {.name = "beta-max", .symbol = "β_max",
+                               .doc = "the rounds run while beta < beta-max",
+                               .range = open_closed(0, 1e12)}),
+      parameter(&O::beta_rate, {.name = "beta-rate", .symbol = "κ",
+                                .doc = "beta multiplier per round", .range = open_closed(1, 100)}),
+      parameter(&O::regularizer,
+                {.name = "regularizer", .symbol = "α",
+                 .doc = "weight a of the regulariser |R p|^2, halved every round; 0 disables it",
+                 .unit = "mean dihedral angle (rad)", .range = closed(0, 100)}),
+      parameter(&O::fixed_operator,
+                {.name = "fixed-operator",
+                 .doc = "compute the edge operator D once from the input instead of every round"}),
+      parameter(&O::solver, {.name = "solver", .doc = "solver of the #V x #V position system"}),
+      parameter(&O::cg_tolerance,
+                {.name = "cg-tolerance",
+                 .doc = "relative residual |b - Ap| / |b| of every coordinate's CG solve",
+                 .range = closed(1e-16, 1e-3), .applies_when = "solver cg"}),
+      parameter(&O::cg_max_iterations,
+                {.name = "cg-max-iterations",
+                 .doc = "CG iterations per coordinate and round before falling back to Cholesky",
+                 .range = closed(1, 1e6), .applies_when = "solver cg"}),
+    };
+    for (auto* p : {&t[t.size() - 2], &t.back()})
+      p->applies = [](const O& o) { return o.solver == LinearSolver::ConjugateGradient; };
+    return t;
+  }();
+  return table;
+}
 
 /// One beta round, energies in units of l̄^2 (scale invariant).
 struct L0Round {
@@ -67,7 +105,7 @@ struct L0Round {
   int solver_iterations = 0;  ///< CG iterations, three coordinates summed (0: solved by Cholesky)
 };
 
-/// What l0_denoise found and did; optional.
+/// What l0_denoise found and did.
 struct L0Report {
   double mean_edge_length = 0;     ///< l̄ of the input
   double mean_dihedral_angle = 0;  ///< gamma (radians) of the input over operator edges
@@ -75,14 +113,19 @@ struct L0Report {
   int operator_edges = 0;  ///< rows of D: manifold-interior edges with four distinct vertices
   /// L0 energy (as L0Round::l0_energy) of the input itself.
   double initial_l0_energy = 0;
-  std::vector<L0Round> rounds;
+  std::vector<L0Round> rounds;  ///< only with L0Options::record_rounds
+};
+
+/// PositionResult with iterations = rounds run and residual = the last round's
+/// L0Round::residual, plus the report.
+struct L0Result : PositionResult {
+  L0Report report;
 };
 
 /// Returns #V x 3 denoised positions. Boundary and non-manifold edges get no operator row;
 /// vertices on no operator edge stay where they are. Calls progress with stage "positions" after
 /// every round (residual as L0Round::residual). Throws InvalidParameterError.
-Vertices l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
-                    const L0Options& options, const ProgressCallback& progress = {},
-                    L0Report* report = nullptr);
+L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+                    const L0Options& options, const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

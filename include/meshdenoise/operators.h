@@ -4,8 +4,11 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <array>
+#include <string_view>
 #include <vector>
 
+#include "meshdenoise/enum_names.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/topology.h"
 
@@ -23,6 +26,11 @@ enum class RegularizerOperator {
   /// Laplacian coordinates over faces (model 9; after Zheng et al. 2011):
   /// L(u)|t = sum over edge neighbours j of w(e_tj)(u(j) - u(t)), measure area(t).
   Laplace,
+};
+
+template <>
+struct EnumNames<RegularizerOperator> {
+  static constexpr std::array<std::string_view, 3> names{"second-order", "gradient", "laplace"};
 };
 
 /// A difference operator with a fixed sparsity pattern whose values depend on edge weights.

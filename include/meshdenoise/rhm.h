@@ -7,38 +7,71 @@
 // on the same mesh scaled by any factor.
 #pragma once
 
+#include <string_view>
+#include <vector>
+
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/parameters.h"
 #include "meshdenoise/progress.h"
+#include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
 
 namespace meshdenoise {
 
 struct RhmOptions {
-  /// Outer iterations, each one normal pass + vertex step + fairing step. Default 100.
-  /// Range [1, 10000].
+  static constexpr std::string_view method = "rhm";
+  static constexpr std::string_view title =
+      "robust and high fidelity mesh denoising (Yadav et al. 2018b)";
+
   int iterations = 100;
-  /// Radius of the face neighbourhood (a disc grown over face adjacency), as a multiple of the
-  /// mean distance between centroids of edge-adjacent faces. Default 2. Range (0, 20].
   double radius = 2.0;
-  /// sigma_s: width of the Tukey biweight on |n_i - n_j|, (1 - x^2/sigma_s^2)^2 for x <= sigma_s,
-  /// 0 beyond (the paper's formula). Default 0.35. Range (0, 2].
   double sigma_s = 0.35;
-  /// Initial factor of the isotropic fairing step towards the edge-length-weighted one-ring
-  /// barycentre. Default 0.2. Range [0, 1]; 0 disables fairing.
   double fairing = 0.2;
-  /// Multiplier of the fairing factor after every outer iteration. Default 0.7. Range [0, 1].
   double fairing_decay = 0.7;
-  /// Sun et al. 2007 vertex steps per outer iteration. Default 1. Range [1, 1000].
   int vertex_iterations = 1;
-  /// Throws InvalidParameterError naming the field and its range.
+
+  static const std::vector<Parameter<RhmOptions>>& parameters();
+  /// Throws InvalidParameterError naming the parameter and its range.
   void validate() const;
 };
 
-/// Returns #V x 3 denoised positions. F consistently oriented. Progress: stage "normals" once per
+inline const std::vector<Parameter<RhmOptions>>& RhmOptions::parameters() {
+  using O = RhmOptions;
+  static const std::vector<Parameter<O>> table{
+      parameter(&O::iterations,
+                {.name = "iterations",
+                 .doc = "outer iterations, each a normal pass, a vertex step and a fairing step",
+                 .range = closed(1, 10000)}),
+      parameter(&O::radius, {.name = "radius",
+                             .doc = "radius of the face neighbourhood (a disc grown over face "
+                                    "adjacency)",
+                             .unit = "mean distance between centroids of edge-adjacent faces",
+                             .range = open_closed(0, 20)}),
+      parameter(&O::sigma_s, {.name = "sigma-s", .symbol = "σ_s",
+                              .doc = "width of the Tukey biweight (1 - x^2/σ_s^2)^2 on |n_i - "
+                                     "n_j|, 0 beyond σ_s",
+                              .range = open_closed(0, 2)}),
+      parameter(&O::fairing, {.name = "fairing",
+                              .doc = "initial factor of the isotropic fairing step towards the "
+                                     "edge-length-weighted one-ring barycentre; 0 disables it",
+                              .range = closed(0, 1)}),
+      parameter(&O::fairing_decay, {.name = "fairing-decay",
+                                    .doc = "multiplier of the fairing factor per outer iteration",
+                                    .range = closed(0, 1)}),
+      parameter(&O::vertex_iterations,
+                {.name = "vertex-iterations",
+                 .doc = "Sun et al. 2007 vertex steps per outer iteration",
+                 .range = closed(1, 1000)}),
+  };
+  return table;
+}
+
+/// Denoised positions; residual as the progress residual of the last iteration. F consistently
+/// oriented. Progress: stage "normals" once per
 /// outer iteration, residual = area-weighted mean of |n'_i - n_i|^2 (change made by the normal
 /// pass). Faces are never coupled across boundaries or non-manifold edges; vertices on boundary or
 /// non-manifold edges are not faired. Throws InvalidParameterError.
-Vertices rhm_denoise(const Vertices& V, const Faces& F, const Topology& topo,
-                     const RhmOptions& options, const ProgressCallback& progress = {});
+PositionResult rhm_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+                           const RhmOptions& options, const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string_view>
 #include <vector>
 
 #include "meshdenoise/mesh.h"
@@ -41,6 +42,10 @@ struct Topology {
 
 /// Builds the topology of F over num_vertices vertices. F must index in range.
 Topology build_topology(const Faces& F, int num_vertices);
+
+/// Throws InvalidParameterError, naming `who`, unless topo was built for a mesh with the vertex
+/// and face counts of (V, F). Every stage function that takes a Topology calls it.
+void check_topology(const Topology& topo, const Vertices& V, const Faces& F, std::string_view who);
 
 struct OrientationReport {
   int flipped_faces = 0;              ///< faces whose winding was reversed

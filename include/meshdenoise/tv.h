@@ -7,19 +7,47 @@
 namespace meshdenoise {
 
 struct TvOptions {
-  /// alpha: fidelity weight at unit mean edge length. Default 4. Range (0, 1e8].
+  static constexpr std::string_view method = "tv";
+  static constexpr std::string_view title = "TV normal filtering (Zhang et al. 2015a)";
+
   double alpha = 4.0;
-  /// r: ALM penalty. Default 1. Range (0, 1e6].
   double penalty = 1.0;
-  int max_iterations = 70;  ///< Range [1, 100000]
-  double tolerance = 1e-5;  ///< as AsoOptions::tolerance
+  int iterations = 70;
+  double tolerance = 1e-5;
   LinearSolver solver = LinearSolver::ConjugateGradient;
-  /// Vertex stage. Default: the Sun-style iterative update of the TV paper's family (Sun et al.
-  /// 2007), 20 iterations; VertexUpdateScheme::Zhang2018 compares it on ASO's vertex stage.
+  /// The Sun-style iterative update of the TV paper's family (Sun et al. 2007), 20 iterations;
+  /// VertexUpdateScheme::Zhang2018 compares it on ASO's vertex stage.
   VertexUpdateOptions vertex{VertexUpdateScheme::Sun2007, 20, 0.001};
+
+  /// The fields shared with ASO are described as in AsoOptions::parameters().
+  static const std::vector<Parameter<TvOptions>>& parameters();
   void validate() const;
   /// The equivalent AsoOptions (gradient operator, no weights).
   AsoOptions as_aso() const;
 };
+
+inline const std::vector<Parameter<TvOptions>>& TvOptions::parameters() {
+  static const std::vector<Parameter<TvOptions>> table = [] {
+    using O = TvOptions;
+    auto info = [](std::string_view name) {
+      for (const auto& p : AsoOptions::parameters())
+        if (p.info.name == name) return p.info;
+      return ParameterInfo{};
+    };
+    std::vector<Parameter<O>> t{
+        parameter(&O::alpha, info("alpha")),         parameter(&O::penalty, info("penalty")),
+        parameter(&O::iterations, info("iterations")), parameter(&O::tolerance, info("tolerance")),
+        parameter(&O::solver, info("solver")),
+    };
+    append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    return t;
+  }();
+  return table;
+}
+
+/// TV normal filtering: aso_filter_normals with as_aso(). F consistently oriented.
+NormalFilterResult tv_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+                                     const TvOptions& options,
+                                     const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

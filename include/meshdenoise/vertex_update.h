@@ -1,8 +1,16 @@
 // Vertex position update from filtered face normals (methods.md section 3).
 #pragma once
 
+#include <array>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+#include "meshdenoise/enum_names.h"
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/parameters.h"
 #include "meshdenoise/progress.h"
+#include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
 
 namespace meshdenoise {
@@ -16,23 +24,49 @@ enum class VertexUpdateScheme {
   Sun2007,
 };
 
+template <>
+struct EnumNames<VertexUpdateScheme> {
+  static constexpr std::array<std::string_view, 2> names{"zhang", "sun"};
+};
+
 struct VertexUpdateOptions {
   VertexUpdateScheme scheme = VertexUpdateScheme::Zhang2018;
-  /// Iterations. Default 30 (the ASO paper's choice for Zhang2018). Range [1, 10000].
   int iterations = 30;
-  /// Zhang2018 only: weight of |X - X0|^2 relative to #F/#V; w = fidelity * #F / #V.
-  /// Default 0.001. Range [0, inf); 0 leaves translation free (regularised internally).
   double fidelity = 0.001;
 
-  /// Throws InvalidParameterError naming the field and its range.
+  static const std::vector<Parameter<VertexUpdateOptions>>& parameters();
+  /// Throws InvalidParameterError naming the parameter and its range.
   void validate() const;
 };
 
-/// Moves V0 so that the faces' normals approach target_normals (#F x 3, unit). Returns #V x 3.
-/// Faces whose target is zero keep their current shape (Zhang2018) or exert no pull (Sun2007).
+inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::parameters() {
+  using O = VertexUpdateOptions;
+  static const std::vector<Parameter<O>> table = [] {
+    std::vector<Parameter<O>> t{
+        parameter(&O::scheme, {.name = "vertex-update",
+                               .doc = "vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. "
+                                      "2007)"}),
+        parameter(&O::iterations, {.name = "vertex-iterations", .symbol = "N",
+                                   .doc = "vertex update iterations", .range = closed(1, 10000)}),
+        parameter(&O::fidelity,
+                  {.name = "vertex-fidelity",
+                   .doc = "weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation "
+                          "free (regularised internally)",
+                   .range = closed_open(0, std::numeric_limits<double>::infinity()),
+                   .applies_when = "vertex-update zhang"}),
+    };
+    t.back().applies = [](const O& o) { return o.scheme == VertexUpdateScheme::Zhang2018; };
+    return t;
+  }();
+  return table;
+}
+
+/// Moves V0 so that the faces' normals approach target_normals (#F x 3, unit). Residual (and
+/// progress): RMS over faces of |n_f - target_f|. Faces whose target is zero keep their current
+/// shape (Zhang2018) or exert no pull (Sun2007).
 /// Throws InvalidParameterError.
-Vertices update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
-                         const Vectors& target_normals, const VertexUpdateOptions& options,
-                         const ProgressCallback& progress = {});
+PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
+                               const Vectors& target_normals, const VertexUpdateOptions& options,
+                               const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

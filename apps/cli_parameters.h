@@ -1,0 +1,38 @@
+// Method parameters on the command line, derived from the library's parameter tables
+// (meshdenoise/methods.h): one --name option per parameter name, its help, type and choices.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <map>
+#include <string>
+
+#include "cli_common.h"
+#include "meshdenoise/methods.h"
+
+namespace meshdenoise::cli {
+
+/// What the user typed for the method and its parameters.
+class MethodArguments {
+ public:
+  /// Adds --method, --preset and one option per parameter name of any method to `app`.
+  void add_to(CLI::App* app);
+  /// The options of the chosen method: its defaults (or preset), then every given parameter.
+  /// Throws UsageError for a parameter that the method lacks or that does not apply, and for an
+  /// invalid value (naming the option).
+  MethodOptions build() const;
+
+  const std::string& method() const { return method_; }
+  /// The preset used, or empty for a method without presets.
+  std::string preset() const;
+
+ private:
+  std::string method_ = "aso";
+  std::string preset_;
+  CLI::Option* preset_option_ = nullptr;
+  std::map<std::string, std::string> values_;  // value parameters, by name
+  std::map<std::string, bool> flags_;          // flag parameters, by name
+  std::map<std::string, CLI::Option*> given_;  // every parameter option, by name
+};
+
+
+}  // namespace meshdenoise::cli

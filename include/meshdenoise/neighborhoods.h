@@ -1,0 +1,28 @@
+// Face neighbourhoods shared by the bilateral filters and RHM, and their length unit.
+#pragma once
+
+#include <vector>
+
+#include "meshdenoise/mesh.h"
+#include "meshdenoise/topology.h"
+
+namespace meshdenoise {
+
+/// Face neighbourhoods N(i) of the bilateral filters, CSR: the neighbours of face i are
+/// faces[offsets[i] .. offsets[i+1]), ascending, i excluded. They are the faces sharing a vertex v
+/// with i that are reached from i by turning around v across manifold-interior edges
+/// (Topology::face_neighbors). On a manifold mesh this is the usual vertex ring (faces sharing at
+/// least one vertex); it never couples faces through a boundary or non-manifold edge, nor through a
+/// vertex where two sheets only touch. The relation is symmetric.
+struct FaceRings {
+  std::vector<int> offsets;  ///< #F + 1
+  std::vector<int> faces;
+};
+FaceRings face_vertex_rings(const Faces& F, const Topology& topo);
+
+/// Mean distance between the centroids of faces adjacent across manifold-interior edges: the
+/// length unit of sigma_c and of RhmOptions::radius. Without any such pair, the mean edge length
+/// divided by sqrt(3) (the value for equilateral triangles); 1 if the mesh has no extent at all.
+double mean_centroid_distance(const Vertices& V, const Faces& F, const Topology& topo);
+
+}  // namespace meshdenoise

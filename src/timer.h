@@ -1,0 +1,19 @@
+// Wall-clock timing of library stages (reported in results, never printed).
+#pragma once
+
+#include <chrono>
+
+namespace meshdenoise::detail {
+
+class Timer {
+ public:
+  Timer() : start_(std::chrono::steady_clock::now()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace meshdenoise::detail
