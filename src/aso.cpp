@@ -1,13 +1,12 @@
 #include "meshdenoise/aso.h"
 
-#include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "column_cg.h"
+#include "spd_solver.h"
 #include "meshdenoise/errors.h"
 
 namespace meshdenoise {
@@ -75,34 +74,6 @@ class NormalMatrix {
   std::vector<Pair> pairs_;
 };
 
-// N-step linear solver: warm-started CG per column, or LDL^T with the symbolic analysis done once.
-class NStepSolver {
- public:
-  explicit NStepSolver(LinearSolver kind) : kind_(kind) {}
-
-  void solve(const SpRow& M, const Block3& rhs, Block3& x) {
-    if (kind_ == LinearSolver::ConjugateGradient) {
-      // 1e-6 relative: tighter tolerances changed fandisk-0.3's MSAE in the fifth digit only.
-      detail::solve_columns_cg(M, rhs, x, 1e-6, 2000);
-      return;
-    }
-    colmajor_ = M;
-    if (!analysed_) {
-      ldlt_.analyzePattern(colmajor_);
-      analysed_ = true;
-    }
-    ldlt_.factorize(colmajor_);
-    if (ldlt_.info() != Eigen::Success) throw InvalidMeshError("ASO: N-step factorisation failed");
-    x = ldlt_.solve(Eigen::MatrixXd(rhs));
-  }
-
- private:
-  LinearSolver kind_;
-  Eigen::SparseMatrix<double> colmajor_;
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
-  bool analysed_ = false;
-};
-
 void normalize_rows(const Block3& X, Vectors& N) {
   const Eigen::Index n = X.rows();
 #pragma omp parallel for schedule(static)
@@ -163,7 +134,8 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
   edge_weights(topo, Nin, sigma, w);
   const SpRow* D = &op.matrix(w);
   NormalMatrix normal_matrix(*D);
-  NStepSolver solver(o.solver);
+  // 1e-6 relative: tighter tolerances changed fandisk-0.3's MSAE in the fifth digit only.
+  detail::SpdSolver solver({o.solver, 1e-6, 2000, "ASO N-step"});
 
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.
   const Eigen::VectorXd fidelity =

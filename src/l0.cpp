@@ -1,13 +1,12 @@
 #include "meshdenoise/l0.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
 
-#include "column_cg.h"
+#include "spd_solver.h"
 #include "meshdenoise/errors.h"
 
 namespace meshdenoise {
@@ -165,38 +164,6 @@ class SystemMatrix {
   std::vector<std::array<int, 16>> slots_;
 };
 
-// Solves the position system of one round, by warm-started CG (the three coordinates as
-// independent solves, column_cg.h) or by LDL^T. CG falls back to LDL^T for a round it cannot
-// finish within its cap.
-class PositionSolver {
- public:
-  explicit PositionSolver(const L0Options& o) : options_(o) {}
-
-  // Returns the CG iterations used (0 for LDL^T).
-  int solve(const SpMat& A, const Vertices& rhs, const Vertices& guess, Vertices& out) {
-    if (options_.solver == LinearSolver::ConjugateGradient) {
-      out = guess;
-      const detail::ColumnCgResult r = detail::solve_columns_cg(
-          A, rhs, out, options_.cg_tolerance, options_.cg_max_iterations);
-      if (r.converged && out.allFinite()) return r.iterations;
-    }
-    if (!analysed_) {  // the pattern of A never changes
-      ldlt_.analyzePattern(A);
-      analysed_ = true;
-    }
-    ldlt_.factorize(A);
-    if (ldlt_.info() != Eigen::Success)
-      throw InvalidMeshError("l0_denoise: the position system could not be factorised");
-    out = ldlt_.solve(rhs);
-    return 0;
-  }
-
- private:
-  const L0Options& options_;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
-  bool analysed_ = false;
-};
-
 // E_beta(p, delta) of L0Round, for the current operator coefficients.
 double penalty_energy(const Vertices& P, const Vertices& P0, const std::vector<Quad>& quads,
                       const std::vector<Coef>& coef, const Vectors& delta, double a, double beta,
@@ -260,7 +227,8 @@ L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
   if (quads.empty()) return result;
 
   SystemMatrix system(n, quads);
-  PositionSolver solver(options);
+  detail::SpdSolver solver(
+      {options.solver, options.cg_tolerance, options.cg_max_iterations, "l0_denoise position system"});
 
   const long m = static_cast<long>(quads.size());
   Vertices P = P0;
@@ -286,8 +254,8 @@ L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
       if (delta.row(k).isZero()) continue;
       for (int r = 0; r < 4; ++r) rhs.row(quads[k].v[r]) += beta * coef[k][r] * delta.row(k);
     }
-    Vertices next;
-    const int iterations = solver.solve(system.assemble(coef, a, beta), rhs, P, next);
+    Vertices next = P;
+    const int iterations = solver.solve(system.assemble(coef, a, beta), rhs, next).cg_iterations;
     if (!next.allFinite())
       throw InvalidMeshError("l0_denoise: non-finite positions in round " +
                              std::to_string(round + 1));

@@ -2,13 +2,13 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "meshdenoise/errors.h"
+#include "spd_solver.h"
 
 namespace meshdenoise {
 namespace {
@@ -51,9 +51,8 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
   for (Eigen::Index v = 0; v < nv; ++v) trip.emplace_back(v, v, w);
   Eigen::SparseMatrix<double> M(nv, nv);
   M.setFromTriplets(trip.begin(), trip.end());
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> solver(M);
-  if (solver.info() != Eigen::Success)
-    throw InvalidMeshError("vertex update: factorisation failed");
+  detail::SpdSolver solver({LinearSolver::Cholesky, 0, 0, "vertex update"});
+  solver.factorize(M);
 
   Vertices X = V0;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
@@ -88,7 +87,7 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
       }
       rhs.row(v) = s;
     }
-    X = solver.solve(rhs);
+    X = solver.solve_factored(rhs);
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
   }
   return X;
