@@ -1,5 +1,5 @@
-// `meshdenoise bench`: the reproducible benchmark. A manifest (bench/manifests/*.txt, format in
-// bench/manifests/README.md) lists experiments; each is meshes x noise levels x directions x
+// `meshdenoise bench`: the reproducible benchmark. A manifest (tools/bench/manifests/*.txt, format in
+// tools/bench/manifests/README.md) lists experiments; each is meshes x noise levels x directions x
 // seeds x labelled methods. Runs execute in-process on a small pool of worker threads; the
 // report writes CSV, JSON, Markdown tables and comparison sheets.
 #pragma once

@@ -1,4 +1,4 @@
-// Manifest parsing for `meshdenoise bench` (format: bench/manifests/README.md) and the mapping of
+// Manifest parsing for `meshdenoise bench` (format: tools/bench/manifests/README.md) and the mapping of
 // a method line's key=value parameters onto the library's options structs.
 #include <algorithm>
 #include <cmath>

@@ -26,7 +26,8 @@ struct BenchArgs {
 };
 
 // --data, else $MESHDENOISE_DATA_DIR, else ../shared/data from the working folder, else the
-// shared/ beside the repository holding the manifest (bench/manifests/X -> ../../../shared/data).
+// shared/ beside the repository holding the manifest (tools/bench/manifests/X ->
+// ../../../../shared/data).
 std::string resolve_data(const BenchArgs& a) {
   if (!a.data.empty()) {
     if (!fs::is_directory(a.data)) throw UsageError("--data '" + a.data + "': not a folder");
@@ -35,7 +36,7 @@ std::string resolve_data(const BenchArgs& a) {
   if (const char* env = std::getenv("MESHDENOISE_DATA_DIR"); env && fs::is_directory(env)) return env;
   if (fs::is_directory("../shared/data")) return "../shared/data";
   const fs::path beside =
-      fs::absolute(a.manifest).parent_path() / ".." / ".." / ".." / "shared" / "data";
+      fs::absolute(a.manifest).parent_path() / ".." / ".." / ".." / ".." / "shared" / "data";
   if (fs::is_directory(beside)) return fs::weakly_canonical(beside).string();
   return "../shared/data";  // meshes from it will fail to load with this path in the message
 }
@@ -58,10 +59,10 @@ Command register_bench(CLI::App& parent) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* sub = parent.add_subcommand(
       "bench",
-      "Run a benchmark manifest (bench/manifests/*.txt): meshes x noise x seeds x methods, "
+      "Run a benchmark manifest (tools/bench/manifests/*.txt): meshes x noise x seeds x methods, "
       "in-process, and write results.csv, summary.csv, results.json, README.md (Markdown "
       "tables beside the paper's numbers) and comparison sheets (PNG) into the output folder.");
-  sub->add_option("manifest", a->manifest, "Manifest file, e.g. bench/manifests/table1.txt")
+  sub->add_option("manifest", a->manifest, "Manifest file, e.g. tools/bench/manifests/table1.txt")
       ->required();
   sub->add_option("-o,--output", a->output, "Output folder (created)");
   sub->add_option("--data", a->data,
@@ -87,9 +88,9 @@ Command register_bench(CLI::App& parent) {
                 "Check the manifest and list its experiments and run counts; run nothing");
   sub->footer(
       "Examples:\n"
-      "  meshdenoise bench bench/manifests/table1.txt -o docs/results/table1\n"
-      "  meshdenoise bench bench/manifests/table1.txt --quick -o /tmp/quick\n"
-      "  meshdenoise bench bench/manifests/studies.txt --only alpha -o /tmp/alpha\n"
+      "  meshdenoise bench tools/bench/manifests/table1.txt -o docs/results/table1\n"
+      "  meshdenoise bench tools/bench/manifests/table1.txt --quick -o /tmp/quick\n"
+      "  meshdenoise bench tools/bench/manifests/studies.txt --only alpha -o /tmp/alpha\n"
       "Timings are the wall time of each denoise() call, by default one run at a time on one\n"
       "thread (--jobs 1 --threads 1); with --jobs 2 two runs share the cores and the report says so.");
 

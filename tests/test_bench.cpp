@@ -1,7 +1,7 @@
 // `meshdenoise bench`: runs the built CLI on small manifests of generated shapes (no data needed)
 // and checks what it writes (CSV, JSON, Markdown, sheets), the tolerance check, manifest errors,
 // that the repository's manifests parse, and -- when the shared data is present -- the --quick
-// subset of bench/manifests/table1.txt against its recorded tolerances (a few seconds).
+// subset of tools/bench/manifests/table1.txt against its recorded tolerances (a few seconds).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -181,23 +181,23 @@ TEST_F(Bench, ManifestErrorsNameTheLine) {
 
 TEST_F(Bench, RepositoryManifestsParse) {
   for (const char* name : {"table1.txt", "studies.txt", "tune.txt"}) {
-    const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "bench" / "manifests" / name;
+    const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / name;
     const CliRun r = run("bench " + quote(manifest.string()) + " --dry-run");
     EXPECT_EQ(r.code, 0) << name << "\n" << r.err;
     EXPECT_NE(r.out.find(" runs"), std::string::npos) << r.out;
   }
   const CliRun r = run("bench " +
-                       quote((fs::path(MESHDENOISE_SOURCE_DIR) / "bench/manifests/table1.txt").string()) +
+                       quote((fs::path(MESHDENOISE_SOURCE_DIR) / "tools/bench/manifests/table1.txt").string()) +
                        " --dry-run --quick");
   EXPECT_NE(r.out.find("table1: 2 meshes, 6 methods, 12 runs"), std::string::npos) << r.out;
 }
 
 // The CI subset of Table 1 on the shared data (fandisk + cube + the fandisk pair, one seed, all
-// methods; a few seconds), checked against bench/manifests/quick-expected.tsv.
+// methods; a few seconds), checked against tools/bench/manifests/quick-expected.tsv.
 TEST_F(Bench, QuickTable1WithinRecordedTolerances) {
   const fs::path data = MESHDENOISE_DATA_DIR;
   if (!fs::is_directory(data / "clean")) GTEST_SKIP() << "shared data not found at " << data;
-  const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "bench" / "manifests" / "table1.txt";
+  const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / "table1.txt";
   const CliRun r = run("bench " + quote(manifest.string()) + " --quick -q -o quick --data " +
                        quote(data.string()));
   EXPECT_EQ(r.code, 0) << r.out << r.err;
