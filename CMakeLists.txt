@@ -11,6 +11,8 @@ endif()
 option(MESHDENOISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESHDENOISE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MESHDENOISE_BUILD_APPS "Build the meshdenoise command-line tool" ON)
+# MESHDENOISE_BUILD_RENDER (tools/render/CMakeLists.txt): the OSMesa renderer, ON when OSMesa,
+# libpng and FreeType are found.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -37,25 +39,14 @@ target_compile_options(meshdenoise PRIVATE -Wall -Wextra)
 target_compile_definitions(meshdenoise PRIVATE EIGEN_DONT_PARALLELIZE)
 set_target_properties(meshdenoise PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# tools/: the shared CLI pieces, the renderer (MESHDENOISE_BUILD_RENDER) and the benchmark
+# harness, as static libraries for the CLI and the tests.
+if(MESHDENOISE_BUILD_APPS OR MESHDENOISE_BUILD_TESTS)
+  add_subdirectory(tools)
+endif()
+
 if(MESHDENOISE_BUILD_APPS)
-  find_package(CLI11 REQUIRED)
-  file(GLOB MESHDENOISE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
-  if(NOT MESHDENOISE_APP_SOURCES)
-    message(FATAL_ERROR "apps/ has no sources")
-  endif()
-  add_executable(meshdenoise_cli ${MESHDENOISE_APP_SOURCES})
-  set_target_properties(meshdenoise_cli PROPERTIES OUTPUT_NAME meshdenoise)
-  target_link_libraries(meshdenoise_cli PRIVATE meshdenoise CLI11::CLI11)
-  # render and bench: offscreen OpenGL (OSMesa exports the GL entry points itself, so libGL's
-  # GLX dispatch is not linked), PNG, FreeType labels; OpenMP to pin the library's threads.
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-  pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
-  find_package(Freetype REQUIRED)
-  target_link_libraries(meshdenoise_cli PRIVATE PkgConfig::OSMESA PkgConfig::LIBPNG
-                        Freetype::Freetype OpenMP::OpenMP_CXX)
-  target_compile_options(meshdenoise_cli PRIVATE -Wall -Wextra)
-  target_compile_definitions(meshdenoise_cli PRIVATE MESHDENOISE_VERSION_STRING="${PROJECT_VERSION}")
+  add_subdirectory(apps)
 endif()
 
 if(MESHDENOISE_BUILD_TESTS)

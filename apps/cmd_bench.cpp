@@ -1,17 +1,20 @@
 // meshdenoise bench MANIFEST: runs a benchmark manifest in-process and writes CSV, JSON, a
 // Markdown report and comparison sheets; --quick runs the manifest's CI subset and checks it
 // against the recorded tolerances.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
 
-#include "bench.h"
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_bench/bench.h"
 
 namespace meshdenoise::cli {
+
+namespace bench = tools::bench;
 
 namespace {
 
@@ -108,7 +111,8 @@ Command register_bench(CLI::App& parent) {
                   (m.rfind("pairs/", 0) == 0 ? 1 : levels.size() * e.directions.size() * seeds.size());
         std::cout << e.name << (e.tune ? " (tune)" : "") << ": " << meshes.size() << " meshes, "
                   << e.methods.size() << " methods, " << runs << " runs"
-                  << (e.sheets && !a->quick && !a->no_sheets ? ", sheets" : "") << "\n";
+                  << (e.sheets && !a->quick && !a->no_sheets && bench::sheets_available() ? ", sheets" : "")
+                  << "\n";
       }
       std::cout << std::flush;
       return 0;
@@ -119,6 +123,13 @@ Command register_bench(CLI::App& parent) {
     settings.threads = a->threads;
     settings.quick = a->quick;
     settings.sheets = !a->no_sheets && !a->quick;
+    if (settings.sheets && !bench::sheets_available()) {
+      settings.sheets = false;  // the numbers do not depend on the renderer
+      if (std::any_of(manifest.experiments.begin(), manifest.experiments.end(),
+                      [](const bench::Experiment& e) { return e.sheets; }))
+        std::cerr << "meshdenoise bench: comparison sheets skipped: meshdenoise was built without "
+                     "the renderer (MESHDENOISE_BUILD_RENDER=OFF)\n";
+    }
     settings.progress = !a->quiet;
     settings.only = a->only;
     const unsigned cores = std::thread::hardware_concurrency();

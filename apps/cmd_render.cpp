@@ -7,12 +7,17 @@
 
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
+
+#ifdef MESHDENOISE_HAVE_RENDER
+
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
-#include "render_gl.h"
-#include "render_image.h"
+#include "meshdenoise_render/render_gl.h"
+#include "meshdenoise_render/render_image.h"
 
 namespace meshdenoise::cli {
+
+using namespace tools::render;
 
 namespace {
 
@@ -148,3 +153,20 @@ Command register_render(CLI::App& parent) {
 }
 
 }  // namespace meshdenoise::cli
+
+#else  // built with MESHDENOISE_BUILD_RENDER=OFF: the command exists and says why it cannot run
+
+namespace meshdenoise::cli {
+
+Command register_render(CLI::App& parent) {
+  CLI::App* sub = parent.add_subcommand(
+      "render", "Render a mesh to an image (not available: built without the renderer)");
+  sub->allow_extras();
+  return {sub, []() -> int {
+            throw Error("meshdenoise was built without the renderer (MESHDENOISE_BUILD_RENDER=OFF)");
+          }};
+}
+
+}  // namespace meshdenoise::cli
+
+#endif

@@ -9,11 +9,6 @@
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
 
-namespace meshdenoise::cli {
-Command register_render(CLI::App& parent);  // cmd_render.cpp
-Command register_bench(CLI::App& parent);   // cmd_bench.cpp
-}  // namespace meshdenoise::cli
-
 namespace {
 
 int fail(const std::string& message, int code) {

@@ -4,16 +4,24 @@ include(GoogleTest)
 get_filename_component(MESHDENOISE_DEFAULT_DATA ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 set(MESHDENOISE_DATA_DIR ${MESHDENOISE_DEFAULT_DATA} CACHE PATH "Shared benchmark data folder")
 
+# Libraries beyond the core that a test links (the harness tests call it directly).
+set(MESHDENOISE_TEST_LIBS_test_bench_manifest meshdenoise_bench)
+
 # One executable per test file: test_foo.cpp -> test_foo.
 file(GLOB MESHDENOISE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${MESHDENOISE_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE meshdenoise GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE meshdenoise ${MESHDENOISE_TEST_LIBS_${name}}
+                        GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     MESHDENOISE_DATA_DIR="${MESHDENOISE_DATA_DIR}"
     MESHDENOISE_CLI_PATH="$<$<TARGET_EXISTS:meshdenoise_cli>:$<TARGET_FILE:meshdenoise_cli>>"
     MESHDENOISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The render tests skip, and the bench tests expect no sheets, without the renderer.
+  if(TARGET meshdenoise_render)
+    target_compile_definitions(${name} PRIVATE MESHDENOISE_HAVE_RENDER)
+  endif()
   if(TARGET meshdenoise_cli)
     add_dependencies(${name} meshdenoise_cli)
   endif()

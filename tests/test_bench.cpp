@@ -97,12 +97,23 @@ TEST_F(Bench, WritesCsvJsonMarkdownAndSheets) {
   // The tune experiment compares the preset with the best grid point.
   EXPECT_NE(md.find("| TV |"), std::string::npos);
   EXPECT_NE(md.find("best parameters"), std::string::npos);
+#ifdef MESHDENOISE_HAVE_RENDER
   // One sheet per mesh of the experiment with sheets, linked from the report.
+  EXPECT_NE(r.out.find(", 2 sheets"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(path("out/sheets/main-cube.png")));
   EXPECT_TRUE(fs::exists(path("out/sheets/main-icosphere.png")));
   EXPECT_NE(md.find("![sheets/main-cube.png](sheets/main-cube.png)"), std::string::npos);
   const std::string png = read_text(path("out/sheets/main-cube.png"));
   EXPECT_EQ(png.substr(1, 3), "PNG");
+#else
+  // Without the renderer: the same numbers, no sheets, and one line saying why.
+  EXPECT_NE(r.err.find("comparison sheets skipped: meshdenoise was built without the renderer"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find(", 0 sheets"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("out/sheets/main-cube.png")));
+  EXPECT_EQ(md.find("![sheets/"), std::string::npos);
+#endif
 }
 
 TEST_F(Bench, ResultsAreReproducibleAcrossJobCounts) {

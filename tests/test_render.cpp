@@ -1,7 +1,8 @@
 // `meshdenoise render`: runs the built CLI (MESHDENOISE_CLI_PATH) on small generated meshes and
 // checks the images it writes: PNG signature and size, PPM pixels (not blank, shaded, coloured by
 // --error-against, changed by the camera), determinism and usage errors. Needs no display: the
-// renderer is OSMesa (software OpenGL).
+// renderer is OSMesa (software OpenGL). Built without it (MESHDENOISE_BUILD_RENDER=OFF), these
+// tests skip and one checks that the command says so.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -70,6 +71,9 @@ class Render : public meshdenoise::test::CliTest {
  protected:
   Render() : CliTest("render") {}
   void SetUp() override {
+#ifndef MESHDENOISE_HAVE_RENDER
+    GTEST_SKIP() << "meshdenoise was built without the renderer (MESHDENOISE_BUILD_RENDER=OFF)";
+#endif
     CliTest::SetUp();
     if (IsSkipped()) return;
     // A small CAD-like part and a noisy copy with the same faces.
@@ -177,6 +181,24 @@ TEST_F(Render, UsageAndRuntimeErrors) {
   meshdenoise::write_mesh(path("other.obj"), meshdenoise::cube(3));
   expect("render clean.obj -o out.png --error-against other.obj", 1, "connectivity");
   EXPECT_FALSE(fs::exists(path("out.png")));
+}
+
+class RenderDisabled : public meshdenoise::test::CliTest {
+ protected:
+  RenderDisabled() : CliTest("render-off") {}
+};
+
+TEST_F(RenderDisabled, CommandExplainsTheMissingRenderer) {
+#ifdef MESHDENOISE_HAVE_RENDER
+  GTEST_SKIP() << "the renderer is built";
+#endif
+  meshdenoise::write_mesh(path("cube.obj"), meshdenoise::cube(3));
+  const CliRun r = run("render cube.obj -o cube.png --size 64x64");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("meshdenoise was built without the renderer (MESHDENOISE_BUILD_RENDER=OFF)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(path("cube.png")));
 }
 
 }  // namespace

@@ -4,34 +4,14 @@
 #pragma once
 
 #include <array>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "meshdenoise/mesh.h"
-#include "render_image.h"
+#include "meshdenoise_render/render_image.h"
+#include "meshdenoise_render/view.h"
 
-namespace meshdenoise::cli {
-
-/// Where the camera looks from. Angles in degrees.
-struct ViewSpec {
-  double azimuth = 30;    ///< around the up axis; 0 looks at the front, 90 from the right
-  double elevation = 20;  ///< above the horizontal plane, in [-90, 90]
-  /// World up axis: "x", "y", "z", "-x", "-y", "-z". Azimuth 0 looks from +z for up x or y
-  /// (either sign), from -y for up z and from +y for up -z.
-  std::string up = "y";
-  double zoom = 1;  ///< magnification, >= 1 for a detail view
-  /// Centre of the view as fractions of the frame box along x, y, z (default: box centre).
-  std::optional<std::array<double, 3>> center;
-};
-
-/// "front", "back", "left", "right", "top", "bottom", "iso" or "AZ,EL" (degrees), into `view`
-/// (keeps up/zoom/center). Throws UsageError naming the option.
-void parse_view_angles(const std::string& text, ViewSpec& view, const std::string& option);
-/// "X,Y,Z" fractions of the frame box. Throws UsageError.
-std::array<double, 3> parse_center(const std::string& text, const std::string& option);
-/// Throws UsageError for an unknown up axis, an elevation outside [-90, 90] or zoom < 0.01.
-void validate_view(const ViewSpec& view, const std::string& option);
+namespace meshdenoise::tools::render {
 
 /// Axis-aligned box that defines the camera (usually the clean mesh's bounding box).
 struct FrameBox {
@@ -57,4 +37,4 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
 std::array<int, 4> detail_rectangle(const FrameBox& frame, const ViewSpec& full,
                                     const ViewSpec& detail, int width, int height);
 
-}  // namespace meshdenoise::cli
+}  // namespace meshdenoise::tools::render

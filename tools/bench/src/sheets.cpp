@@ -5,15 +5,16 @@
 #include <filesystem>
 #include <map>
 
-#include "bench.h"
-#include "cli_common.h"
 #include "meshdenoise/metrics.h"
-#include "render_gl.h"
-#include "render_image.h"
+#include "meshdenoise_bench/bench.h"
+#include "meshdenoise_render/render_gl.h"
+#include "meshdenoise_render/render_image.h"
+#include "meshdenoise_tools/common.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
 
 namespace fs = std::filesystem;
+using namespace render;
 
 namespace {
 
@@ -40,6 +41,8 @@ void fitted_text(Image& img, int x, int y, int width, const std::string& text, i
 }
 
 }  // namespace
+
+bool sheets_available() { return true; }
 
 std::vector<std::pair<int, std::string>> write_sheets(const Results& res, const std::string& dir,
                                                       int panel) {
@@ -149,4 +152,4 @@ std::vector<std::pair<int, std::string>> write_sheets(const Results& res, const 
   return out;
 }
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench

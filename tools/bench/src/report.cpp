@@ -12,11 +12,12 @@
 #include <thread>
 #include <tuple>
 
-#include "bench.h"
-#include "cli_common.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_bench/bench.h"
+#include "meshdenoise_tools/common.h"
+#include "meshdenoise_tools/json.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
 
 namespace fs = std::filesystem;
 
@@ -600,4 +601,4 @@ void write_expected(const Results& res, const std::string& path, double rel,
   if (!out) throw IoError("cannot write tolerance file '" + path + "'");
 }
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench

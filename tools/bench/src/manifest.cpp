@@ -1,5 +1,5 @@
-// Manifest parsing for `meshdenoise bench` (format: tools/bench/manifests/README.md) and the mapping of
-// a method line's key=value parameters onto the library's options structs.
+// Manifest parsing (format: tools/bench/manifests/README.md) and the mapping of a method line's
+// key=value parameters onto the library's options structs.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,12 +8,16 @@
 #include <set>
 #include <sstream>
 
-#include "bench.h"
-#include "cli_common.h"
 #include "meshdenoise/aso.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_bench/bench.h"
+#include "meshdenoise_render/view.h"
+#include "meshdenoise_tools/common.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
+
+using render::parse_center;
+using render::validate_view;
 
 namespace {
 
@@ -445,4 +449,4 @@ Manifest read_manifest(const std::string& path) {
   return manifest;
 }
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench

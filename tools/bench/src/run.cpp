@@ -13,15 +13,16 @@
 #include <thread>
 #include <tuple>
 
-#include "bench.h"
-#include "cli_common.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
+#include "meshdenoise_bench/bench.h"
+#include "meshdenoise_tools/common.h"
+#include "meshdenoise_tools/json.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
 
 namespace fs = std::filesystem;
 
@@ -258,4 +259,4 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
   return res;
 }
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench

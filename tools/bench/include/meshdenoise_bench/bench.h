@@ -1,7 +1,8 @@
-// `meshdenoise bench`: the reproducible benchmark. A manifest (tools/bench/manifests/*.txt, format in
-// tools/bench/manifests/README.md) lists experiments; each is meshes x noise levels x directions x
-// seeds x labelled methods. Runs execute in-process on a small pool of worker threads; the
-// report writes CSV, JSON, Markdown tables and comparison sheets.
+// The benchmark harness behind `meshdenoise bench`. A manifest (tools/bench/manifests/*.txt, format
+// in tools/bench/manifests/README.md) lists experiments; each is meshes x noise levels x directions
+// x seeds x labelled methods. Runs execute in-process on a small pool of worker threads; the
+// report writes CSV, JSON, Markdown tables and, with the renderer, comparison sheets. Errors in
+// the manifest or settings are tools::UsageError; missing data is IoError.
 #pragma once
 
 #include <cstdint>
@@ -14,9 +15,9 @@
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/mesh.h"
-#include "render_gl.h"
+#include "meshdenoise_render/view.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
 
 /// Table axes. Seeds are never an axis: they are aggregated (mean and spread).
 enum class Dim { Mesh, Level, Direction, Method };
@@ -61,7 +62,7 @@ struct Experiment {
 
 /// Camera of a mesh's sheet: full view and zoomed detail.
 struct SheetView {
-  ViewSpec full, detail;
+  render::ViewSpec full, detail;
 };
 
 struct Manifest {
@@ -162,8 +163,11 @@ void write_reports(const Results& results, const std::vector<Aggregate>& aggrega
                    const std::string& dir, const std::string& command,
                    const std::vector<std::pair<int, std::string>>& sheets);
 
+/// True when the harness was built with the renderer (CMake MESHDENOISE_BUILD_RENDER).
+bool sheets_available();
 /// Renders the comparison sheets into dir/sheets: one per experiment with sheets, mesh, level
 /// and direction, at the experiment's first seed. Returns (experiment index, path relative to dir).
+/// Throws Error when !sheets_available().
 std::vector<std::pair<int, std::string>> write_sheets(const Results& results,
                                                       const std::string& dir, int panel_size);
 
@@ -178,4 +182,4 @@ void write_expected(const Results& results, const std::string& path, double rel,
 std::string level_text(const Case& c);
 std::string dim_value(Dim dim, const Experiment& e, const Case& c, const MethodSpec& m);
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench

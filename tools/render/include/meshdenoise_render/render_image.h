@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace meshdenoise::cli {
+namespace meshdenoise::tools::render {
 
 using Rgb = std::array<std::uint8_t, 3>;
 
@@ -63,4 +63,4 @@ std::array<float, 3> error_colour(double t);
 /// Horizontal colour bar with ticks from 0 to max_degrees and a caption, sized w x h.
 Image colour_bar(int w, int h, double max_degrees);
 
-}  // namespace meshdenoise::cli
+}  // namespace meshdenoise::tools::render

@@ -1,4 +1,4 @@
-#include "render_image.h"
+#include "meshdenoise_render/render_image.h"
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -14,10 +14,10 @@
 #include <memory>
 #include <mutex>
 
-#include "cli_common.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_tools/common.h"
 
-namespace meshdenoise::cli {
+namespace meshdenoise::tools::render {
 
 Image::Image(int w, int h, Rgb fill) : width(w), height(h), pixels(std::size_t(w) * h * 3) {
   for (std::size_t i = 0; i < pixels.size(); i += 3) {
@@ -295,4 +295,4 @@ Image colour_bar(int w, int h, double max_degrees) {
   return bar;
 }
 
-}  // namespace meshdenoise::cli
+}  // namespace meshdenoise::tools::render

@@ -1,0 +1,15 @@
+# The benchmark harness: manifests, runs, aggregates, reports; comparison sheets with the renderer.
+set(sources src/manifest.cpp src/run.cpp src/report.cpp)
+if(TARGET meshdenoise_render)
+  list(APPEND sources src/sheets.cpp)
+else()
+  list(APPEND sources src/no_sheets.cpp)
+endif()
+add_library(meshdenoise_bench STATIC ${sources})
+target_include_directories(meshdenoise_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(meshdenoise_bench PUBLIC meshdenoise meshdenoise_toolkit meshdenoise_view
+  PRIVATE Threads::Threads OpenMP::OpenMP_CXX)
+if(TARGET meshdenoise_render)
+  target_link_libraries(meshdenoise_bench PRIVATE meshdenoise_render)
+endif()
+target_compile_options(meshdenoise_bench PRIVATE -Wall -Wextra)
