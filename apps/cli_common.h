@@ -1,6 +1,6 @@
 // CLI-only pieces of the meshdenoise command-line tool: subcommand registration, exit codes, the
 // progress display on stderr and option checks. What the tools libraries share with the CLI
-// (UsageError, JSON, fmt) is in tools/common and visible here under the same names.
+// (UsageError, JSON, fmt) is in tools/common; the names the subcommands use are imported here.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,11 +18,8 @@
 namespace meshdenoise::cli {
 
 using tools::fmt;
-using tools::json_escape;
-using tools::json_number;
 using tools::JsonObject;
 using tools::method_parameters_json;
-using tools::seconds_since;
 /// An option that does not apply to the chosen method, an output path with an unknown
 /// extension, a bad manifest line, ...: exit code 2.
 using tools::UsageError;

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   using namespace meshdenoise;
   try {
     return run(argc, argv);
-  } catch (const cli::UsageError& e) {
+  } catch (const cli::UsageError& e) {  // before Error, which it derives from
     return fail(e.what(), cli::kExitUsageError);
   } catch (const InvalidParameterError& e) {
     return fail(e.what(), cli::kExitUsageError);  // an option value out of its range
