@@ -1,5 +1,5 @@
 # The benchmark harness: manifests, runs, aggregates, reports; comparison sheets with the renderer.
-set(sources src/manifest.cpp src/run.cpp src/report.cpp)
+set(sources src/manifest.cpp src/run.cpp src/aggregate.cpp src/report.cpp src/tolerances.cpp)
 if(TARGET meshdenoise_render)
   list(APPEND sources src/sheets.cpp)
 else()

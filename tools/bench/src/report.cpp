@@ -1,16 +1,11 @@
-// Benchmark reports: aggregation over seeds, CSV / JSON / Markdown output, and the tolerance
-// file of --quick.
+// Benchmark reports: results.csv, summary.csv, results.json and the Markdown report.
 #include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
-#include <set>
-#include <sstream>
 #include <thread>
-#include <tuple>
 
 #include "meshdenoise/errors.h"
 #include "meshdenoise_bench/bench.h"
@@ -22,20 +17,6 @@ namespace meshdenoise::tools::bench {
 namespace fs = std::filesystem;
 
 namespace {
-
-Stat stat_of(const std::vector<double>& v) {
-  Stat s;
-  s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x;
-  s.mean /= s.n;
-  if (s.n > 1) {
-    double q = 0;
-    for (double x : v) q += (x - s.mean) * (x - s.mean);
-    s.sd = std::sqrt(q / (s.n - 1));
-  }
-  return s;
-}
 
 std::string csv(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -146,61 +127,7 @@ std::string noise_text(const Experiment& e, bool any_synthetic, bool any_publish
   return s;
 }
 
-}  // namespace
-
-std::vector<Aggregate> aggregate(const Results& res) {
-  using Key = std::tuple<int, std::string, bool, double, std::string, int>;
-  std::map<Key, std::vector<const Run*>> groups;
-  std::vector<Key> order;
-  for (const Run& r : res.runs) {
-    const Case& c = res.cases[r.case_index];
-    Key k{r.experiment, c.mesh, c.published, c.level, c.direction, r.method};
-    if (!groups.count(k)) order.push_back(k);
-    groups[k].push_back(&r);
-  }
-  std::vector<Aggregate> out;
-  for (const Key& k : order) {
-    const auto& runs = groups[k];
-    Aggregate a;
-    a.experiment = std::get<0>(k);
-    a.mesh = std::get<1>(k);
-    a.published = std::get<2>(k);
-    a.level = std::get<3>(k);
-    a.direction = std::get<4>(k);
-    a.method = std::get<5>(k);
-    const Case& c0 = res.cases[runs.front()->case_index];
-    a.vertices = static_cast<int>(c0.clean->V.rows());
-    a.faces = static_cast<int>(c0.clean->F.rows());
-    std::vector<double> msae, angle, ev2b, ev2, sec, cpu, flipped;
-    for (const Run* r : runs) {
-      a.seeds.push_back(res.cases[r->case_index].seed);
-      if (!r->error.empty()) {
-        a.errors.push_back(r->error);
-        continue;
-      }
-      msae.push_back(r->msae);
-      angle.push_back(r->mean_angle_deg);
-      ev2b.push_back(r->ev2_bbox);
-      ev2.push_back(r->ev2);
-      sec.push_back(r->seconds);
-      cpu.push_back(r->cpu_seconds);
-      flipped.push_back(r->flipped);
-    }
-    a.msae = stat_of(msae);
-    a.mean_angle = stat_of(angle);
-    a.ev2_bbox = stat_of(ev2b);
-    a.ev2 = stat_of(ev2);
-    a.seconds = stat_of(sec);
-    a.cpu_seconds = stat_of(cpu);
-    a.flipped = stat_of(flipped);
-    out.push_back(std::move(a));
-  }
-  return out;
-}
-
 // ------------------------------------------------------------------------------------ Markdown
-
-namespace {
 
 std::string cell(const Aggregate& a) {
   if (a.msae.n == 0) return "failed: " + (a.errors.empty() ? std::string("?") : a.errors.front());
@@ -510,95 +437,6 @@ void write_reports(const Results& res, const std::vector<Aggregate>& aggs, const
     details_markdown(md, e, ei, aggs);
   }
   if (!md) throw IoError("cannot write '" + (fs::path(dir) / "README.md").string() + "'");
-}
-
-// ------------------------------------------------------------------------------- tolerances
-
-namespace {
-const Run* find_run(const Results& res, const std::vector<std::string>& f) {
-  for (const Run& r : res.runs) {
-    const Case& c = res.cases[r.case_index];
-    const Experiment& e = res.effective[r.experiment];
-    if (e.name == f[0] && c.mesh == f[1] && level_text(c) == f[2] && c.direction == f[3] &&
-        std::to_string(c.seed) == f[4] && e.methods[r.method].label == f[5])
-      return &r;
-  }
-  return nullptr;
-}
-}  // namespace
-
-int check_expected(const Results& res, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("tolerance file '" + path + "': cannot open it");
-  int checked = 0, bad = 0, lineno = 0;
-  std::string line;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::string item;
-    std::istringstream s(line);
-    while (std::getline(s, item, '\t')) f.push_back(item);
-    if (f.size() != 9)
-      throw IoError("tolerance file '" + path + "' line " + std::to_string(lineno) +
-                    ": expected 9 tab-separated fields");
-    const Run* r = find_run(res, f);
-    const std::string where = f[0] + " " + f[1] + " " + f[2] + " " + f[3] + " seed " + f[4] + " " + f[5];
-    if (!r) {
-      const bool ran = std::any_of(res.experiments.begin(), res.experiments.end(),
-                                   [&](int ei) { return res.effective[ei].name == f[0]; });
-      if (ran) {  // the experiment ran but lost this run: a renamed label, a dropped mesh
-        std::cout << "FAIL " << where << ": no such run\n";
-        ++bad;
-      }
-      continue;
-    }
-    ++checked;
-    const double expected = std::stod(f[7]), rel = std::stod(f[8]);
-    if (!r->error.empty()) {
-      std::cout << "FAIL " << where << ": run failed: " << r->error << "\n";
-      ++bad;
-      continue;
-    }
-    const double got = f[6] == "msae" ? r->msae : f[6] == "ev2_bbox" ? r->ev2_bbox : NAN;
-    if (!std::isfinite(got))
-      throw IoError("tolerance file '" + path + "' line " + std::to_string(lineno) +
-                    ": metric '" + f[6] + "' is not msae or ev2_bbox");
-    const double dev = std::abs(got - expected) / std::max(std::abs(expected), 1e-300);
-    if (dev > rel) {
-      ++bad;
-      std::cout << "FAIL " << where << " " << f[6] << ": " << fmt(got, 6) << ", expected "
-                << fmt(expected, 6) << " within " << fmt(rel * 100, 3) << "% (off by "
-                << fmt(dev * 100, 3) << "%)\n";
-    }
-  }
-  const int expected_here = 2 * static_cast<int>(res.runs.size());
-  if (checked < expected_here) {
-    std::cout << "note: " << (expected_here - checked) / 2 << " of " << expected_here / 2
-              << " runs have no recorded values in " << path << " (regenerate it with "
-              << "--write-expected when methods change on purpose)\n";
-  }
-  std::cout << "quick check against " << path << ": " << checked << " values, " << bad
-            << " outside their tolerance" << std::endl;
-  return bad;
-}
-
-void write_expected(const Results& res, const std::string& path, double rel,
-                    const std::string& command) {
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write tolerance file '" + path + "'");
-  out << "# meshdenoise bench tolerances: experiment, mesh, level, direction, seed, label, "
-         "metric, value, relative tolerance (tab-separated)\n# written by: " << command << "\n";
-  for (const Run& r : res.runs) {
-    if (!r.error.empty()) continue;
-    const Case& c = res.cases[r.case_index];
-    const Experiment& e = res.effective[r.experiment];
-    const std::string head = e.name + "\t" + c.mesh + "\t" + level_text(c) + "\t" + c.direction +
-                             "\t" + std::to_string(c.seed) + "\t" + e.methods[r.method].label + "\t";
-    out << head << "msae\t" << json_number(r.msae) << "\t" << rel << "\n";
-    out << head << "ev2_bbox\t" << json_number(r.ev2_bbox) << "\t" << rel << "\n";
-  }
-  if (!out) throw IoError("cannot write tolerance file '" + path + "'");
 }
 
 }  // namespace meshdenoise::tools::bench
