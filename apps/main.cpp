@@ -9,11 +9,6 @@
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
 
-namespace meshdenoise::cli {
-Command register_render(CLI::App& parent);  // cmd_render.cpp
-Command register_bench(CLI::App& parent);   // cmd_bench.cpp
-}  // namespace meshdenoise::cli
-
 namespace {
 
 int fail(const std::string& message, int code) {
@@ -75,7 +70,7 @@ int main(int argc, char** argv) {
   using namespace meshdenoise;
   try {
     return run(argc, argv);
-  } catch (const cli::UsageError& e) {
+  } catch (const cli::UsageError& e) {  // before Error, which it derives from
     return fail(e.what(), cli::kExitUsageError);
   } catch (const InvalidParameterError& e) {
     return fail(e.what(), cli::kExitUsageError);  // an option value out of its range

@@ -1,7 +1,7 @@
 // `meshdenoise bench`: runs the built CLI on small manifests of generated shapes (no data needed)
 // and checks what it writes (CSV, JSON, Markdown, sheets), the tolerance check, manifest errors,
 // that the repository's manifests parse, and -- when the shared data is present -- the --quick
-// subset of bench/manifests/table1.txt against its recorded tolerances (a few seconds).
+// subset of tools/bench/manifests/table1.txt against its recorded tolerances (a few seconds).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -97,12 +97,23 @@ TEST_F(Bench, WritesCsvJsonMarkdownAndSheets) {
   // The tune experiment compares the preset with the best grid point.
   EXPECT_NE(md.find("| TV |"), std::string::npos);
   EXPECT_NE(md.find("best parameters"), std::string::npos);
+#ifdef MESHDENOISE_HAVE_RENDER
   // One sheet per mesh of the experiment with sheets, linked from the report.
+  EXPECT_NE(r.out.find(", 2 sheets"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(path("out/sheets/main-cube.png")));
   EXPECT_TRUE(fs::exists(path("out/sheets/main-icosphere.png")));
   EXPECT_NE(md.find("![sheets/main-cube.png](sheets/main-cube.png)"), std::string::npos);
   const std::string png = read_text(path("out/sheets/main-cube.png"));
   EXPECT_EQ(png.substr(1, 3), "PNG");
+#else
+  // Without the renderer: the same numbers, no sheets, and one line saying why.
+  EXPECT_NE(r.err.find("comparison sheets skipped: meshdenoise was built without the renderer"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find(", 0 sheets"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("out/sheets/main-cube.png")));
+  EXPECT_EQ(md.find("![sheets/"), std::string::npos);
+#endif
 }
 
 TEST_F(Bench, ResultsAreReproducibleAcrossJobCounts) {
@@ -181,23 +192,23 @@ TEST_F(Bench, ManifestErrorsNameTheLine) {
 
 TEST_F(Bench, RepositoryManifestsParse) {
   for (const char* name : {"table1.txt", "studies.txt", "tune.txt"}) {
-    const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "bench" / "manifests" / name;
+    const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / name;
     const CliRun r = run("bench " + quote(manifest.string()) + " --dry-run");
     EXPECT_EQ(r.code, 0) << name << "\n" << r.err;
     EXPECT_NE(r.out.find(" runs"), std::string::npos) << r.out;
   }
   const CliRun r = run("bench " +
-                       quote((fs::path(MESHDENOISE_SOURCE_DIR) / "bench/manifests/table1.txt").string()) +
+                       quote((fs::path(MESHDENOISE_SOURCE_DIR) / "tools/bench/manifests/table1.txt").string()) +
                        " --dry-run --quick");
   EXPECT_NE(r.out.find("table1: 2 meshes, 6 methods, 12 runs"), std::string::npos) << r.out;
 }
 
 // The CI subset of Table 1 on the shared data (fandisk + cube + the fandisk pair, one seed, all
-// methods; a few seconds), checked against bench/manifests/quick-expected.tsv.
+// methods; a few seconds), checked against tools/bench/manifests/quick-expected.tsv.
 TEST_F(Bench, QuickTable1WithinRecordedTolerances) {
   const fs::path data = MESHDENOISE_DATA_DIR;
   if (!fs::is_directory(data / "clean")) GTEST_SKIP() << "shared data not found at " << data;
-  const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "bench" / "manifests" / "table1.txt";
+  const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / "table1.txt";
   const CliRun r = run("bench " + quote(manifest.string()) + " --quick -q -o quick --data " +
                        quote(data.string()));
   EXPECT_EQ(r.code, 0) << r.out << r.err;

@@ -1,5 +1,5 @@
-// Manifest parsing for `meshdenoise bench` (format: bench/manifests/README.md) and the mapping of
-// a method line's key=value parameters onto the library's options structs.
+// Manifest parsing (format: tools/bench/manifests/README.md) and the mapping of a method line's
+// key=value parameters onto the library's options structs.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,12 +8,16 @@
 #include <set>
 #include <sstream>
 
-#include "bench.h"
-#include "cli_common.h"
 #include "meshdenoise/methods.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_bench/bench.h"
+#include "meshdenoise_render/view.h"
+#include "meshdenoise_tools/common.h"
 
-namespace meshdenoise::cli::bench {
+namespace meshdenoise::tools::bench {
+
+using render::parse_center;
+using render::validate_view;
 
 namespace {
 
@@ -123,6 +127,14 @@ MethodOptions build_method(const MethodSpec& spec, const std::string& kind,
       if (m.presets.empty())
         throw UsageError(context + ": method " + spec.method + " has no presets");
       preset = value == "auto" ? kind : value;
+      bool known = false;
+      std::string names;
+      for (const PresetInfo& p : m.presets) {
+        known = known || p.name == preset;
+        names += std::string(p.name) + ", ";
+      }
+      if (!known)
+        throw UsageError(context + ": preset '" + value + "' is not " + names.substr(0, names.size() - 2) + " or auto");
     }
     MethodOptions options = method_defaults(spec.method, preset);
     for (const auto& [key, value] : spec.params)
@@ -346,4 +358,4 @@ Manifest read_manifest(const std::string& path) {
   return manifest;
 }
 
-}  // namespace meshdenoise::cli::bench
+}  // namespace meshdenoise::tools::bench
