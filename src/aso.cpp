@@ -132,7 +132,8 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
   Eigen::VectorXd w;
   edge_weights(topo, Nin, sigma, w);
-  const SpRow* D = &op.matrix(w);
+  op.set_weights(w);
+  const SpRow* D = &op.matrix();
   NormalMatrix normal_matrix(*D);
   // 1e-6 relative: tighter tolerances changed fandisk-0.3's MSAE in the fifth digit only.
   detail::SpdSolver solver({o.solver, 1e-6, 2000, "ASO N-step"});
@@ -174,7 +175,8 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
     }
     if (!o.fixed_weights && !o.isotropic) {
       edge_weights(topo, N, sigma, w);
-      D = &op.matrix(w);
+      op.set_weights(w);
+      D = &op.matrix();
     }
 
     double change = 0;

@@ -71,8 +71,7 @@ FaceOperator::FaceOperator(RegularizerOperator kind, const Vertices& V, const Fa
   }
 }
 
-const Eigen::SparseMatrix<double, Eigen::RowMajor>& FaceOperator::matrix(
-    const Eigen::VectorXd& edge_weights) {
+void FaceOperator::set_weights(const Eigen::VectorXd& edge_weights) {
   double* values = matrix_.valuePtr();
   std::fill(values, values + matrix_.nonZeros(), 0.0);
   for (size_t i = 0; i < terms_.size(); ++i) {
@@ -80,7 +79,6 @@ const Eigen::SparseMatrix<double, Eigen::RowMajor>& FaceOperator::matrix(
     values[slot_a_[i]] += w;
     values[slot_b_[i]] -= w;
   }
-  return matrix_;
 }
 
 Eigen::VectorXd edge_weights(const Topology& topo, const Vectors& normals, double sigma) {

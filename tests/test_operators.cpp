@@ -50,7 +50,8 @@ TEST(SecondOrderOperator, AllFourBoundaryCases) {
   Fixture fx;
   FaceOperator op(RegularizerOperator::SecondOrder, fx.m.V, fx.m.F, fx.topo);
   ASSERT_EQ(op.rows(), 12);
-  const Eigen::MatrixXd D = Eigen::MatrixXd(op.matrix(fx.w));
+  op.set_weights(fx.w);
+  const Eigen::MatrixXd D = Eigen::MatrixXd(op.matrix());
   const double w12 = fx.w(fx.e12), w20 = fx.w(fx.e20), w01 = fx.w(fx.e01);
 
   // Case 1, both edges interior. Line 0 of t0 joins the midpoints of (2,0) and (0,1).
@@ -86,9 +87,11 @@ TEST(SecondOrderOperator, AllFourBoundaryCases) {
 TEST(SecondOrderOperator, PatternIsFixedAcrossWeights) {
   Fixture fx;
   FaceOperator op(RegularizerOperator::SecondOrder, fx.m.V, fx.m.F, fx.topo);
-  const auto nnz = op.matrix(fx.w).nonZeros();
+  op.set_weights(fx.w);
+  const auto nnz = op.matrix().nonZeros();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(fx.topo.num_edges());
-  const auto& D0 = op.matrix(zero);
+  op.set_weights(zero);
+  const auto& D0 = op.matrix();
   EXPECT_EQ(D0.nonZeros(), nnz);
   EXPECT_EQ(Eigen::MatrixXd(D0).cwiseAbs().sum(), 0.0);
 }
@@ -97,7 +100,8 @@ TEST(GradientOperator, OneRowPerInteriorEdge) {
   Fixture fx;
   FaceOperator op(RegularizerOperator::Gradient, fx.m.V, fx.m.F, fx.topo);
   ASSERT_EQ(op.rows(), 3);
-  const Eigen::MatrixXd G = Eigen::MatrixXd(op.matrix(fx.w));
+  op.set_weights(fx.w);
+  const Eigen::MatrixXd G = Eigen::MatrixXd(op.matrix());
   // Rows in order of (face, corner): t0 corner 0 -> t1 across (1,2), corner 1 -> t2, corner 2 -> t3.
   EXPECT_DOUBLE_EQ(G(0, 0), fx.w(fx.e12));
   EXPECT_DOUBLE_EQ(G(0, 1), -fx.w(fx.e12));
@@ -111,7 +115,8 @@ TEST(LaplaceOperator, FaceRowsWithAreaMeasure) {
   Fixture fx;
   FaceOperator op(RegularizerOperator::Laplace, fx.m.V, fx.m.F, fx.topo);
   ASSERT_EQ(op.rows(), 4);
-  const Eigen::MatrixXd L = Eigen::MatrixXd(op.matrix(fx.w));
+  op.set_weights(fx.w);
+  const Eigen::MatrixXd L = Eigen::MatrixXd(op.matrix());
   const double w12 = fx.w(fx.e12), w20 = fx.w(fx.e20), w01 = fx.w(fx.e01);
   EXPECT_DOUBLE_EQ(L(0, 0), -(w12 + w20 + w01));
   EXPECT_DOUBLE_EQ(L(0, 1), w12);

@@ -26,7 +26,8 @@ double tv_energy(const TriMesh& m, const Vectors& N, double alpha) {
   const Vertices Vs = m.V / l;
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
   FaceOperator G(RegularizerOperator::Gradient, Vs, m.F, t);
-  const Eigen::MatrixXd GN = G.matrix(Eigen::VectorXd::Ones(t.num_edges())) * N;
+  G.set_weights(Eigen::VectorXd::Ones(t.num_edges()));
+  const Eigen::MatrixXd GN = G.matrix() * N;
   const Eigen::VectorXd A = face_areas(Vs, m.F);
   const Vectors Nin = face_normals(Vs, m.F);
   return 0.5 * alpha * (A.array() * (N - Nin).rowwise().squaredNorm().array()).sum() +

@@ -44,9 +44,11 @@ class FaceOperator {
   int cols() const { return num_faces_; }
   /// #M element measures: len(l), len(e) or area(t).
   const Eigen::VectorXd& measure() const { return measure_; }
-  /// Rows x #F matrix for edge weights w (#E, one per unique edge; only interior ones are read).
-  /// The pattern is identical for every w, including structurally kept zeros.
-  const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix(const Eigen::VectorXd& edge_weights);
+  /// Sets the values for edge weights w (#E, one per unique edge; only interior ones are read).
+  /// The pattern is identical for every w, including structurally kept zeros. Initially all zero.
+  void set_weights(const Eigen::VectorXd& edge_weights);
+  /// Rows x #F matrix for the weights last set.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix() const { return matrix_; }
 
  private:
   struct Term {
