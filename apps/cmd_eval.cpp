@@ -1,4 +1,4 @@
-// meshdenoise eval RESULT --reference CLEAN: the paper's error metrics (methods.md section 5).
+// meshdenoise eval RESULT --reference CLEAN: the paper's error metrics (docs/methods/metrics.md).
 // MSAE compares face normals face by face, so result and reference must share connectivity.
 #include <iostream>
 #include <memory>

@@ -1,5 +1,5 @@
 // meshdenoise noise IN -o OUT --level K [--direction normal|random] [--impulsive FRACTION]
-// [--seed S]: seeded synthetic noise (methods.md section 4), reproducible on every machine.
+// [--seed S]: seeded synthetic noise (docs/methods/noise.md), reproducible on every machine.
 #include <iostream>
 #include <map>
 #include <memory>

@@ -1,4 +1,4 @@
-// Bilateral normal filtering of Zheng et al. 2011 (methods.md section 6): the local iterative
+// Bilateral normal filtering of Zheng et al. 2011 (docs/methods/bnf-local.md, bnf-global.md): the local iterative
 // filter and the global model solved once. Both use the same neighbourhoods (face_vertex_rings)
 // and the same weights A_j Wc(|c_i - c_j|) Ws(|n_i - n_j|).
 #include "meshdenoise/bilateral.h"

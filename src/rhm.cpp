@@ -1,4 +1,4 @@
-// Robust and high fidelity mesh denoising (Yadav et al. 2018b; methods.md section 6). Every outer
+// Robust and high fidelity mesh denoising (Yadav et al. 2018b; docs/methods/rhm.md). Every outer
 // iteration: one robust bilateral pass over the current face normals, the Sun et al. 2007 vertex
 // step towards them, and an isotropic fairing step whose factor decays geometrically.
 #include "meshdenoise/rhm.h"

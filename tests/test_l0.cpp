@@ -313,7 +313,7 @@ TEST(L0, TopologyMismatchThrows) {
   EXPECT_THROW(l0_denoise(fewer, m.F, t, {}), InvalidParameterError);
 }
 
-// Published noisy/clean pair (methods.md section 4 noise). The paper's lambda (the default) is
+// Published noisy/clean pair (noise as in docs/methods/noise.md). The paper's lambda (the default) is
 // weak at this noise level (0.3 l̄): it removes little. Ten times it (the public
 // implementation's choice) removes most of the noise.
 TEST(L0, FandiskPair) {

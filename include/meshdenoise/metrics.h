@@ -1,4 +1,4 @@
-// Error metrics of the field (paper section 5.3; methods.md section 5).
+// Error metrics of the field (paper section 5.3; docs/methods/metrics.md).
 #pragma once
 
 #include "meshdenoise/mesh.h"

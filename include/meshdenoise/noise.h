@@ -1,4 +1,4 @@
-// Seeded synthetic noise (paper section 5; methods.md section 4). Bit-identical on every machine:
+// Seeded synthetic noise (paper section 5; docs/methods/noise.md). Bit-identical on every machine:
 // uses its own generator and Gaussian transform, not std::normal_distribution, and only IEEE
 // operations that are exactly rounded (+ - * / sqrt), no libm transcendental functions.
 #pragma once

@@ -1,4 +1,4 @@
-// Vertex position update from filtered face normals (methods.md section 3).
+// Vertex position update from filtered face normals (docs/methods/vertex-update.md).
 #pragma once
 
 #include <array>

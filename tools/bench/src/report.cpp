@@ -154,7 +154,7 @@ std::string units_text(const Results& res, const Experiment& e, bool spread) {
        (st.jobs == 1 ? "" : "s") + " at a time on a " +
        std::to_string(std::thread::hardware_concurrency()) + "-core machine.";
   if (!e.paper.empty())
-    s += " Below each cell in italics: the paper's Table 1 (methods.md section 7; MSAE x 1e-3 "
+    s += " Below each cell in italics: the paper's Table 1 (docs/methods/paper-table1.md; MSAE x 1e-3 "
          "rad^2, E_v,2 x 1e-3; seconds on a 2.6 GHz i7 laptop, 2019).";
   s += " Bold: lowest MSAE of the row.";
   return s;
@@ -398,7 +398,7 @@ void write_reports(const Results& res, const std::vector<Aggregate>& aggs, const
      << res.settings.jobs << " at a time, " << res.settings.threads << " OpenMP thread"
      << (res.settings.threads == 1 ? "" : "s") << " each). Every number below is in "
      << "`results.csv` (one line per run), `summary.csv` (per seed group) and `results.json`.\n\n"
-     << "Metrics (methods.md section 5): MSAE = mean over faces of the squared angle between "
+     << "Metrics (docs/methods/metrics.md): MSAE = mean over faces of the squared angle between "
         "result and ground-truth face normals, in rad^2; E_v,2 = area-weighted RMS distance of "
         "the result's vertices to the ground-truth surface (Zheng et al. 2011), reported divided by "
         "the ground truth's bounding-box diagonal. Both x 1e-3 as in the paper's Table 1.\n\n";

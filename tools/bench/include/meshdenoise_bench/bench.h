@@ -36,7 +36,7 @@ struct MethodSpec {
   bool implicit_base = false;
 };
 
-/// Published numbers to print beside ours (methods.md section 7): MSAE x 1e-3 rad^2, E_v,2 x 1e-3,
+/// Published numbers to print beside ours (docs/methods/paper-table1.md): MSAE x 1e-3 rad^2, E_v,2 x 1e-3,
 /// seconds.
 struct PaperValue {
   double msae = 0, ev2 = 0, seconds = 0;
