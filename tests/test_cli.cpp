@@ -3,6 +3,8 @@
 // (parsed by the minimal parser below), files written and error messages.
 #include <gtest/gtest.h>
 
+#include "meshdenoise/methods.h"
+
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -551,3 +553,29 @@ TEST_F(Cli, DemoRunsAndImproves) {
 }
 
 }  // namespace
+
+// docs/methods/*.md embed `meshdenoise methods M --markdown`; scripts/update-parameter-docs.sh
+// rewrites them, this test fails when a table in a header changed and the docs did not.
+TEST_F(Cli, MethodDocsShowTheLibraryTables) {
+  for (const meshdenoise::MethodInfo& m : meshdenoise::methods()) {
+    const std::string name(m.name);
+    const CliRun r = run("methods " + name + " --markdown");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string table = r.out.substr(r.out.find("\n\n") + 2);
+    std::vector<std::string> pages{"docs/methods/" + name + ".md"};
+    if (name == "aso") pages.push_back("README.md");
+    for (const auto& file : pages) {
+      const std::string page = read_text(std::string(MESHDENOISE_SOURCE_DIR) + "/" + file);
+      const auto begin = page.find("<!-- parameters: " + name + " ");
+      ASSERT_NE(begin, std::string::npos) << file;
+      const auto body = page.find('\n', begin) + 1;
+      const auto end = page.find("<!-- end parameters -->", body);
+      EXPECT_EQ(page.substr(body, end - body) + "\n", table)
+          << file << ": run scripts/update-parameter-docs.sh";
+    }
+  }
+  const Json j = run_json("methods aso --json");
+  EXPECT_EQ(j["method"].string, "aso");
+  EXPECT_EQ(j["alpha"]["default"].string, "4 / 8");
+  EXPECT_EQ(j["alpha"]["range"].string, "(0, 1e8]");
+}
