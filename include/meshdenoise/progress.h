@@ -13,7 +13,11 @@ struct Progress {
   double residual = 0;     ///< stage-specific convergence measure (see the method's docs)
 };
 
-/// Called after every iteration of a stage. Must not throw through the library.
+/// Called after every iteration of a stage, on the calling thread and outside any parallel
+/// region. It may throw to cancel: the exception propagates unchanged out of the library call
+/// (denoise(), a stage function), which owns all of its state by RAII, leaves its inputs as they
+/// were and has no effect on later calls. This is how the Python module cancels a computation
+/// when its progress callable raises (tests/test_progress.cpp).
 using ProgressCallback = std::function<void(const Progress&)>;
 
 }  // namespace meshdenoise
