@@ -12,7 +12,8 @@ option(MESHDENOISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESHDENOISE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MESHDENOISE_BUILD_APPS "Build the meshdenoise command-line tool" ON)
 # MESHDENOISE_BUILD_RENDER (tools/render/CMakeLists.txt): the OSMesa renderer, ON when OSMesa,
-# libpng and FreeType are found.
+# libpng and FreeType are found. MESHDENOISE_BUILD_PYTHON (python/CMakeLists.txt): the Python
+# module, ON when pybind11 and /usr/bin/python3's development files are found.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -57,5 +58,8 @@ endif()
 if(MESHDENOISE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The Python package (MESHDENOISE_BUILD_PYTHON, on when pybind11 and Python 3 dev are found).
+add_subdirectory(python)
 
 include(cmake/install.cmake)

@@ -1,0 +1,295 @@
+"""meshdenoise: feature-preserving denoising of triangle meshes (ASO and the methods it is
+compared with), on numpy arrays.
+
+    import meshdenoise as md
+    mesh = md.read("noisy.obj")                  # Mesh(V, F): float64 (n, 3), int32 (m, 3)
+    r = md.denoise(mesh.V, mesh.F, preset="cad", alpha=5)
+    md.write("clean.obj", r.V, mesh.F)
+
+Every method's parameters are keyword arguments named as the CLI's options ('-' as '_'), with
+the library's defaults, ranges and messages; md.methods() lists them. docs/python.md has more.
+"""
+from __future__ import annotations
+
+import copy as _copy
+import dataclasses as _dataclasses
+import os as _os
+from typing import Any, Callable, Dict, List, Optional
+
+import numpy as _np
+
+from . import _docs
+from . import _meshdenoise as _core
+from ._meshdenoise import Error, InvalidMeshError, InvalidParameterError, IoError, MismatchError
+
+__version__ = _core.__version__
+
+__all__ = [
+    "Error", "IoError", "InvalidMeshError", "InvalidParameterError", "MismatchError",
+    "Mesh", "Result", "NormalsResult", "VerticesResult",
+    "denoise", "filter_normals", "update_vertices", "add_noise",
+    "msae", "ev2", "face_normal_angles", "evaluate", "info",
+    "read", "write", "methods", "presets", "shape", "from_open3d", "to_open3d",
+]
+
+# Extensions the library reads and writes itself; others go through meshio when it imports.
+NATIVE_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
+
+
+@_dataclasses.dataclass
+class Mesh:
+    """A triangle mesh: V float64 (n, 3), F int32 (m, 3); `path` and the reader's `report`
+    (format, binary, polygons_read, non_triangles, welded_vertices) when read from a file.
+    Unpacks as `V, F = mesh`."""
+
+    V: _np.ndarray
+    F: _np.ndarray
+    path: Optional[str] = None
+    report: Optional[Dict[str, Any]] = None
+
+    def __iter__(self):
+        return iter((self.V, self.F))
+
+
+@_dataclasses.dataclass
+class Result:
+    """What denoise() returns (see denoise.__doc__)."""
+
+    V: _np.ndarray
+    normals: Optional[_np.ndarray]
+    iterations: int
+    residual: float
+    seconds: float
+    seconds_normals: float
+    seconds_vertices: float
+    reoriented_faces: int
+    non_orientable_components: int
+    method: str
+    preset: Optional[str]
+    parameters: Dict[str, Any]
+    alpha_bbox: Optional[float]
+
+
+@_dataclasses.dataclass
+class NormalsResult:
+    """What filter_normals() returns."""
+
+    normals: _np.ndarray
+    iterations: int
+    residual: float
+    change: float
+    seconds: float
+    reoriented_faces: int
+    non_orientable_components: int
+    method: str
+    parameters: Dict[str, Any]
+
+
+@_dataclasses.dataclass
+class VerticesResult:
+    """What update_vertices() returns."""
+
+    V: _np.ndarray
+    iterations: int
+    residual: float
+    seconds: float
+    reoriented_faces: int
+    parameters: Dict[str, Any]
+
+
+ProgressCallable = Callable[[str, int, int, float], Any]
+
+
+def denoise(V, F, method="aso", preset=None, progress=None, **params) -> Result:
+    return Result(**_core.denoise(V, F, method, preset, params, progress))
+
+
+def filter_normals(V, F, method="aso", preset=None, progress=None, **params) -> NormalsResult:
+    return NormalsResult(**_core.filter_normals(V, F, method, preset, params, progress))
+
+
+def update_vertices(V, F, normals, progress=None, **params) -> VerticesResult:
+    return VerticesResult(**_core.update_vertices(V, F, normals, params, progress))
+
+
+denoise.__doc__ = _docs.denoise_doc()
+filter_normals.__doc__ = _docs.filter_normals_doc()
+update_vertices.__doc__ = _docs.update_vertices_doc()
+
+
+def add_noise(V, F, level=0.2, direction="normal", fraction=1.0, seed=1) -> _np.ndarray:
+    """V displaced by seeded Gaussian noise of `level` x mean edge length (`meshdenoise noise`):
+    along the vertex normals (direction="normal") or random directions ("random"), on a
+    `fraction` of the vertices (< 1: impulsive noise). Equal seeds give bit-identical output."""
+    return _core.add_noise(V, F, float(level), direction, float(fraction), seed)
+
+
+def msae(V, F, V_ref) -> float:
+    """Mean squared angle (rad^2) between the face normals of (V, F) and (V_ref, F)."""
+    return _core.normal_error(V, F, V_ref)["msae"]
+
+
+def face_normal_angles(V, F, V_ref) -> _np.ndarray:
+    """Per-face angle (radians, in [0, pi]) between the normals of (V, F) and (V_ref, F)."""
+    return _core.face_normal_angles(V, F, V_ref)
+
+
+def ev2(V, F, V_ref, F_ref) -> float:
+    """E_v,2 (mesh units): area-weighted RMS distance of V to the reference surface."""
+    return _core.vertex_error(V, F, V_ref, F_ref)["ev2"]
+
+
+def _split_mesh(V, F, name):
+    if isinstance(V, Mesh):
+        if F is not None:
+            raise TypeError(f"pass {name} as a Mesh or as V, F, not both")
+        return V.V, V.F, V
+    if F is None:
+        raise TypeError(f"{name}: F is missing (pass V and F, or a Mesh)")
+    return V, F, None
+
+
+def evaluate(V, F=None, V_ref=None, F_ref=None) -> Dict[str, Any]:
+    """The error metrics of `meshdenoise eval --json`: msae, mean_angle_deg, flipped, ev2,
+    ev2_bbox, bbox_diagonal, vertices, faces. Either evaluate(V, F, V_ref, F_ref) or
+    evaluate(result_mesh, reference_mesh) with Mesh objects; with meshes read from files the
+    dict also has eval --json's "result" and "reference" (their paths). Result and reference
+    must share connectivity (MismatchError otherwise)."""
+    if isinstance(V, Mesh):
+        result, reference = V, F
+        if not isinstance(reference, Mesh) or V_ref is not None or F_ref is not None:
+            raise TypeError("evaluate(result_mesh, reference_mesh) takes two Mesh objects")
+        d = _core.evaluate(result.V, result.F, reference.V, reference.F)
+        if result.path is not None and reference.path is not None:
+            d = {"result": result.path, "reference": reference.path, **d}
+        return d
+    if F is None or V_ref is None or F_ref is None:
+        raise TypeError("evaluate() takes V, F, V_ref, F_ref (or two Mesh objects)")
+    return _core.evaluate(V, F, V_ref, F_ref)
+
+
+def info(V, F=None) -> Dict[str, Any]:
+    """Counts and topology of a mesh, the keys of `meshdenoise info --json` that come from the
+    mesh (vertices, faces, edges, boundary_edges, nonmanifold_edges, inconsistent_edges,
+    components, non_orientable_components, degenerate_faces, unreferenced_vertices,
+    mean_edge_length, bbox_diagonal). info(mesh) of a Mesh read from a file adds the reader's
+    keys (file, format, binary, polygons_read, non_triangles, welded_vertices): all of them."""
+    V, F, mesh = _split_mesh(V, F, "info")
+    d = _core.info(V, F)
+    if mesh is not None and mesh.path is not None and mesh.report is not None:
+        r = mesh.report
+        d = {"file": mesh.path, "format": r["format"], "binary": r["binary"], **d,
+             "polygons_read": r["polygons_read"], "non_triangles": r["non_triangles"],
+             "welded_vertices": r["welded_vertices"]}
+    return d
+
+
+def _meshio():
+    try:
+        import meshio  # noqa: PLC0415 (optional dependency)
+    except ImportError:
+        return None
+    return meshio
+
+
+def read(path) -> Mesh:
+    """Reads a mesh with the library's readers (.obj .off .ply .stl), or with meshio
+    (python3-meshio) for other extensions when it is installed. Raises IoError (an OSError)."""
+    path = _os.fspath(path)
+    ext = _os.path.splitext(path)[1].lower()
+    meshio = None if ext in NATIVE_EXTENSIONS else _meshio()
+    if meshio is None:
+        V, F, report = _core.read(path)
+        return Mesh(V, F, path, report)
+    try:
+        m = meshio.read(path)
+    except Exception as e:  # meshio raises many kinds
+        raise IoError(f"{path}: meshio could not read it: {e}") from e
+    V = _np.ascontiguousarray(m.points, dtype=_np.float64)
+    if V.ndim != 2 or V.shape[1] not in (2, 3):
+        raise IoError(f"{path}: points of shape {V.shape}, expected (n, 3)")
+    if V.shape[1] == 2:
+        V = _np.hstack([V, _np.zeros((len(V), 1))])
+    faces, polygons, non_triangles = [], 0, 0
+    for block in m.cells:
+        data = _np.asarray(block.data)
+        if block.type == "triangle":
+            faces.append(data)
+            polygons += len(data)
+        elif block.type == "quad" or block.type.startswith("polygon"):
+            # fan from the first corner, as the library's readers do
+            polygons += len(data)
+            non_triangles += len(data)
+            for k in range(1, data.shape[1] - 1):
+                faces.append(data[:, [0, k, k + 1]])
+    if not faces:
+        raise IoError(f"{path}: no triangles or polygons (meshio cells: "
+                      f"{', '.join(b.type for b in m.cells) or 'none'})")
+    F = _np.ascontiguousarray(_np.vstack(faces), dtype=_np.int32)
+    report = {"format": "meshio:" + ext.lstrip("."), "binary": False, "polygons_read": polygons,
+              "non_triangles": non_triangles, "welded_vertices": 0}
+    return Mesh(V, F, path, report)
+
+
+def write(path, mesh, F=None, binary=False) -> None:
+    """Writes a Mesh, or V and F, by extension: the library's writers (.obj .off .ply .stl;
+    17 significant digits, atomic rename; binary=True for PLY/STL), or meshio for other
+    extensions when it is installed (also written to a temporary file and renamed)."""
+    V, F, _ = _split_mesh(mesh, F, "write")
+    path = _os.fspath(path)
+    ext = _os.path.splitext(path)[1].lower()
+    meshio = None if ext in NATIVE_EXTENSIONS else _meshio()
+    if meshio is None:
+        _core.write(path, V, F, bool(binary))
+        return
+    # Check the arrays as the library would, then let meshio write.
+    _core.info(V, F)
+    directory, name = _os.path.split(path)
+    tmp = _os.path.join(directory, f".{name}.tmp{_os.getpid()}{ext}")
+    try:
+        meshio.write(tmp, meshio.Mesh(_np.asarray(V, dtype=_np.float64),
+                                      [("triangle", _np.asarray(F, dtype=_np.int64))]))
+        _os.replace(tmp, path)
+    except Exception as e:
+        if _os.path.exists(tmp):
+            _os.remove(tmp)
+        raise IoError(f"{path}: meshio could not write it: {e}") from e
+
+
+def methods() -> List[Dict[str, Any]]:
+    """Every method: name, title, presets [{name, doc}], normal_filter (has a vertex stage and
+    works with filter_normals), parameters [{name, keyword, option, symbol, doc, unit, kind,
+    range, choices, applies_when, default, preset_defaults}], from the library's tables. `name`
+    is the JSON spelling (snake_case), `keyword` the keyword argument: the same but for
+    reserved words, which take a trailing underscore (L0's lambda -> lambda_)."""
+    return _copy.deepcopy(_docs.METHODS)
+
+
+def presets(method) -> Dict[str, Dict[str, Any]]:
+    """{preset name: every parameter's value} of a method ({} if it has none)."""
+    for m in _docs.METHODS:
+        if m["name"] == method:
+            return {p["name"]: {q["name"]: q["preset_defaults"][p["name"]] for q in m["parameters"]}
+                    for p in m["presets"]}
+    raise InvalidParameterError(f"unknown method '{method}' (expected "
+                                f"{', '.join(m['name'] for m in _docs.METHODS)})")
+
+
+def shape(name, resolution) -> Mesh:
+    """A generated test shape (the library's shapes.h): "cad_part" (the part of `meshdenoise
+    demo`, resolution ~ faces per side), "cube", "icosphere" (subdivisions) or "plane_grid"."""
+    V, F = _core.shape(name, int(resolution))
+    return Mesh(V, F)
+
+
+def from_open3d(mesh) -> Mesh:
+    """(V, F) of an open3d.geometry.TriangleMesh as a Mesh (copies)."""
+    from ._open3d import from_open3d as f
+    return f(mesh)
+
+
+def to_open3d(V, F=None):
+    """An open3d.geometry.TriangleMesh of (V, F) or a Mesh (copies), with vertex normals."""
+    from ._open3d import to_open3d as f
+    return f(V, F)
+

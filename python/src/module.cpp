@@ -1,0 +1,856 @@
+// _meshdenoise: the compiled half of the `meshdenoise` Python package (python/meshdenoise/ is the
+// other, pure-Python half, which is the public API). Everything about parameters comes from the
+// library's tables (methods(), method_info(), get/set_parameter): this file names no method
+// parameter.
+//
+// Arrays: V is copied once into the library's column-major Vertices (the library's functions take
+// `const Vertices&` / `TriMesh`, which own their storage, so a numpy buffer cannot be passed
+// without that copy); results are moved into heap objects that numpy arrays wrap without a
+// further copy (the arrays own them through a capsule, column-major, i.e. F-ordered).
+// The GIL is released around every computation; the progress callable runs with it re-acquired.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/errors.h"
+#include "meshdenoise/io.h"
+#include "meshdenoise/methods.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+#include "meshdenoise/topology.h"
+#include "meshdenoise/vertex_update.h"
+
+namespace py = pybind11;
+using namespace meshdenoise;
+
+namespace {
+
+// ---- exceptions ---------------------------------------------------------------------------
+
+PyObject* g_error = nullptr;
+PyObject* g_io_error = nullptr;
+PyObject* g_invalid_mesh_error = nullptr;
+PyObject* g_invalid_parameter_error = nullptr;
+PyObject* g_mismatch_error = nullptr;
+
+PyObject* new_exception(py::module_& m, const char* name, PyObject* bases, const char* doc) {
+  const std::string qualified = std::string("meshdenoise.") + name;
+  PyObject* cls = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
+  if (!cls) throw py::error_already_set();
+  m.add_object(name, py::handle(cls));  // the module keeps a reference; so do the globals
+  return cls;
+}
+
+void register_exceptions(py::module_& m) {
+  g_error = new_exception(m, "Error", PyExc_Exception, "Base class of every meshdenoise error.");
+  auto bases = [](PyObject* a, PyObject* b) { return py::make_tuple(py::handle(a), py::handle(b)); };
+  py::tuple io = bases(g_error, PyExc_OSError), value = bases(g_error, PyExc_ValueError);
+  g_io_error = new_exception(m, "IoError", io.ptr(),
+                             "A file could not be read or written, or its content is malformed "
+                             "(an OSError).");
+  g_invalid_mesh_error = new_exception(m, "InvalidMeshError", value.ptr(),
+                                       "A mesh cannot be processed (a ValueError).");
+  g_invalid_parameter_error =
+      new_exception(m, "InvalidParameterError", value.ptr(),
+                    "A parameter is unknown, of the wrong kind or out of range (a ValueError).");
+  g_mismatch_error = new_exception(m, "MismatchError", value.ptr(),
+                                   "Two meshes that must share connectivity do not (a ValueError).");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const IoError& e) {
+      PyErr_SetString(g_io_error, e.what());
+    } catch (const InvalidMeshError& e) {
+      PyErr_SetString(g_invalid_mesh_error, e.what());
+    } catch (const InvalidParameterError& e) {
+      PyErr_SetString(g_invalid_parameter_error, e.what());
+    } catch (const MismatchError& e) {
+      PyErr_SetString(g_mismatch_error, e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(g_error, e.what());
+    }
+  });
+}
+
+// ---- arrays -------------------------------------------------------------------------------
+
+std::string describe(const py::handle& obj) {
+  if (py::isinstance<py::array>(obj)) {
+    const auto a = py::reinterpret_borrow<py::array>(obj);
+    std::string shape = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i)
+      shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    shape += a.ndim() == 1 ? ",)" : ")";
+    return std::string(py::str(a.dtype())) + " array of shape " + shape;
+  }
+  return std::string(py::str(py::type::handle_of(obj).attr("__name__")));
+}
+
+bool is_n_by_3(const py::array& a) { return a.ndim() == 2 && a.shape(1) == 3; }
+
+bool native_kind(const py::array& a, char kind, py::ssize_t size) {
+  const py::dtype d = a.dtype();
+  return d.kind() == kind && d.itemsize() == size &&
+         (d.attr("byteorder").cast<std::string>() != ">");
+}
+
+// Copies an (n, 3) array of any strides into a column-major Eigen matrix: the one copy that the
+// library's owning types need. Contiguous layouts go through Eigen::Map (a straight memcpy for
+// F order), others element by element.
+template <class Scalar, class Out>
+void copy_n_by_3(const py::array& a, Out& out) {
+  const py::ssize_t n = a.shape(0);
+  out.resize(n, 3);
+  if (n == 0) return;
+  const auto* base = static_cast<const char*>(a.data());
+  const py::ssize_t s0 = a.strides(0), s1 = a.strides(1), sz = sizeof(Scalar);
+  using Col = Eigen::Matrix<Scalar, Eigen::Dynamic, 3>;
+  using Row = Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const auto* p = reinterpret_cast<const Scalar*>(base);
+  if (s0 == sz && s1 == sz * n) {
+    out = Eigen::Map<const Col>(p, n, 3).template cast<typename Out::Scalar>();
+  } else if (s1 == sz && s0 == 3 * sz) {
+    out = Eigen::Map<const Row>(p, n, 3).template cast<typename Out::Scalar>();
+  } else {
+    for (py::ssize_t i = 0; i < n; ++i)
+      for (py::ssize_t j = 0; j < 3; ++j) {
+        Scalar v;
+        std::memcpy(&v, base + i * s0 + j * s1, sizeof v);
+        out(i, j) = static_cast<typename Out::Scalar>(v);
+      }
+  }
+}
+
+Vertices to_vertices(const py::handle& obj, const char* name) {
+  if (!py::isinstance<py::array>(obj) ||
+      !native_kind(py::reinterpret_borrow<py::array>(obj), 'f', 8) ||
+      !is_n_by_3(py::reinterpret_borrow<py::array>(obj)))
+    throw py::type_error(std::string(name) +
+                         " must be a numpy float64 array of shape (n, 3) (C or F order), got " +
+                         describe(obj) + "; numpy.asarray(" + name +
+                         ", dtype=numpy.float64) converts");
+  Vertices V;
+  copy_n_by_3<double>(py::reinterpret_borrow<py::array>(obj), V);
+  return V;
+}
+
+Faces to_faces(const py::handle& obj, const char* name) {
+  const bool ok = py::isinstance<py::array>(obj) &&
+                  is_n_by_3(py::reinterpret_borrow<py::array>(obj)) &&
+                  (native_kind(py::reinterpret_borrow<py::array>(obj), 'i', 4) ||
+                   native_kind(py::reinterpret_borrow<py::array>(obj), 'i', 8));
+  if (!ok)
+    throw py::type_error(std::string(name) +
+                         " must be a numpy int32 or int64 array of shape (m, 3) (C or F order), "
+                         "got " + describe(obj) + "; numpy.asarray(" + name +
+                         ", dtype=numpy.int64) converts");
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  Faces F;
+  if (a.dtype().itemsize() == 4) {
+    copy_n_by_3<std::int32_t>(a, F);
+  } else {
+    Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3> wide;
+    copy_n_by_3<std::int64_t>(a, wide);
+    for (Eigen::Index i = 0; i < wide.rows(); ++i)
+      for (int j = 0; j < 3; ++j)
+        if (wide(i, j) < std::numeric_limits<int>::min() || wide(i, j) > std::numeric_limits<int>::max())
+          throw InvalidMeshError(std::string(name) + "[" + std::to_string(i) + ", " +
+                                 std::to_string(j) + "] = " + std::to_string(wide(i, j)) +
+                                 " does not fit a 32-bit vertex index");
+    F = wide.cast<int>();
+  }
+  return F;
+}
+
+// A numpy array owning `m` (moved to the heap, freed with the array): no copy.
+template <class M>
+py::array owned(M&& m) {
+  using Plain = std::decay_t<M>;
+  using Scalar = typename Plain::Scalar;
+  static_assert(!Plain::IsRowMajor);
+  auto* heap = new Plain(std::move(m));
+  py::capsule owner(heap, [](void* p) { delete static_cast<Plain*>(p); });
+  const py::ssize_t rows = heap->rows(), cols = heap->cols(), sz = sizeof(Scalar);
+  return py::array_t<Scalar>({rows, cols}, {sz, sz * rows}, heap->data(), owner);
+}
+
+py::array owned_vector(Eigen::VectorXd&& v) {
+  auto* heap = new Eigen::VectorXd(std::move(v));
+  py::capsule owner(heap, [](void* p) { delete static_cast<Eigen::VectorXd*>(p); });
+  return py::array_t<double>({static_cast<py::ssize_t>(heap->size())}, heap->data(), owner);
+}
+
+// ---- progress -----------------------------------------------------------------------------
+
+// Thrown through the library (progress.h allows it) when the Python callable raised or a signal
+// (Ctrl-C) arrived; the Python error waits in `error` and is re-raised with the GIL held.
+struct Cancelled {};
+
+class ProgressBridge {
+ public:
+  explicit ProgressBridge(py::object callable) : callable_(std::move(callable)) {
+    if (!callable_.is_none() && !PyCallable_Check(callable_.ptr()))
+      throw py::type_error("progress must be callable as progress(stage, iteration, "
+                           "max_iterations, residual) or None, got " + describe(callable_));
+  }
+  ~ProgressBridge() {
+    py::gil_scoped_acquire gil;  // py objects are released with the GIL held
+    error_.reset();
+    callable_ = py::object();
+  }
+
+  ProgressCallback callback() {
+    return [this](const Progress& p) {
+      py::gil_scoped_acquire gil;
+      try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!callable_.is_none())
+          callable_(py::str(p.stage.data(), p.stage.size()), p.iteration, p.max_iterations,
+                    p.residual);
+      } catch (py::error_already_set& e) {
+        error_.emplace(std::move(e));
+        throw Cancelled{};
+      }
+    };
+  }
+
+  // Runs f() without the GIL; re-raises the callable's exception if it cancelled the run.
+  template <class Fn>
+  auto run(Fn&& f) -> decltype(f()) {
+    std::optional<decltype(f())> out;
+    {
+      py::gil_scoped_release nogil;
+      try {
+        out.emplace(f());
+      } catch (const Cancelled&) {
+      }
+    }
+    if (error_) {
+      py::error_already_set e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+    return std::move(*out);
+  }
+
+ private:
+  py::object callable_;
+  std::optional<py::error_already_set> error_;
+};
+
+template <class Fn>
+auto without_gil(Fn&& f) -> decltype(f()) {
+  py::gil_scoped_release nogil;
+  return f();
+}
+
+// ---- parameters ---------------------------------------------------------------------------
+
+std::string kind_name(ParameterKind k) {
+  switch (k) {
+    case ParameterKind::Real: return "real";
+    case ParameterKind::Integer: return "integer";
+    case ParameterKind::Flag: return "flag";
+    case ParameterKind::Choice: return "choice";
+  }
+  return "?";
+}
+
+// "vertex-update zhang" -> "vertex_update='zhang'"
+std::string python_condition(std::string_view when) {
+  const auto space = when.find(' ');
+  if (space == std::string_view::npos) return snake_name(when);
+  return snake_name(when.substr(0, space)) + "='" + std::string(when.substr(space + 1)) + "'";
+}
+
+py::object to_python(const ParameterInfo& p, const ParameterValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) {
+    if (p.kind == ParameterKind::Integer) return py::int_(static_cast<long long>(*d));
+    return py::float_(*d);
+  }
+  if (const auto* b = std::get_if<bool>(&v)) return py::bool_(*b);
+  return py::str(std::get<std::string>(v));
+}
+
+// A Python keyword value as the library's ParameterValue, by the parameter's kind; TypeError for
+// a value of the wrong Python type (the library checks ranges, integrality and choices).
+ParameterValue from_python(const ParameterInfo& p, const py::handle& value, std::string_view method,
+                           const std::string& keyword) {
+  auto wrong = [&](const char* expected) {
+    return py::type_error(std::string(method) + ": " + keyword + " takes " + expected + ", got " +
+                          describe(value));
+  };
+  const bool is_bool = PyBool_Check(value.ptr()) || py::isinstance(value, py::module_::import("numpy").attr("bool_"));
+  switch (p.kind) {
+    case ParameterKind::Real:
+      if (is_bool || !PyNumber_Check(value.ptr()) || py::isinstance<py::str>(value))
+        throw wrong("a float");
+      return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+    case ParameterKind::Integer: {
+      if (is_bool) throw wrong("an int");
+      if (PyIndex_Check(value.ptr()))
+        return static_cast<double>(py::int_(py::reinterpret_borrow<py::object>(value)).cast<long long>());
+      if (py::isinstance<py::float_>(value)) return value.cast<double>();  // library: integral?
+      throw wrong("an int");
+    }
+    case ParameterKind::Flag:
+      if (!is_bool) throw wrong("a bool");
+      return py::bool_(py::reinterpret_borrow<py::object>(value)).cast<bool>();
+    case ParameterKind::Choice:
+      if (!py::isinstance<py::str>(value)) throw wrong("a str");
+      return value.cast<std::string>();
+  }
+  throw wrong("?");
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// The Python keyword of a parameter: its snake_name, with '_' appended when that is a reserved
+// word (L0's lambda -> lambda_, PEP 8's convention). Result.parameters keeps the snake_name, as
+// `denoise --json` does.
+std::string python_keyword(std::string_view name) {
+  std::string k = snake_name(name);
+  static const py::handle iskeyword =  // leaked on purpose: must outlive no interpreter
+      py::object(py::module_::import("keyword").attr("iskeyword")).release();
+  if (iskeyword(k).cast<bool>()) k += "_";
+  return k;
+}
+
+std::vector<std::string> keywords_of(const MethodInfo& m) {
+  std::vector<std::string> out;
+  for (const ParameterInfo& p : m.parameters) out.push_back(python_keyword(p.name));
+  return out;
+}
+
+// The parameter of `m` whose Python keyword (or snake_name) is `keyword`, or nullptr.
+const ParameterInfo* parameter_of_keyword(const MethodInfo& m, const std::string& keyword) {
+  for (const ParameterInfo& p : m.parameters)
+    if (python_keyword(p.name) == keyword || snake_name(p.name) == keyword) return &p;
+  return nullptr;
+}
+
+// The method's options: preset (None: the defaults), then every keyword not None, then the
+// library's validate(). Keywords that are no parameter of the method are a TypeError naming the
+// method's keywords; a given parameter that does not apply (vertex_fidelity with
+// vertex_update='sun') is an InvalidParameterError, as in the CLI.
+MethodOptions build_options(const std::string& method, const py::object& preset,
+                            const py::dict& params, const char* function) {
+  const MethodInfo& m = method_info(method);
+  if (!preset.is_none() && !py::isinstance<py::str>(preset))
+    throw py::type_error(std::string(function) + "(): preset must be a str or None, got " +
+                         describe(preset));
+  MethodOptions options =
+      method_defaults(method, preset.is_none() ? std::string() : preset.cast<std::string>());
+  std::vector<std::string> given;
+  for (const auto& [key, value] : params) {
+    const std::string keyword = py::str(key);
+    if (value.is_none()) continue;
+    const ParameterInfo* p = parameter_of_keyword(m, keyword);
+    if (!p) {
+      std::vector<std::string> owners;
+      for (const MethodInfo& other : methods())
+        if (parameter_of_keyword(other, keyword)) owners.emplace_back(other.name);
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
+                           keyword + "' for method '" + method + "' (its keywords: " +
+                           join(keywords_of(m)) + ")" +
+                           (owners.empty() ? "" : "; '" + keyword + "' is a parameter of method " +
+                                                      join(owners)));
+    }
+    set_parameter(options, p->name, from_python(*p, value, m.name, keyword));
+    given.emplace_back(p->name);
+  }
+  for (const std::string& name : given)
+    if (!parameter_applies(options, name))
+      throw InvalidParameterError(std::string(m.name) + ": " + python_keyword(name) +
+                                  " applies only with " +
+                                  python_condition(find_parameter(m, name)->applies_when));
+  validate(options);
+  return options;
+}
+
+// {snake_name: value or None if it does not apply}: the `parameters` object of `denoise --json`.
+py::dict parameters_dict(const MethodOptions& options) {
+  py::dict d;
+  for (const ParameterInfo& p : method_info(method_name(options)).parameters) {
+    const std::string key = snake_name(p.name);
+    if (!parameter_applies(options, p.name)) d[py::str(key)] = py::none();
+    else d[py::str(key)] = to_python(p, get_parameter(options, p.name));
+  }
+  return d;
+}
+
+py::dict range_dict(const Range& r) {
+  py::dict d;
+  d["min"] = r.min;
+  d["max"] = r.max;
+  d["min_open"] = r.min_open;
+  d["max_open"] = r.max_open;
+  d["text"] = r.text();
+  return d;
+}
+
+py::dict parameter_dict(const MethodInfo& m, const ParameterInfo& p) {
+  py::dict d;
+  d["name"] = snake_name(p.name);
+  d["keyword"] = python_keyword(p.name);
+  d["option"] = "--" + std::string(p.name);
+  d["symbol"] = std::string(p.symbol);
+  d["doc"] = std::string(p.doc);
+  d["unit"] = std::string(p.unit);
+  d["kind"] = kind_name(p.kind);
+  const bool numeric = p.kind == ParameterKind::Real || p.kind == ParameterKind::Integer;
+  d["range"] = numeric ? py::object(range_dict(p.range)) : py::object(py::none());
+  std::vector<std::string> choices(p.choices.begin(), p.choices.end());
+  d["choices"] = choices;
+  d["applies_when"] = p.applies_when.empty() ? py::object(py::none())
+                                             : py::object(py::str(python_condition(p.applies_when)));
+  d["default"] = to_python(p, get_parameter(method_defaults(m.name), p.name));
+  py::dict per_preset;
+  for (const PresetInfo& pr : m.presets)
+    per_preset[py::str(std::string(pr.name))] = to_python(p, get_parameter(method_defaults(m.name, pr.name), p.name));
+  d["preset_defaults"] = per_preset;
+  return d;
+}
+
+py::list methods_list() {
+  py::list out;
+  for (const MethodInfo& m : methods()) {
+    py::dict d;
+    d["name"] = std::string(m.name);
+    d["title"] = std::string(m.title);
+    py::list presets;
+    for (const PresetInfo& p : m.presets) {
+      py::dict pd;
+      pd["name"] = std::string(p.name);
+      pd["doc"] = std::string(p.doc);
+      presets.append(pd);
+    }
+    d["presets"] = presets;
+    py::list params;
+    for (const ParameterInfo& p : m.parameters) params.append(parameter_dict(m, p));
+    d["parameters"] = params;
+    // Normal filters return face normals and have a vertex stage; the others move positions.
+    bool normal_filter = false;
+    std::visit([&](const auto& o) { normal_filter = requires { o.vertex; }; }, method_defaults(m.name));
+    d["normal_filter"] = normal_filter;
+    out.append(d);
+  }
+  return out;
+}
+
+py::list vertex_update_parameters() {
+  py::list params;
+  for (const auto& p : VertexUpdateOptions::parameters()) {
+    py::dict d;
+    d["name"] = snake_name(p.info.name);
+    d["keyword"] = python_keyword(p.info.name);
+    d["option"] = "--" + std::string(p.info.name);
+    d["symbol"] = std::string(p.info.symbol);
+    d["doc"] = std::string(p.info.doc);
+    d["unit"] = std::string(p.info.unit);
+    d["kind"] = kind_name(p.info.kind);
+    const bool numeric = p.info.kind == ParameterKind::Real || p.info.kind == ParameterKind::Integer;
+    d["range"] = numeric ? py::object(range_dict(p.info.range)) : py::object(py::none());
+    d["choices"] = std::vector<std::string>(p.info.choices.begin(), p.info.choices.end());
+    d["applies_when"] = p.info.applies_when.empty()
+                            ? py::object(py::none())
+                            : py::object(py::str(python_condition(p.info.applies_when)));
+    d["default"] = to_python(p.info, p.get(VertexUpdateOptions{}));
+    d["preset_defaults"] = py::dict();
+    params.append(d);
+  }
+  return params;
+}
+
+// ---- pipeline pieces ----------------------------------------------------------------------
+
+struct Oriented {
+  Faces F;
+  Topology topo;
+  int flipped = 0, non_orientable = 0;
+};
+
+// What denoise() does before its stage: consistent winding, topology.
+Oriented orient(const Vertices& V, const Faces& F) {
+  Oriented o{F, {}, 0, 0};
+  const int nv = static_cast<int>(V.rows());
+  o.topo = build_topology(o.F, nv);
+  if (o.topo.num_inconsistent_edges > 0) {
+    const OrientationReport r = orient_consistently(V, o.F, o.topo);
+    o.flipped = r.flipped_faces;
+    o.non_orientable = r.non_orientable_components;
+    if (r.flipped_faces > 0) o.topo = build_topology(o.F, nv);
+  }
+  return o;
+}
+
+// Rows of `normals` of faces whose winding orient() reversed, negated (both directions).
+void flip_reoriented(Vectors& normals, const Faces& given, const Faces& oriented) {
+  if (normals.rows() != given.rows()) return;
+  for (Eigen::Index f = 0; f < given.rows(); ++f)
+    if (given(f, 1) != oriented(f, 1)) normals.row(f) *= -1.0;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
+                    const py::object& preset, const py::dict& params, const py::object& progress) {
+  const MethodOptions options = build_options(method, preset, params, "denoise");
+  TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  ProgressBridge bridge(progress);
+  DenoiseResult r = bridge.run([&] { return denoise(mesh, options, bridge.callback()); });
+  py::dict d;
+  const MethodInfo& m = method_info(method_name(options));
+  d["method"] = std::string(m.name);
+  // The preset used, as `denoise --json` reports it: the first one when none was given.
+  if (!preset.is_none()) d["preset"] = preset;
+  else if (!m.presets.empty()) d["preset"] = std::string(m.presets.front().name);
+  else d["preset"] = py::none();
+  d["V"] = owned(std::move(r.V));
+  d["normals"] = r.normals.rows() ? py::object(owned(std::move(r.normals))) : py::object(py::none());
+  d["iterations"] = r.iterations;
+  d["residual"] = r.residual;
+  d["seconds"] = r.seconds;
+  d["seconds_normals"] = r.seconds_normals;
+  d["seconds_vertices"] = r.seconds_vertices;
+  d["reoriented_faces"] = r.reoriented_faces;
+  d["non_orientable_components"] = r.non_orientable_components;
+  d["parameters"] = parameters_dict(options);
+  if (find_parameter(m, "alpha"))
+    d["alpha_bbox"] = alpha_bbox_equivalent(std::get<double>(get_parameter(options, "alpha")),
+                                            mesh.V, mesh.F);
+  else
+    d["alpha_bbox"] = py::none();
+  return d;
+}
+
+py::dict py_filter_normals(const py::handle& Vobj, const py::handle& Fobj,
+                           const std::string& method, const py::object& preset,
+                           const py::dict& params, const py::object& progress) {
+  const MethodOptions options = build_options(method, preset, params, "filter_normals");
+  const Vertices V = to_vertices(Vobj, "V");
+  const Faces F = to_faces(Fobj, "F");
+  ProgressBridge bridge(progress);
+  struct Out {
+    NormalFilterResult r;
+    int flipped = 0, non_orientable = 0;
+    double seconds = 0;
+  };
+  Out out = bridge.run([&] {
+    validate_mesh(TriMesh{V, F});
+    const auto t0 = std::chrono::steady_clock::now();
+    Oriented o = orient(V, F);
+    Out x;
+    x.flipped = o.flipped;
+    x.non_orientable = o.non_orientable;
+    std::visit(
+        [&](const auto& opt) {
+          using O = std::decay_t<decltype(opt)>;
+          if constexpr (std::is_same_v<O, AsoOptions>)
+            x.r = aso_filter_normals(V, o.F, o.topo, opt, bridge.callback());
+          else if constexpr (std::is_same_v<O, TvOptions>)
+            x.r = tv_filter_normals(V, o.F, o.topo, opt, bridge.callback());
+          else if constexpr (std::is_same_v<O, BnfLocalOptions>)
+            x.r = bnf_local_filter_normals(V, o.F, o.topo, opt, bridge.callback());
+          else if constexpr (std::is_same_v<O, BnfGlobalOptions>)
+            x.r = bnf_global_filter_normals(V, o.F, o.topo, opt, bridge.callback());
+          else
+            throw InvalidParameterError("method " + std::string(O::method) +
+                                        " moves vertex positions and has no normal-filtering "
+                                        "stage; use denoise()");
+        },
+        options);
+    flip_reoriented(x.r.normals, F, o.F);
+    x.seconds = seconds_since(t0);
+    return x;
+  });
+  py::dict d;
+  d["method"] = std::string(method_name(options));
+  d["normals"] = owned(std::move(out.r.normals));
+  d["iterations"] = out.r.iterations;
+  d["residual"] = out.r.residual;
+  d["change"] = out.r.change;
+  d["seconds"] = out.seconds;
+  d["reoriented_faces"] = out.flipped;
+  d["non_orientable_components"] = out.non_orientable;
+  d["parameters"] = parameters_dict(options);
+  return d;
+}
+
+py::dict py_update_vertices(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Nobj,
+                            const py::dict& params, const py::object& progress) {
+  // The vertex stage's own table: the same keywords as the methods' vertex_* parameters.
+  VertexUpdateOptions opt;
+  std::vector<std::string> keywords, given;
+  for (const auto& p : VertexUpdateOptions::parameters()) keywords.push_back(snake_name(p.info.name));
+  for (const auto& [key, value] : params) {
+    const std::string keyword = py::str(key);
+    if (value.is_none()) continue;
+    const Parameter<VertexUpdateOptions>* p = nullptr;
+    for (const auto& q : VertexUpdateOptions::parameters())
+      if (snake_name(q.info.name) == keyword) p = &q;
+    if (!p)
+      throw py::type_error("update_vertices() got an unexpected keyword argument '" + keyword +
+                           "' (its keywords: " + join(keywords) + ")");
+    const ParameterValue v = from_python(p->info, value, "update_vertices", keyword);
+    check_parameter_value(p->info, v, "update_vertices");
+    p->set(opt, v);
+    given.push_back(keyword);
+  }
+  for (const auto& p : VertexUpdateOptions::parameters())
+    if (p.applies && !p.applies(opt) &&
+        std::find(given.begin(), given.end(), snake_name(p.info.name)) != given.end())
+      throw InvalidParameterError("update_vertices: " + snake_name(p.info.name) +
+                                  " applies only with " + python_condition(p.info.applies_when));
+  opt.validate();
+  const Vertices V = to_vertices(Vobj, "V");
+  const Faces F = to_faces(Fobj, "F");
+  Vectors N = to_vertices(Nobj, "normals");
+  if (N.rows() != F.rows())
+    throw MismatchError("update_vertices: normals has " + std::to_string(N.rows()) +
+                        " rows but F has " + std::to_string(F.rows()) + " faces");
+  ProgressBridge bridge(progress);
+  struct Out {
+    PositionResult r;
+    double seconds = 0;
+    int flipped = 0;
+  };
+  Out out = bridge.run([&] {
+    validate_mesh(TriMesh{V, F});
+    const auto t0 = std::chrono::steady_clock::now();
+    Oriented o = orient(V, F);
+    flip_reoriented(N, F, o.F);  // targets in the processing winding, as denoise() has them
+    Out x;
+    x.r = update_vertices(V, o.F, o.topo, N, opt, bridge.callback());
+    x.seconds = seconds_since(t0);
+    x.flipped = o.flipped;
+    return x;
+  });
+  py::dict d;
+  d["V"] = owned(std::move(out.r.V));
+  d["iterations"] = out.r.iterations;
+  d["residual"] = out.r.residual;
+  d["seconds"] = out.seconds;
+  d["reoriented_faces"] = out.flipped;
+  py::dict used;
+  for (const auto& p : VertexUpdateOptions::parameters())
+    used[py::str(snake_name(p.info.name))] =
+        (!p.applies || p.applies(opt)) ? to_python(p.info, p.get(opt)) : py::object(py::none());
+  d["parameters"] = used;
+  return d;
+}
+
+py::array py_add_noise(const py::handle& Vobj, const py::handle& Fobj, double level,
+                       const std::string& direction, double fraction, py::object seed) {
+  NoiseOptions o;
+  o.level = level;
+  o.fraction = fraction;
+  if (direction == "normal") o.direction = NoiseDirection::Normal;
+  else if (direction == "random") o.direction = NoiseDirection::Random;
+  else throw InvalidParameterError("noise direction = '" + direction + "' is not normal or random");
+  if (!PyIndex_Check(seed.ptr()) || PyBool_Check(seed.ptr()))
+    throw py::type_error("add_noise: seed takes an int, got " + describe(seed));
+  const py::int_ s(seed);
+  if (s < py::int_(0) || s > py::int_(std::numeric_limits<std::uint64_t>::max()))
+    throw InvalidParameterError("noise seed = " + std::string(py::repr(s)) +
+                                " is out of range [0, 2^64)");
+  o.seed = s.cast<std::uint64_t>();
+  const Vertices V = to_vertices(Vobj, "V");
+  const Faces F = to_faces(Fobj, "F");
+  return owned(without_gil([&] { return add_noise(V, F, o); }));
+}
+
+void check_same_connectivity(const Vertices& V, const Faces& F, const Vertices& Vr, const Faces& Fr) {
+  const std::string both = "result and reference";
+  if (V.rows() != Vr.rows())
+    throw MismatchError(both + " do not share connectivity: " + std::to_string(V.rows()) + " vs " +
+                        std::to_string(Vr.rows()) + " vertices");
+  if (F.rows() != Fr.rows())
+    throw MismatchError(both + " do not share connectivity: " + std::to_string(F.rows()) + " vs " +
+                        std::to_string(Fr.rows()) + " faces");
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (F.row(f) != Fr.row(f))
+      throw MismatchError(both + " do not share connectivity: face " + std::to_string(f) + " differs");
+}
+
+py::dict py_normal_error(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj) {
+  const Vertices V = to_vertices(Vobj, "V");
+  const Faces F = to_faces(Fobj, "F");
+  const Vertices Vr = to_vertices(Robj, "V_ref");
+  const NormalError e = without_gil([&] {
+    validate_mesh(TriMesh{V, F});
+    return normal_error(V, Vr, F);
+  });
+  py::dict d;
+  d["msae"] = e.msae;
+  d["mean_angle_deg"] = e.mean_angle_deg;
+  d["flipped"] = e.flipped;
+  return d;
+}
+
+py::array py_face_normal_angles(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj) {
+  const Vertices V = to_vertices(Vobj, "V");
+  const Faces F = to_faces(Fobj, "F");
+  const Vertices Vr = to_vertices(Robj, "V_ref");
+  return owned_vector(without_gil([&] {
+    validate_mesh(TriMesh{V, F});
+    return face_normal_angles(V, Vr, F);
+  }));
+}
+
+py::dict py_vertex_error(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj,
+                         const py::handle& RFobj) {
+  const TriMesh result{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  const TriMesh reference{to_vertices(Robj, "V_ref"), to_faces(RFobj, "F_ref")};
+  const VertexError e = without_gil([&] { return vertex_error(result, reference); });
+  py::dict d;
+  d["ev2"] = e.ev2;
+  d["ev2_bbox"] = e.ev2_bbox;
+  return d;
+}
+
+// `meshdenoise eval --json` without the file names.
+py::dict py_evaluate(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj,
+                     const py::handle& RFobj) {
+  const TriMesh result{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  const TriMesh reference{to_vertices(Robj, "V_ref"), to_faces(RFobj, "F_ref")};
+  struct Out {
+    NormalError ne;
+    VertexError ve;
+    double diagonal = 0;
+  };
+  const Out o = without_gil([&] {
+    validate_mesh(result);
+    validate_mesh(reference);
+    check_same_connectivity(result.V, result.F, reference.V, reference.F);
+    return Out{normal_error(result.V, reference.V, reference.F), vertex_error(result, reference),
+               bounding_box_diagonal(reference.V, reference.F)};
+  });
+  py::dict d;
+  d["msae"] = o.ne.msae;
+  d["mean_angle_deg"] = o.ne.mean_angle_deg;
+  d["flipped"] = o.ne.flipped;
+  d["ev2"] = o.ve.ev2;
+  d["ev2_bbox"] = o.ve.ev2_bbox;
+  d["bbox_diagonal"] = o.diagonal;
+  d["vertices"] = static_cast<int>(result.V.rows());
+  d["faces"] = static_cast<int>(result.F.rows());
+  return d;
+}
+
+// `meshdenoise info --json` without what only the reader knows (file, format, counts of the file).
+py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
+  const TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  struct Out {
+    Topology topo;
+    OrientationReport orient;
+    int degenerate = 0;
+    double edge = 0, diagonal = 0;
+  };
+  const Out o = without_gil([&] {
+    validate_mesh(mesh);
+    Out x;
+    x.topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
+    Faces oriented = mesh.F;
+    x.orient = orient_consistently(mesh.V, oriented, x.topo);
+    x.degenerate = count_degenerate_faces(mesh.V, mesh.F);
+    x.edge = mean_edge_length(mesh.V, mesh.F);
+    x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
+    return x;
+  });
+  py::dict d;
+  d["vertices"] = static_cast<int>(mesh.V.rows());
+  d["faces"] = static_cast<int>(mesh.F.rows());
+  d["edges"] = o.topo.num_edges();
+  d["boundary_edges"] = o.topo.num_boundary_edges;
+  d["nonmanifold_edges"] = o.topo.num_nonmanifold_edges;
+  d["inconsistent_edges"] = o.topo.num_inconsistent_edges;
+  d["components"] = o.topo.num_components;
+  d["non_orientable_components"] = o.orient.non_orientable_components;
+  d["degenerate_faces"] = o.degenerate;
+  d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
+  d["mean_edge_length"] = o.edge;
+  d["bbox_diagonal"] = o.diagonal;
+  return d;
+}
+
+py::tuple py_read(const std::string& path) {
+  ReadReport report;
+  TriMesh mesh = without_gil([&] { return read_mesh(path, &report); });
+  py::dict r;
+  r["format"] = report.format;
+  r["binary"] = report.binary;
+  r["polygons_read"] = report.polygons_read;
+  r["non_triangles"] = report.non_triangles;
+  r["welded_vertices"] = report.welded_vertices;
+  return py::make_tuple(owned(std::move(mesh.V)), owned(std::move(mesh.F)), r);
+}
+
+void py_write(const std::string& path, const py::handle& Vobj, const py::handle& Fobj, bool binary) {
+  const TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  WriteOptions o;
+  o.binary = binary;
+  without_gil([&] {
+    write_mesh(path, mesh, o);
+    return 0;
+  });
+}
+
+// Generated test shapes (shapes.h), for tests and examples.
+py::tuple py_shape(const std::string& name, int n) {
+  TriMesh m;
+  if (name == "cad_part") m = cad_part(n);
+  else if (name == "cube") m = cube(n);
+  else if (name == "icosphere") m = icosphere(n);
+  else if (name == "plane_grid") m = plane_grid(n);
+  else throw InvalidParameterError("unknown shape '" + name + "' (expected cad_part, cube, icosphere or plane_grid)");
+  return py::make_tuple(owned(std::move(m.V)), owned(std::move(m.F)));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_meshdenoise, m) {
+  m.doc() = "Compiled core of the meshdenoise package; use `import meshdenoise`.";
+  register_exceptions(m);
+  m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
+  m.def("vertex_update_parameters", &vertex_update_parameters,
+        "The vertex stage's parameter table (update_vertices keywords).");
+  m.def("denoise", &py_denoise, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("preset"),
+        py::arg("params"), py::arg("progress"));
+  m.def("filter_normals", &py_filter_normals, py::arg("V"), py::arg("F"), py::arg("method"),
+        py::arg("preset"), py::arg("params"), py::arg("progress"));
+  m.def("update_vertices", &py_update_vertices, py::arg("V"), py::arg("F"), py::arg("normals"),
+        py::arg("params"), py::arg("progress"));
+  m.def("add_noise", &py_add_noise, py::arg("V"), py::arg("F"), py::arg("level"),
+        py::arg("direction"), py::arg("fraction"), py::arg("seed"));
+  m.def("normal_error", &py_normal_error, py::arg("V"), py::arg("F"), py::arg("V_ref"));
+  m.def("face_normal_angles", &py_face_normal_angles, py::arg("V"), py::arg("F"), py::arg("V_ref"));
+  m.def("vertex_error", &py_vertex_error, py::arg("V"), py::arg("F"), py::arg("V_ref"),
+        py::arg("F_ref"));
+  m.def("evaluate", &py_evaluate, py::arg("V"), py::arg("F"), py::arg("V_ref"), py::arg("F_ref"));
+  m.def("info", &py_info, py::arg("V"), py::arg("F"));
+  m.def("read", &py_read, py::arg("path"));
+  m.def("write", &py_write, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("binary"));
+  m.def("shape", &py_shape, py::arg("name"), py::arg("n"));
+  m.attr("__version__") = MESHDENOISE_VERSION;
+}

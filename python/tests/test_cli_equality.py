@@ -1,0 +1,82 @@
+"""md.denoise gives the CLI's result bitwise: the written mesh read back, and --json's numbers and
+parameters, for every method; on a generated mesh always, on the shared fandisk-0.3 when present."""
+import json
+
+import numpy as np
+import pytest
+
+from conftest import md, pair, run_cli
+
+METHODS = [m["name"] for m in md.methods()]
+# Keyword spellings the CLI would take as --name VALUE, from the tables.
+NON_DEFAULT = {"aso": {"alpha": 6.0, "vertex_update": "sun"}, "bnf-local": {"iterations": 3},
+               "tv": {"alpha": 2.5}}
+
+
+def cli_args(params):
+    out = []
+    for key, value in params.items():
+        name = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            if value:
+                out.append(name)
+        else:
+            out += [name, repr(value) if isinstance(value, float) else str(value)]
+    return out
+
+
+def compare(tmp_path, V, F, method, params=None, preset=None):
+    params = params or {}
+    src = tmp_path / "in.obj"
+    md.write(src, V, F)
+    out = tmp_path / f"out-{method}.obj"
+    args = ["denoise", src, "-o", out, "--method", method, "--json", *cli_args(params)]
+    if preset:
+        args += ["--preset", preset]
+    j = json.loads(run_cli(*args).stdout)
+    r = md.denoise(*md.read(src), method=method, preset=preset, **params)
+    written = md.read(out)
+    assert np.array_equal(written.V, r.V), f"{method}: V differs from the CLI's"
+    assert np.array_equal(written.F, F)
+    assert r.iterations == j["iterations"]
+    assert r.residual == j["residual"]  # %.17g round-trips a double exactly
+    assert r.parameters == j["parameters"]
+    assert r.method == j["method"] and r.preset == j["preset"]
+    assert r.reoriented_faces == j["reoriented_faces"]
+    assert r.non_orientable_components == j["non_orientable_components"]
+    assert (r.alpha_bbox is None and j["alpha_bbox"] is None) or r.alpha_bbox == j["alpha_bbox"]
+    return r
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_every_method_matches_cli_on_generated_mesh(tmp_path, noisy, method):
+    compare(tmp_path, *noisy, method)
+
+
+@pytest.mark.parametrize("method", sorted(NON_DEFAULT))
+def test_keywords_match_cli_options(tmp_path, noisy, method):
+    r = compare(tmp_path, *noisy, method, NON_DEFAULT[method])
+    for key, value in NON_DEFAULT[method].items():
+        assert r.parameters[key] == value
+
+
+def test_preset_smooth_matches_cli(tmp_path, noisy):
+    r = compare(tmp_path, *noisy, "aso", preset="smooth")
+    assert r.parameters == md.presets("aso")["smooth"]
+
+
+@pytest.mark.parametrize("method", ["aso", "bnf-local", "tv"])
+def test_shared_pair_fandisk_matches_cli(tmp_path, method):
+    d = pair("fandisk-0.3")
+    mesh = md.read(d / "noisy.obj")
+    out = tmp_path / "out.obj"
+    j = json.loads(run_cli("denoise", d / "noisy.obj", "-o", out, "--method", method, "--json").stdout)
+    r = md.denoise(mesh.V, mesh.F, method=method)
+    assert np.array_equal(md.read(out).V, r.V)
+    assert (r.iterations, r.residual, r.parameters) == (j["iterations"], j["residual"], j["parameters"])
+    if method == "aso":  # and the metrics against the clean mesh, as `eval --json`
+        clean = md.read(d / "clean.obj")
+        e = json.loads(run_cli("eval", out, "--reference", d / "clean.obj", "--json").stdout)
+        assert md.evaluate(md.read(out), clean) == e
+        assert md.msae(r.V, mesh.F, clean.V) == e["msae"]
+        assert md.ev2(r.V, mesh.F, clean.V, clean.F) == e["ev2"]

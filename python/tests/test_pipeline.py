@@ -1,0 +1,51 @@
+"""filter_normals + update_vertices are denoise()'s two stages, bitwise."""
+import numpy as np
+import pytest
+
+from conftest import md
+
+NORMAL_FILTERS = [m["name"] for m in md.methods() if m["normal_filter"]]
+
+
+@pytest.mark.parametrize("method", NORMAL_FILTERS)
+def test_two_stages_equal_denoise(noisy, method):
+    V, F = noisy
+    whole = md.denoise(V, F, method=method)
+    n = md.filter_normals(V, F, method=method)
+    assert np.array_equal(n.normals, whole.normals)
+    assert n.iterations == whole.iterations and n.residual == whole.residual
+    assert n.parameters == whole.parameters
+    vertex = {k: v for k, v in whole.parameters.items() if k.startswith("vertex_") and v is not None}
+    v = md.update_vertices(V, F, n.normals, **vertex)
+    assert np.array_equal(v.V, whole.V)
+
+
+def test_inconsistent_winding_is_handled_like_denoise(noisy):
+    V, F = noisy
+    F = F.copy()
+    F[::7] = F[::7, ::-1]  # flip every seventh face
+    whole = md.denoise(V, F)
+    assert whole.reoriented_faces > 0
+    n = md.filter_normals(V, F)
+    assert n.reoriented_faces == whole.reoriented_faces
+    assert np.array_equal(n.normals, whole.normals)
+    assert np.array_equal(md.update_vertices(V, F, n.normals).V, whole.V)
+
+
+def test_position_methods_have_no_normals(noisy):
+    V, F = noisy
+    for method in ("l0", "rhm"):
+        r = md.denoise(V, F, method=method)
+        assert r.normals is None and r.V.shape == V.shape
+
+
+def test_update_vertices_keywords_and_defaults(noisy):
+    V, F = noisy
+    n = md.filter_normals(V, F).normals
+    r = md.update_vertices(V, F, n, vertex_update="sun", vertex_iterations=3)
+    assert r.parameters == {"vertex_update": "sun", "vertex_iterations": 3, "vertex_fidelity": None}
+    assert r.iterations == 3
+    with pytest.raises(md.InvalidParameterError, match="vertex_fidelity applies only with"):
+        md.update_vertices(V, F, n, vertex_update="sun", vertex_fidelity=0.1)
+    with pytest.raises(md.InvalidParameterError, match="vertex-iterations"):
+        md.update_vertices(V, F, n, vertex_iterations=0)
