@@ -302,9 +302,9 @@ ParameterValue from_python(const ParameterInfo& p, const py::handle& value, std:
       return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
     case ParameterKind::Integer: {
       if (is_bool) throw wrong("an int");
-      if (PyIndex_Check(value.ptr()))
-        return static_cast<double>(py::int_(py::reinterpret_borrow<py::object>(value)).cast<long long>());
-      if (py::isinstance<py::float_>(value)) return value.cast<double>();  // library: integral?
+      // As a double, like the CLI's text: the library checks the range and that it is integral.
+      if (PyIndex_Check(value.ptr()) || py::isinstance<py::float_>(value))
+        return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
       throw wrong("an int");
     }
     case ParameterKind::Flag:
@@ -511,6 +511,11 @@ void flip_reoriented(Vectors& normals, const Faces& given, const Faces& oriented
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The parameters a call with these arguments would use (validated): for md.batch's checks.
+py::dict py_options(const std::string& method, const py::object& preset, const py::dict& params) {
+  return parameters_dict(build_options(method, preset, params, "batch"));
 }
 
 py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
@@ -835,6 +840,8 @@ PYBIND11_MODULE(_meshdenoise, m) {
   m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
   m.def("vertex_update_parameters", &vertex_update_parameters,
         "The vertex stage's parameter table (update_vertices keywords).");
+  m.def("options", &py_options, py::arg("method"), py::arg("preset"), py::arg("params"),
+        "The validated parameters {snake_name: value} of a method with a preset and keywords.");
   m.def("denoise", &py_denoise, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("preset"),
         py::arg("params"), py::arg("progress"));
   m.def("filter_normals", &py_filter_normals, py::arg("V"), py::arg("F"), py::arg("method"),

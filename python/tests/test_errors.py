@@ -142,3 +142,9 @@ def test_reserved_word_parameters_take_a_trailing_underscore(noisy):
     assert md.denoise(V, F, method="l0", **{"lambda": 0.05}).parameters == r.parameters
     with pytest.raises(TypeError, match="its keywords: lambda_, beta_min"):
         md.denoise(V, F, method="l0", lamda=0.05)
+
+
+def test_huge_integers_are_out_of_range_not_overflow(noisy):
+    V, F = noisy
+    with pytest.raises(md.InvalidParameterError, match="aso: iterations = 1e30 is out of range"):
+        md.denoise(V, F, iterations=10**30)
