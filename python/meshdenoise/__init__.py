@@ -29,7 +29,7 @@ __all__ = [
     "Mesh", "Result", "NormalsResult", "VerticesResult",
     "denoise", "filter_normals", "update_vertices", "add_noise",
     "msae", "ev2", "face_normal_angles", "evaluate", "info",
-    "read", "write", "methods", "presets", "shape", "from_open3d", "to_open3d",
+    "read", "write", "methods", "presets", "shape", "batch", "from_open3d", "to_open3d",
 ]
 
 # Extensions the library reads and writes itself; others go through meshio when it imports.
@@ -293,3 +293,18 @@ def to_open3d(V, F=None):
     from ._open3d import to_open3d as f
     return f(V, F)
 
+
+
+def batch(inputs, output_dir, method="aso", preset=None, jobs=1, client=None, extension=None,
+          binary=False, resume=True, status=None, **params):
+    from ._batch import batch as run
+    return run(inputs, output_dir, method=method, preset=preset, jobs=jobs, client=client,
+               extension=extension, binary=binary, resume=resume, status=status, **params)
+
+
+def _batch_doc():
+    from ._batch import batch as run
+    return run.__doc__
+
+
+batch.__doc__ = _batch_doc()
