@@ -6,7 +6,7 @@ pkgs=(build-essential cmake ninja-build pkg-config libeigen3-dev libcgal-dev lib
       libtbb-dev libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
       # the Python module (python/) and its tests; meshio and Open3D are optional at run time
       python3-dev pybind11-dev python3-pybind11 python3-pytest python3-meshio python3-open3d
-      python3-matplotlib)
+      python3-matplotlib python3-distributed)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
