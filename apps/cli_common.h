@@ -18,6 +18,8 @@
 namespace meshdenoise::cli {
 
 using tools::fmt;
+using tools::json_escape;
+using tools::seconds_since;
 using tools::JsonObject;
 using tools::method_parameters_json;
 /// An option that does not apply to the chosen method, an output path with an unknown
@@ -42,6 +44,7 @@ Command register_eval(CLI::App& parent);
 Command register_info(CLI::App& parent);
 Command register_demo(CLI::App& parent);
 Command register_methods(CLI::App& parent);
+Command register_batch(CLI::App& parent);
 Command register_render(CLI::App& parent);
 Command register_bench(CLI::App& parent);
 

@@ -36,6 +36,7 @@ int run(int argc, char** argv) {
   commands.push_back(register_info(app));
   commands.push_back(register_demo(app));
   commands.push_back(register_methods(app));
+  commands.push_back(register_batch(app));
   commands.push_back(register_render(app));
   commands.push_back(register_bench(app));
   // Set after the subcommands exist: they copy the parent's footer when created.

@@ -579,3 +579,42 @@ TEST_F(Cli, MethodDocsShowTheLibraryTables) {
   EXPECT_EQ(j["alpha"]["default"].string, "4 / 8");
   EXPECT_EQ(j["alpha"]["range"].string, "(0, 1e8]");
 }
+
+// batch: per-file status, a bad file does not stop the rest, resume skips finished outputs, and
+// every output equals what `denoise` writes for the same file and options.
+TEST_F(Cli, BatchDenoisesManyFilesAndResumes) {
+  make_cube_pair(4);
+  fs::create_directories(path("in"));
+  fs::copy_file(path("noisy.obj"), path("in/a.obj"));
+  write_text(path("in/b.obj"), cube_obj(3));
+  write_text(path("in/broken.obj"), "v 0 0 0\nf 1 2 3\n");
+  write_text(path("in/notes.txt"), "not a mesh, not listed");
+  const std::string args = " --method bnf-local --iterations 3";
+  CliRun r = run("batch " + qpath("in") + " -o " + qpath("out") + args + " --json");
+  EXPECT_EQ(r.code, 1) << r.err;  // one file failed
+  auto parsed = JsonParser(r.out).parse_document();
+  ASSERT_TRUE(parsed) << r.out;
+  Json s = *parsed;
+  EXPECT_EQ(num(s, "done"), 2);
+  EXPECT_EQ(num(s, "failed"), 1);
+  EXPECT_EQ(num(s, "skipped"), 0);
+  EXPECT_EQ(num(s["parameters"], "iterations"), 3);
+  ASSERT_TRUE(fs::exists(path("out/batch-summary.json")));
+  EXPECT_FALSE(fs::exists(path("out/broken.obj")));
+  ASSERT_EQ(run("denoise " + qpath("in/a.obj") + " -o " + qpath("single.obj") + args).code, 0);
+  EXPECT_EQ(read_text(path("out/a.obj")), read_text(path("single.obj")));
+  // Re-run: the finished files are skipped, the broken one fails again.
+  r = run("batch " + qpath("in") + " -o " + qpath("out") + args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("skipped  " + path("in/a.obj")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED   " + path("in/broken.obj")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 done, 2 skipped, 1 failed"), std::string::npos) << r.out;
+  // Other parameters are not up to date; a list file names inputs relative to itself.
+  write_text(path("in/list.txt"), "# two files\na.obj\nb.obj\n");
+  s = run_json("batch " + qpath("in/list.txt") + " -o " + qpath("out") +
+               " --method bnf-local --iterations 4 --json");
+  EXPECT_EQ(num(s, "done"), 2);
+  // Method options are checked before any file is touched.
+  expect_error("batch " + qpath("in") + " -o " + qpath("out2") + " --method tv --sigma 1", "--sigma", 2);
+  EXPECT_FALSE(fs::exists(path("out2")));
+}

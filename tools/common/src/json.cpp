@@ -68,6 +68,12 @@ JsonObject& JsonObject::add(std::string_view key, const JsonObject& value) {
   members_.emplace_back(std::string(key), value.str());
   return *this;
 }
+JsonObject& JsonObject::add(std::string_view key, const std::vector<JsonObject>& items) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) text += (i ? ", " : "") + items[i].str();
+  members_.emplace_back(std::string(key), text + "]");
+  return *this;
+}
 JsonObject& JsonObject::add_null(std::string_view key) {
   members_.emplace_back(std::string(key), "null");
   return *this;

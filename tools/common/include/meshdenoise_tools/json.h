@@ -28,6 +28,8 @@ class JsonObject {
   JsonObject& add(std::string_view key, const std::optional<double>& value);
   JsonObject& add(std::string_view key, const JsonObject& value);
   JsonObject& add_null(std::string_view key);
+  /// A JSON array of objects.
+  JsonObject& add(std::string_view key, const std::vector<JsonObject>& items);
   /// The object on one line, without a trailing newline.
   std::string str() const;
 
