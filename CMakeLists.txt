@@ -11,10 +11,16 @@ endif()
 option(MESHDENOISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESHDENOISE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MESHDENOISE_BUILD_APPS "Build the meshdenoise command-line tool" ON)
+option(MESHDENOISE_BUILD_FUZZ
+  "Build only the libFuzzer targets of the mesh readers (tests/fuzz; needs clang)" OFF)
 # MESHDENOISE_BUILD_RENDER (tools/render/CMakeLists.txt): the OSMesa renderer, ON when OSMesa,
 # libpng and FreeType are found.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(MESHDENOISE_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

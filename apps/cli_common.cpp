@@ -98,6 +98,17 @@ void check_output_extension(const std::string& path, std::string_view option) {
   if (fs::is_directory(path, ec)) throw IoError(path + ": cannot write: it is a directory");
 }
 
+void print_warnings(const std::string& input, const std::vector<std::string>& notes) {
+  for (const std::string& n : notes) std::cerr << "meshdenoise: warning: " << input << ": " << n << "\n";
+  std::cerr << std::flush;
+}
+
+void print_dropped(const std::string& output, const std::vector<std::string>& dropped) {
+  for (const std::string& d : dropped)
+    std::cerr << "meshdenoise: warning: " << output << ": dropped: " << d << "\n";
+  std::cerr << std::flush;
+}
+
 void validate_as_usage(const std::function<void()>& check) {
   try {
     check();

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/progress.h"
@@ -87,6 +88,12 @@ MainParameters main_parameters(const MethodOptions& options, const Vertices& V, 
 /// Throws UsageError naming the path unless its extension is one write_mesh knows (obj, off, ply,
 /// stl), so that a long run does not end in an unwritable output.
 void check_output_extension(const std::string& path, std::string_view option = "-o");
+
+/// "meshdenoise: warning: IN: <note>" on stderr for each thing the reader did not keep.
+void print_warnings(const std::string& input, const std::vector<std::string>& notes);
+/// "meshdenoise: warning: OUT: dropped: <what>" on stderr for each thing the output format
+/// could not hold (a lossy conversion is a warning, never silent, never an error).
+void print_dropped(const std::string& output, const std::vector<std::string>& dropped);
 
 /// Runs check() (a validate() of options built from the command line), turning its
 /// InvalidParameterError into a UsageError: "invalid option value: <what the library says>".

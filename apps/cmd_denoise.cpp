@@ -18,7 +18,7 @@ namespace {
 struct State {
   std::string input, output;
   MethodArguments method;
-  bool json = false, quiet = false, binary = false;
+  bool json = false, quiet = false, binary = false, keep_normals = false, strip = false;
 };
 
 }  // namespace
@@ -35,12 +35,21 @@ Command register_denoise(CLI::App& parent) {
   sub->add_flag("--json", st->json, "Print one JSON object with results and parameters on stdout");
   sub->add_flag("-q,--quiet", st->quiet, "No summary, no progress display");
   sub->add_flag("--binary", st->binary, "Write binary PLY/STL instead of ascii");
+  sub->add_flag("--keep-normals", st->keep_normals,
+                "Write the input's stored normals unchanged (default: recomputed from the result, "
+                "area-weighted)");
+  sub->add_flag("--strip", st->strip,
+                "Write the bare triangle mesh: positions and triangles only, no attributes or "
+                "polygons");
   st->method.add_to(sub);
   sub->footer(
       "Examples:\n"
       "  meshdenoise denoise noisy.obj -o clean.obj\n"
       "  meshdenoise denoise scan.ply -o out.ply --preset smooth --alpha 6\n"
       "  meshdenoise denoise noisy.off -o out.off --method bnf-local --sigma-s 0.3 --json\n"
+      "Everything in the file but the positions is written through unchanged (colours, texture\n"
+      "coordinates, groups, materials, polygons, unknown PLY data); what the output format cannot\n"
+      "hold is named on stderr.\n"
       "alpha, sigma and the penalty are at unit mean edge length (scale and resolution\n"
       "independent); --json reports alpha_bbox, the paper's convention (unit bbox diagonal).");
 
@@ -51,7 +60,10 @@ Command register_denoise(CLI::App& parent) {
     check_output_extension(a.output);
 
     ReadReport report;
-    const TriMesh mesh = read_mesh(a.input, &report);
+    MeshData data = read_mesh_data(a.input, &report);
+    print_warnings(a.input, report.notes);
+    const TriMesh mesh{std::move(data.V), std::move(data.F)};
+    const MainParameters p = main_parameters(options, mesh.V, mesh.F);
     DenoiseResult result;
     {
       ProgressDisplay progress(!a.quiet && !a.json);
@@ -59,9 +71,17 @@ Command register_denoise(CLI::App& parent) {
     }
     WriteOptions wo;
     wo.binary = a.binary;
-    write_mesh(a.output, TriMesh{result.V, mesh.F}, wo);
+    if (a.strip) {
+      write_mesh(a.output, TriMesh{result.V, mesh.F}, wo);
+    } else {
+      data.V = result.V;
+      data.F = mesh.F;
+      if (!a.keep_normals) recompute_normals(data);
+      std::vector<std::string> dropped;
+      write_mesh_data(a.output, data, wo, &dropped);
+      print_dropped(a.output, dropped);
+    }
 
-    const MainParameters p = main_parameters(options, mesh.V, mesh.F);
     if (a.json) {
       JsonObject j;
       j.add("method", std::string(method_name(options)));

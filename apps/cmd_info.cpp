@@ -21,14 +21,17 @@ Command register_info(CLI::App& parent) {
   auto a = std::make_shared<InfoArgs>();
   CLI::App* sub = parent.add_subcommand(
       "info", "Print counts, topology defects (boundary, non-manifold and inconsistently oriented "
-              "edges, components, degenerate faces) and sizes of a mesh.");
+              "edges, components, degenerate faces), sizes and the attributes (colours, normals, "
+              "texture coordinates, groups, polygons, other PLY data) of a mesh file.");
   sub->add_option("input", a->input, "Mesh file (.obj, .off, .ply, .stl)")->required();
   sub->add_flag("--json", a->json, "Print one JSON object on stdout");
 
   sub->footer("Example: meshdenoise info mesh.ply --json");
   auto run = [a]() -> int {
     ReadReport report;
-    const TriMesh mesh = read_mesh(a->input, &report);
+    MeshData data = read_mesh_data(a->input, &report);
+    const std::vector<AttributeInfo> attributes = describe_attributes(data);
+    const TriMesh mesh{std::move(data.V), std::move(data.F)};
     const Topology topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
     Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
     const OrientationReport orient = orient_consistently(mesh.V, oriented, topo);
@@ -51,6 +54,17 @@ Command register_info(CLI::App& parent) {
           .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
           .add("bbox_diagonal", diagonal);
+      JsonObject attrs;
+      for (const AttributeInfo& at : attributes) {
+        JsonObject one;
+        one.add("type", at.type).add("count", static_cast<std::uint64_t>(at.count));
+        attrs.add(at.name, one);
+      }
+      j.add("attributes", attrs);
+      JsonObject notes;
+      for (std::size_t i = 0; i < report.notes.size(); ++i)
+        notes.add(std::to_string(i), report.notes[i]);
+      j.add("notes", notes);
       print_json(j);
     } else {
       std::cout << a->input << ": " << report.format << (report.binary ? " (binary)" : "") << "\n"
@@ -68,7 +82,16 @@ Command register_info(CLI::App& parent) {
       if (report.format == "stl")
         std::cout << "  welded vertices         " << report.welded_vertices << "\n";
       std::cout << "  mean edge length        " << fmt(edge, 6) << "\n"
-                << "  bbox diagonal           " << fmt(diagonal, 6) << std::endl;
+                << "  bbox diagonal           " << fmt(diagonal, 6) << "\n";
+      if (attributes.empty()) {
+        std::cout << "  attributes              none (positions and faces only)\n";
+      } else {
+        std::cout << "  attributes\n";
+        for (const AttributeInfo& at : attributes)
+          std::cout << "    " << at.name << ": " << at.type << ", " << at.count << "\n";
+      }
+      for (const std::string& n : report.notes) std::cout << "  not kept: " << n << "\n";
+      std::cout << std::flush;
     }
     return 0;
   };

@@ -62,12 +62,19 @@ Command register_noise(CLI::App& parent) {
     validate_as_usage([&] { options.validate(); });
     check_output_extension(a->output);
 
-    const TriMesh mesh = read_mesh(a->input);
+    ReadReport report;
+    MeshData data = read_mesh_data(a->input, &report);
+    print_warnings(a->input, report.notes);
+    const TriMesh mesh{data.V, data.F};
     const double edge = mean_edge_length(mesh.V, mesh.F);
-    TriMesh noisy{add_noise(mesh.V, mesh.F, options), mesh.F};
+    // Only the positions change: attributes and polygons go through, stored normals recomputed.
+    data.V = add_noise(mesh.V, mesh.F, options);
+    recompute_normals(data);
     WriteOptions wo;
     wo.binary = a->binary;
-    write_mesh(a->output, noisy, wo);
+    std::vector<std::string> dropped;
+    write_mesh_data(a->output, data, wo, &dropped);
+    print_dropped(a->output, dropped);
 
     if (a->json) {
       JsonObject j;

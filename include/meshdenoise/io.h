@@ -1,9 +1,12 @@
 // Mesh file I/O: OBJ, OFF, PLY (ascii and binary), STL (ascii and binary). Format by extension.
+// One single-pass reader per format; docs/io.md lists what each keeps and its measured speed.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/mesh_data.h"
 
 namespace meshdenoise {
 
@@ -14,6 +17,9 @@ struct ReadReport {
   int polygons_read = 0;    ///< faces in the file, before triangulation
   int non_triangles = 0;    ///< polygons with more than three corners (fan-triangulated)
   int welded_vertices = 0;  ///< STL only: coincident corners merged into one vertex
+  /// What the file held that the reader did not keep, one phrase each (e.g. "OFF face colors:
+  /// only some faces have them"). Empty for most files.
+  std::vector<std::string> notes;
 };
 
 /// Reads a triangle mesh; the format comes from the extension (.obj .off .ply .stl, any case).
@@ -38,6 +44,10 @@ struct ReadReport {
 /// file size: no allocation is sized by a count the file states before that count is checked.
 TriMesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
+/// Reads everything the file holds (see MeshData): the same V and F as read_mesh(), the original
+/// polygons, and the attributes the format carries. Same errors and guarantees as read_mesh().
+MeshData read_mesh_data(const std::string& path, ReadReport* report = nullptr);
+
 struct WriteOptions {
   /// Default false. PLY and STL only (IoError for .obj/.off): write binary instead of ascii.
   /// Binary PLY stores double coordinates (exact) and int indices, little endian. Binary STL
@@ -52,5 +62,18 @@ struct WriteOptions {
 /// complete: on failure nothing is left at `path` (an existing file there is untouched) and the
 /// temporary is removed. Throws IoError naming the file, also for a mesh that fails validate_mesh.
 void write_mesh(const std::string& path, const TriMesh& mesh, const WriteOptions& options = {});
+
+/// Writes everything of `mesh` that the format of `path` can hold, polygons as polygons (STL:
+/// their triangles), atomically like write_mesh(). Binary PLY keeps each attribute's storage type
+/// (positions as position_type). `dropped` (optional) receives what the format could not hold,
+/// as dropped_attributes() names it. Throws IoError naming the file, also for a mesh that fails
+/// validate_mesh_data.
+void write_mesh_data(const std::string& path, const MeshData& mesh,
+                     const WriteOptions& options = {}, std::vector<std::string>* dropped = nullptr);
+
+/// What write_mesh_data(path, mesh, options) leaves out, one phrase each, e.g.
+/// "texture coordinates (STL has none)"; empty when nothing is lost.
+std::vector<std::string> dropped_attributes(const MeshData& mesh, const std::string& path,
+                                            const WriteOptions& options = {});
 
 }  // namespace meshdenoise
