@@ -25,12 +25,13 @@ string_view trim(string_view s) {
   return s;
 }
 
-// `l` and `p` with relative indices made absolute: "l -2 -1" -> "l 5 6".
-std::string absolute_indices(string_view line, long long nv, long long nvt) {
+// `l` and `p` with relative indices made absolute: "l -2 -1" -> "l 5 6". False when a relative
+// index points before the first vertex (or texture vertex).
+bool absolute_indices(string_view line, long long nv, long long nvt, std::string& out) {
   Tokens t{line};
   string_view tok;
   t.next(tok);
-  std::string out(tok);
+  out = std::string(tok);
   while (t.next(tok)) {
     if (tok[0] == '#') {
       out += ' ';
@@ -48,13 +49,15 @@ std::string absolute_indices(string_view line, long long nv, long long nvt) {
       }
       long long i;
       const long long n = k == 0 ? nv : nvt;
-      if (parse_int(parts[k], i) && i < 0 && -i <= n)
+      if (parse_int(parts[k], i) && i < 0) {
+        if (-i > n) return false;
         out += std::to_string(n + i + 1);
-      else
+      } else {
         out += parts[k];
+      }
     }
   }
-  return out;
+  return true;
 }
 
 }  // namespace
@@ -125,8 +128,8 @@ void read_obj(Input& in, MeshData& mesh, ReadReport& report) {
       if (color_cols < 0) color_cols = (n_extra == 3 || n_extra == 4) ? n_extra : 0;
       if (n_extra == 1) note("vertex weights (v x y z w) are not kept");
       if (colors_ok && n_extra != color_cols && (n_extra >= 3 || color_cols > 0)) {
-        note("vertex colors not kept: only some vertices have them (first at " +
-             at_line(line_no).substr(0, at_line(line_no).size() - 2) + ")");
+        note("vertex colors not kept: only some vertices have them (line " +
+             std::to_string(line_no) + ")");
         colors_ok = false;
         colors.clear();
       }
@@ -220,10 +223,14 @@ void read_obj(Input& in, MeshData& mesh, ReadReport& report) {
       while (n < 3 && next() && parse_double(tok, row[n]) == Num::ok) ++n;
       if (n < 3 || next()) drop_nrm(line_no, "'vn' needs 3 finite numbers");
     } else if (kept_statements().count(key)) {
-      std::string text = key == "l" || key == "p"
-                             ? absolute_indices(line, static_cast<long long>(V.rows()),
-                                                static_cast<long long>(VT.rows()))
-                             : std::string(trim(line));
+      std::string text(trim(line));
+      if ((key == "l" || key == "p") &&
+          !absolute_indices(line, static_cast<long long>(V.rows()),
+                            static_cast<long long>(VT.rows()), text)) {
+        note(at_line(line_no) + "'" + std::string(key) +
+             "' statement not kept: a relative index points before the first vertex");
+        continue;
+      }
       mesh.obj_statements.push_back({polys.polygons, V.rows(), std::move(text)});
     } else {
       fail(path, at_line(line_no) + "unknown OBJ statement " + quoted(key));

@@ -235,13 +235,16 @@ void read_off(Input& in, MeshData& mesh, ReadReport& report) {
     uv.move_into(mesh.vertex_texcoords);
     mesh.texcoord_type = ScalarType::float64;
   }
+  // Integer colours are whole numbers 0..255: "-0" is 0.
   if (col && vc.ok && vc.cols > 0) {
     vc.rows.move_into(mesh.vertex_colors, vc.cols);
     mesh.vertex_color_type = vc.integers ? ScalarType::uint8 : ScalarType::float64;
+    if (vc.integers) mesh.vertex_colors.array() += 0.0;
   }
   if (fc.ok && fc.cols > 0) {
     fc.rows.move_into(mesh.face_colors, fc.cols);
     mesh.face_color_type = fc.integers ? ScalarType::uint8 : ScalarType::float64;
+    if (fc.integers) mesh.face_colors.array() += 0.0;
   }
   finish_mesh(path, mesh, polys, report);
 }

@@ -534,10 +534,11 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
       fail(path, at_line(tok_line) +
                      "unexpected data after the last element (are the header counts wrong?)");
   }
-  if (!normals_ok) mesh.vertex_normals.resize(0, 3);
-  if (!uv_ok) mesh.vertex_texcoords.resize(0, 2);
-  if (!colors_ok) mesh.vertex_colors.resize(0, 3);
-  if (!fcolors_ok) mesh.face_colors.resize(0, 3);
+  // Dropped roles: back to empty arrays, as for a file without them.
+  if (!normals_ok) mesh.vertex_normals = Vectors();
+  if (!uv_ok) mesh.vertex_texcoords = TexCoords();
+  if (!colors_ok) mesh.vertex_colors = Colors();
+  if (!fcolors_ok) mesh.face_colors = Colors();
   finish_mesh(path, mesh, polys, report);
 }
 
