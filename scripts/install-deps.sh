@@ -3,7 +3,8 @@
 set -euo pipefail
 pkgs=(build-essential cmake ninja-build pkg-config libeigen3-dev libcgal-dev libcli11-dev
       libsuitesparse-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy
-      libtbb-dev libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core)
+      libtbb-dev libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
+      python3-meshio python3-open3d)  # the last two: interop tests/test_io_tools (skip without)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -31,11 +31,12 @@ struct ReadReport {
 /// STL stores triangle soups: exactly coincident corners are welded into one vertex, numbered in
 /// order of first appearance.
 ///
-/// Read: OBJ `v` and `f` (with `v/vt/vn`, `v//vn` corners, negative relative indices; `l` lines
-/// ignored); ascii OFF and COFF/NOFF/STOFF (extra per-vertex values ignored); PLY ascii,
-/// binary_little_endian and binary_big_endian with float or double x y z and an int or uint list
-/// `vertex_indices` (other properties and elements are skipped); STL ascii and binary. CRLF line
-/// ends are accepted. Not read: binary OFF, 4OFF/nOFF, OBJ `call`.
+/// Read: OBJ (every statement of the specification; `v/vt/vn`, `v//vn`, `v/vt` corners, negative
+/// relative indices); ascii OFF and COFF/NOFF/STOFF; PLY ascii, binary_little_endian and
+/// binary_big_endian with float or double x y z and an int or uint list `vertex_indices` (or
+/// `vertex_index`), any other properties and elements; STL ascii and binary. CRLF line ends are
+/// accepted. Not read: binary OFF, 4OFF/nOFF, SKEL. One pass over the file in large read(2)
+/// chunks; peak memory stays near the size of the arrays returned (docs/io.md).
 ///
 /// Throws IoError naming the file and the problem (with the line or item where it helps) for
 /// anything malformed: missing file, directory, empty file, unknown extension, truncation, header
@@ -50,13 +51,15 @@ MeshData read_mesh_data(const std::string& path, ReadReport* report = nullptr);
 
 struct WriteOptions {
   /// Default false. PLY and STL only (IoError for .obj/.off): write binary instead of ascii.
-  /// Binary PLY stores double coordinates (exact) and int indices, little endian. Binary STL
-  /// stores 32-bit floats by specification, so coordinates are rounded to float precision.
+  /// Binary PLY stores double coordinates (exact; write_mesh_data: the MeshData's position_type)
+  /// and int indices, little endian. Binary STL stores 32-bit floats by specification, so
+  /// coordinates are rounded to float precision.
   bool binary = false;
 };
 
 /// Writes a mesh in the format of the extension (.obj .off .ply .stl, any case). Text formats use
-/// 17 significant digits, so doubles read back bitwise identical; ascii STL too. STL keeps only
+/// the shortest digits that read back to the same double (std::to_chars), so coordinates
+/// round-trip bitwise; ascii STL too. STL keeps only
 /// the triangles' corners (unreferenced vertices are lost, shared ones duplicated per triangle).
 /// The bytes are written to a temporary sibling file, flushed, and renamed onto `path` only when
 /// complete: on failure nothing is left at `path` (an existing file there is untouched) and the
