@@ -399,3 +399,38 @@ TEST_F(IoAttr, InvalidMeshDataIsNotWritten) {
   EXPECT_THROW(write_mesh_data(path("bad.ply"), m), IoError);
   EXPECT_FALSE(fs::exists(path("bad.ply")));
 }
+
+// Files larger than the reader's 4 MiB chunks, and a line longer than a chunk: the chunked input
+// hands out every line whole.
+TEST_F(IoAttr, LargeFilesAndLongLinesCrossReadChunks) {
+  MeshData m;
+  const int n = 150000;
+  m.V.resize(n, 3);
+  for (int i = 0; i < n; ++i) m.V.row(i) << std::sqrt(i + 0.5), -1.0 / (i + 1), i * 1e-7;
+  m.F.resize(n - 2, 3);
+  for (int i = 0; i + 2 < n; ++i) m.F.row(i) << i, i + 1, i + 2;
+  for (const char* name : {"big.obj", "big.ply", "big.off"}) {
+    SCOPED_TRACE(name);
+    write_mesh_data(path(name), m);
+    ASSERT_GT(fs::file_size(path(name)), 4u << 20);
+    const MeshData back = read_mesh_data(path(name));
+    EXPECT_TRUE(same_bits(back.V, m.V));
+    EXPECT_EQ(back.F, m.F);
+  }
+  // One polygon through all vertices: a single line of more than 4 MiB in OFF and OBJ.
+  const int k = 650000;
+  MeshData poly;
+  poly.V.resize(k, 3);
+  for (int i = 0; i < k; ++i) poly.V.row(i) << std::cos(i * 2 * M_PI / k), std::sin(i * 2 * M_PI / k), 0;
+  poly.F.resize(k - 2, 3);
+  for (int i = 0; i + 2 < k; ++i) poly.F.row(i) << 0, i + 1, i + 2;
+  poly.polygon_sizes = {k};
+  for (const char* name : {"poly.off", "poly.obj"}) {
+    SCOPED_TRACE(name);
+    write_mesh_data(path(name), poly);
+    const MeshData back = read_mesh_data(path(name));
+    EXPECT_EQ(back.polygon_sizes, poly.polygon_sizes);
+    EXPECT_EQ(back.F, poly.F);
+    EXPECT_TRUE(same_bits(back.V, poly.V));
+  }
+}
