@@ -434,3 +434,31 @@ TEST_F(IoAttr, LargeFilesAndLongLinesCrossReadChunks) {
     EXPECT_TRUE(same_bits(back.V, poly.V));
   }
 }
+
+// Inputs the fuzzer found whose round trip changed the mesh (now fixed), as plain cases.
+TEST_F(IoAttr, FuzzFoundRoundTripCases) {
+  // A non-finite PLY texture coordinate drops them: empty, as if the file had none.
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                  "property float y\nproperty float z\nproperty float s\nproperty float t\n"
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float v[3][5] = {{0, 0, 0, 0, 0}, {1, 0, 0, NAN, 0}, {0, 1, 0, 1, 1}};
+  for (const auto& row : v)
+    for (float x : row) put(s, x);
+  put(s, std::uint8_t{3});
+  for (int i : {0, 1, 2}) put(s, std::int32_t{i});
+  ReadReport r;
+  MeshData m = read_mesh_data(file("n.ply", s), &r);
+  EXPECT_EQ(m.vertex_texcoords.size(), 0);
+  EXPECT_EQ(m.vertex_texcoords.cols(), 0);
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("texture coordinates not kept"), std::string::npos);
+  // An integer OFF colour "-0" is 0 (written back as 0).
+  m = read_mesh_data(file("z.off", "COFF\n3 1 0\n0 0 0 -0 1 2\n1 0 0 3 4 5\n0 1 0 6 7 8\n3 0 1 2\n"));
+  EXPECT_FALSE(std::signbit(m.vertex_colors(0, 0)));
+  // An OBJ line statement whose relative index points before the first vertex is not kept
+  // (verbatim it would point at other vertices once the file is rewritten).
+  m = read_mesh_data(file("l.obj", "v 0 0 0\nl -4 -1\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl -1 -2\n"), &r);
+  ASSERT_EQ(m.obj_statements.size(), 1u);
+  EXPECT_EQ(m.obj_statements[0].text, "l 3 2");
+  EXPECT_NE(r.notes.at(0).find("line 2: 'l' statement not kept"), std::string::npos) << r.notes[0];
+}
