@@ -135,11 +135,16 @@ Command register_batch(CLI::App& parent) {
         return;
       }
       try {
-        const TriMesh mesh = read_mesh(j.input);
+        // Lossless as `denoise`: attributes and polygons go through, normals are recomputed.
+        MeshData data = read_mesh_data(j.input);
+        const TriMesh mesh{data.V, data.F};
         const DenoiseResult r = denoise(mesh, options);
         WriteOptions wo;
         wo.binary = a.binary;
-        write_mesh(j.output, TriMesh{r.V, mesh.F}, wo);
+        data.V = r.V;
+        recompute_normals(data);
+        std::vector<std::string> dropped;
+        write_mesh_data(j.output, data, wo, &dropped);
         JsonObject record;
         record.add("input", j.input).add("output", j.output).add("method", method);
         if (preset.empty()) record.add_null("preset"); else record.add("preset", preset);
@@ -149,8 +154,10 @@ Command register_batch(CLI::App& parent) {
         const std::string tmp = sidecar + ".tmp";
         { std::ofstream(tmp) << record.str() << "\n"; }
         fs::rename(tmp, sidecar);
+        std::string dropped_text;
+        for (const auto& d : dropped) dropped_text += (dropped_text.empty() ? "" : "; ") + d;
         j.status.add("status", "done").add("iterations", r.iterations).add("residual", r.residual)
-            .add("seconds", r.seconds);
+            .add("seconds", r.seconds).add("dropped", dropped_text);
         report(j, "done     " + j.input + " -> " + j.output + " (" + std::to_string(r.iterations) +
                       " iterations, " + fmt(r.seconds, 3) + " s)");
       } catch (const std::exception& e) {  // per-file failure: reported, the batch goes on
