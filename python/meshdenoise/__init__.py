@@ -180,7 +180,8 @@ def info(V, F=None) -> Dict[str, Any]:
         r = mesh.report
         d = {"file": mesh.path, "format": r["format"], "binary": r["binary"], **d,
              "polygons_read": r["polygons_read"], "non_triangles": r["non_triangles"],
-             "welded_vertices": r["welded_vertices"]}
+             "welded_vertices": r["welded_vertices"], "attributes": r.get("attributes", {}),
+             "notes": r.get("notes", {})}
     return d
 
 
@@ -227,7 +228,8 @@ def read(path) -> Mesh:
                       f"{', '.join(b.type for b in m.cells) or 'none'})")
     F = _np.ascontiguousarray(_np.vstack(faces), dtype=_np.int32)
     report = {"format": "meshio:" + ext.lstrip("."), "binary": False, "polygons_read": polygons,
-              "non_triangles": non_triangles, "welded_vertices": 0}
+              "non_triangles": non_triangles, "welded_vertices": 0,
+              "attributes": {}, "notes": {}}
     return Mesh(V, F, path, report)
 
 

@@ -801,14 +801,24 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
 
 py::tuple py_read(const std::string& path) {
   ReadReport report;
-  TriMesh mesh = without_gil([&] { return read_mesh(path, &report); });
-  py::dict r;
+  MeshData data = without_gil([&] { return read_mesh_data(path, &report); });
+  const std::vector<AttributeInfo> attributes = describe_attributes(data);
+  py::dict r, attrs, notes;
+  for (const AttributeInfo& at : attributes) {
+    py::dict one;
+    one["type"] = at.type;
+    one["count"] = at.count;
+    attrs[py::str(at.name)] = one;
+  }
+  for (std::size_t i = 0; i < report.notes.size(); ++i) notes[py::str(std::to_string(i))] = report.notes[i];
+  r["attributes"] = attrs;  // as `info --json`; Mesh keeps positions and triangles only
+  r["notes"] = notes;
   r["format"] = report.format;
   r["binary"] = report.binary;
   r["polygons_read"] = report.polygons_read;
   r["non_triangles"] = report.non_triangles;
   r["welded_vertices"] = report.welded_vertices;
-  return py::make_tuple(owned(std::move(mesh.V)), owned(std::move(mesh.F)), r);
+  return py::make_tuple(owned(std::move(data.V)), owned(std::move(data.F)), r);
 }
 
 void py_write(const std::string& path, const py::handle& Vobj, const py::handle& Fobj, bool binary) {

@@ -67,7 +67,8 @@ def test_info_has_the_clis_keys(tmp_path, noisy):
     cli = json.loads(run_cli("info", path, "--json").stdout)
     assert md.info(md.read(path)) == cli
     from_arrays = md.info(V, F)
-    reader_keys = {"file", "format", "binary", "polygons_read", "non_triangles", "welded_vertices"}
+    reader_keys = {"file", "format", "binary", "polygons_read", "non_triangles", "welded_vertices",
+                   "attributes", "notes"}
     assert from_arrays == {k: v for k, v in cli.items() if k not in reader_keys}
 
 
