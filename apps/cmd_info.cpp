@@ -1,8 +1,12 @@
-// meshdenoise info IN: what is in a mesh file, and what the reader and topology found in it.
+// meshdenoise info IN: what is in a mesh file, what the reader and topology found in it, and
+// the estimated noise level and feature score (meshdenoise/estimate.h).
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
+#include "meshdenoise/errors.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/topology.h"
 
@@ -21,7 +25,9 @@ Command register_info(CLI::App& parent) {
   auto a = std::make_shared<InfoArgs>();
   CLI::App* sub = parent.add_subcommand(
       "info", "Print counts, topology defects (boundary, non-manifold and inconsistently oriented "
-              "edges, components, degenerate faces) and sizes of a mesh.");
+              "edges, components, degenerate faces) and sizes of a mesh, and estimate its noise "
+              "level (standard deviation along the normals in mean edge lengths, the unit of "
+              "`noise --level`) and feature score (share of edges that stay sharp).");
   sub->add_option("input", a->input, "Mesh file (.obj, .off, .ply, .stl)")->required();
   sub->add_flag("--json", a->json, "Print one JSON object on stdout");
 
@@ -36,6 +42,13 @@ Command register_info(CLI::App& parent) {
     const double edge = mean_edge_length(mesh.V, mesh.F);
     const double diagonal = bounding_box_diagonal(mesh.V, mesh.F);
     const int V = static_cast<int>(mesh.V.rows()), F = static_cast<int>(mesh.F.rows());
+    // A mesh too small to fit (or with a zero mean edge length) has no estimate: null, not a
+    // failure of the whole report.
+    std::optional<MeshEstimate> est;
+    try {
+      est = estimate(mesh.V, mesh.F);
+    } catch (const InvalidMeshError&) {
+    }
 
     if (a->json) {
       JsonObject j;
@@ -51,6 +64,11 @@ Command register_info(CLI::App& parent) {
           .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
           .add("bbox_diagonal", diagonal);
+      if (est) {
+        j.add("noise_level", est->noise_level).add("feature_score", est->feature_score);
+      } else {
+        j.add_null("noise_level").add_null("feature_score");
+      }
       print_json(j);
     } else {
       std::cout << a->input << ": " << report.format << (report.binary ? " (binary)" : "") << "\n"
@@ -68,7 +86,15 @@ Command register_info(CLI::App& parent) {
       if (report.format == "stl")
         std::cout << "  welded vertices         " << report.welded_vertices << "\n";
       std::cout << "  mean edge length        " << fmt(edge, 6) << "\n"
-                << "  bbox diagonal           " << fmt(diagonal, 6) << std::endl;
+                << "  bbox diagonal           " << fmt(diagonal, 6) << "\n";
+      if (est)
+        std::cout << "  noise level             " << fmt(est->noise_level, 3)
+                  << " (std along normals / mean edge length)\n"
+                  << "  feature score           " << fmt(est->feature_score, 3)
+                  << " (share of edges that stay sharp)" << std::endl;
+      else
+        std::cout << "  noise level             n/a (too few vertices with a neighbourhood to fit)"
+                  << std::endl;
     }
     return 0;
   };

@@ -452,9 +452,28 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_NEAR(num(j, "mean_edge_length"), mean, 1e-12);
   EXPECT_NEAR(num(j, "bbox_diagonal"), std::sqrt(30.0), 1e-12);  // vertex 10 not counted
 
+  // Too small for the noise estimate: null, not a failure.
+  EXPECT_EQ(j["noise_level"].type, Json::Null);
+  EXPECT_EQ(j["feature_score"].type, Json::Null);
+
   const CliRun r = run("info " + qpath("defects.obj"));
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("non-manifold"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("noise level             n/a"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoEstimatesNoise) {
+  make_cube_pair(12);  // noise 0.3 along the normals
+  const Json noisy = run_json("info " + qpath("noisy.obj") + " --json");
+  EXPECT_NEAR(num(noisy, "noise_level"), 0.3, 0.06);
+  EXPECT_GT(num(noisy, "feature_score"), 0.02);
+  const Json clean = run_json("info " + qpath("cube.obj") + " --json");
+  EXPECT_LT(num(clean, "noise_level"), 1e-6);
+  EXPECT_GT(num(clean, "feature_score"), 0.02);
+  const CliRun r = run("info " + qpath("noisy.obj"));
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("noise level"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("feature score"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, EvalRejectsMismatchedConnectivity) {

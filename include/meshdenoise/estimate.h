@@ -1,0 +1,59 @@
+// Measuring a mesh before denoising it: the level of its noise and how feature-rich it is.
+// docs/methods/estimate.md describes the method and its measured accuracy.
+#pragma once
+
+#include "meshdenoise/mesh.h"
+
+namespace meshdenoise {
+
+struct EstimateOptions {
+  /// Passes of the light bilateral smoothing of the face normals that separates the sides of
+  /// sharp features for the local fits. The feature score smooths 6 passes more, at a width
+  /// that grows with the estimated noise. Default 4. Range [0, 100].
+  int smoothing_iterations = 4;
+  /// Width of the smoothing's Gaussian on normal differences |n_i - n_j| (unit normals, so in
+  /// [0, 2]). Default 0.4. Range (0, 10].
+  double smoothing_sigma = 0.4;
+  /// Smoothed normals more than this many degrees apart lie on different sides of a sharp feature;
+  /// an edge whose two faces are further apart counts as sharp. Default 30. Range [5, 85].
+  double feature_angle_deg = 30.0;
+
+  /// Throws InvalidParameterError naming the field and its range.
+  void validate() const;
+};
+
+struct MeshEstimate {
+  /// Standard deviation of the noise along the surface normal, in units of the mean edge length
+  /// of the underlying clean mesh: the `level` of add_noise / `meshdenoise noise --level` for
+  /// normal-direction noise. Random-direction noise of level k reads k / sqrt(3), the standard
+  /// deviation of its normal component (about 10 % less at k = 0.8). 0 for a clean, smooth or
+  /// piecewise flat mesh; detail finer than two rings of edges reads as noise.
+  double noise_level = 0;
+  /// The same standard deviation in the mesh's length unit.
+  double noise_std = 0;
+  /// Estimated mean edge length of the clean mesh (mesh units), the unit of noise_level: the
+  /// edges projected onto smoothed tangent planes, which removes the lengthening by normal noise,
+  /// corrected for the lengthening by tangential noise when the residuals look like
+  /// random-direction noise.
+  double mean_edge_length = 0;
+  /// mean_edge_length(V, F) of the input as given (mesh units).
+  double input_mean_edge_length = 0;
+  /// How feature-rich the shape is: the share in [0, 1] of the interior edges whose two faces'
+  /// normals stay more than feature_angle_deg apart after a feature-preserving smoothing that
+  /// widens with the noise. Clean CAD parts read 0.01-0.08, smooth organic shapes 0-0.01, but
+  /// organic detail at the mesh's resolution reads like CAD and noise above 0.5 adds 0.1-0.2
+  /// everywhere (docs/methods/estimate.md), so there is no cad/smooth class.
+  double feature_score = 0;
+  /// Vertices whose local fit entered the noise estimate (the others have fewer than five
+  /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
+  int samples = 0;
+};
+
+/// Estimates noise level and feature score of (V, F) in time linear in its size. Works on open,
+/// multi-component, non-manifold and inconsistently oriented meshes; invariant under uniform
+/// scaling and rigid motion. Throws InvalidParameterError for bad options, InvalidMeshError for
+/// an invalid mesh (validate_mesh), a zero mean edge length, or when no vertex has a
+/// neighbourhood to fit (fewer than five usable neighbours everywhere: a mesh too small to tell).
+MeshEstimate estimate(const Vertices& V, const Faces& F, const EstimateOptions& options = {});
+
+}  // namespace meshdenoise

@@ -1,0 +1,500 @@
+#include "meshdenoise/estimate.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "meshdenoise/errors.h"
+#include "meshdenoise/topology.h"
+
+namespace meshdenoise {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Passes of uniform 1-ring averaging of the vertex normals that give the fits' frames. A frame
+// computed from the ring's own noisy faces is correlated with their noise and makes the
+// residuals read low (by 6 % at level 0.8 with the bilateral normals); averaging wider fixes it.
+constexpr int kFramePasses = 8;
+// Width of the Gaussian weight of a ring point, relative to the RMS distance of the ring's
+// points from the centre: fits local detail better than uniform weights (a clean bunny reads
+// 0.028 instead of 0.032) at the price of more variance, which the hat value accounts for.
+constexpr double kWeightWidth = 0.7;
+// A one-sided fit replaces the whole-ring fit when the ring's residual variance exceeds this
+// many times the noise variance: a feature the fit cannot follow (noise alone exceeds it at a few
+// per cent of the vertices, where the side fit is then an equally good fit). 3 let features
+// through at level 0.2-0.5 (CAD read 5-10 % high), 1.5 picks sides by chance at 0.8.
+constexpr double kFeatureVariance = 2.0;
+// Extra smoothing passes of the normals for the feature score (see there).
+constexpr int kFeaturePasses = 6;
+// Residuals beyond this many standard deviations are outliers to the scale estimate.
+constexpr double kTrim = 5.0;
+// Excess kurtosis of g u, g ~ N(0, 1), u ~ U(-1, 1): the normal component of random-direction
+// noise (E g^4 E u^4 / (E g^2 E u^2)^2 - 3 = 3 (1/5) / (1/9) - 3).
+constexpr double kRandomKurtosis = 2.4;
+// Excess kurtosis below this reads as no tangential noise (see the estimate).
+constexpr double kKurtosisMargin = 0.5;
+
+// Faces sharing a vertex with each face (itself included), CSR, weighted by area times the number
+// of shared vertices: the face itself counts 3, edge neighbours 2, vertex neighbours 1.
+struct FaceRing {
+  std::vector<int> offsets, faces;
+  std::vector<double> weights;
+};
+
+FaceRing face_ring(const Faces& F, const Eigen::VectorXd& A, const Topology& topo) {
+  const int nf = static_cast<int>(F.rows());
+  FaceRing r;
+  r.offsets.assign(static_cast<size_t>(nf) + 1, 0);
+  r.faces.reserve(static_cast<size_t>(nf) * 13);
+  r.weights.reserve(static_cast<size_t>(nf) * 13);
+  std::vector<int> slot(static_cast<size_t>(nf), -1);  // position of g in f's list, or -1
+  for (int f = 0; f < nf; ++f) {
+    const size_t begin = r.faces.size();
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      for (int q = topo.vertex_face_offsets[v]; q < topo.vertex_face_offsets[v + 1]; ++q) {
+        const int g = topo.vertex_faces[q];
+        if (slot[g] < 0) {
+          slot[g] = static_cast<int>(r.faces.size());
+          r.faces.push_back(g);
+          r.weights.push_back(0);
+        }
+        r.weights[static_cast<size_t>(slot[g])] += A(g);
+      }
+    }
+    for (size_t p = begin; p < r.faces.size(); ++p) slot[r.faces[p]] = -1;
+    r.offsets[f + 1] = static_cast<int>(r.faces.size());
+  }
+  return r;
+}
+
+// Bilateral smoothing of unit face normals over the face ring (ring weight times a Gaussian of
+// width sigma on |n_f - n_g|). The normals must be consistently oriented. The Gaussian
+// exp((n_f . n_g - 1) / sigma^2) is tabulated over the dot product: exp() was a third of the
+// estimate's time; linear interpolation on 4096 steps is within 1e-5 of it.
+Vectors smooth_face_normals(Vectors M, const FaceRing& ring, int iterations, double sigma) {
+  const int nf = static_cast<int>(M.rows());
+  constexpr int steps = 4096;
+  std::vector<double> table(steps + 2);
+  for (int k = 0; k <= steps + 1; ++k)
+    table[static_cast<size_t>(k)] = std::exp((2.0 * k / steps - 2) / (sigma * sigma));
+  Vectors next(nf, 3);
+  for (int it = 0; it < iterations; ++it) {
+#pragma omp parallel for schedule(static)
+    for (int f = 0; f < nf; ++f) {
+      const Eigen::RowVector3d m = M.row(f);
+      if (m.squaredNorm() == 0) {
+        next.row(f).setZero();
+        continue;
+      }
+      Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+      for (int p = ring.offsets[f]; p < ring.offsets[f + 1]; ++p) {
+        const Eigen::RowVector3d n = M.row(ring.faces[p]);
+        const double x = std::clamp((m.dot(n) + 1) * (steps / 2.0), 0.0, double{steps});
+        const int k = static_cast<int>(x);
+        sum += (ring.weights[p] * (table[k] + (x - k) * (table[k + 1] - table[k]))) * n;
+      }
+      const double len = sum.norm();
+      next.row(f) = len > 0 ? Eigen::RowVector3d(sum / len) : m;
+    }
+    std::swap(M, next);
+  }
+  return M;
+}
+
+// Uniform averaging of unit vertex normals over the edge neighbours, `passes` times.
+Vectors smooth_vertex_normals(Vectors N, const Topology& topo, int passes) {
+  const int nv = static_cast<int>(N.rows());
+  std::vector<int> offsets(static_cast<size_t>(nv) + 1, 0), adjacent;
+  for (int e = 0; e < topo.num_edges(); ++e)
+    if (topo.edges(e, 0) != topo.edges(e, 1)) {
+      ++offsets[static_cast<size_t>(topo.edges(e, 0)) + 1];
+      ++offsets[static_cast<size_t>(topo.edges(e, 1)) + 1];
+    }
+  for (int v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
+  adjacent.resize(static_cast<size_t>(offsets[nv]));
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
+    if (a == b) continue;
+    adjacent[static_cast<size_t>(fill[a]++)] = b;
+    adjacent[static_cast<size_t>(fill[b]++)] = a;
+  }
+  Vectors next(nv, 3);
+  for (int it = 0; it < passes; ++it) {
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < nv; ++v) {
+      Eigen::RowVector3d sum = N.row(v);
+      for (int q = offsets[v]; q < offsets[v + 1]; ++q) sum += N.row(adjacent[q]);
+      const double len = sum.norm();
+      next.row(v) = len > 0 ? Eigen::RowVector3d(sum / len) : Eigen::RowVector3d::Zero();
+    }
+    std::swap(N, next);
+  }
+  return N;
+}
+
+struct Fit {
+  bool ok = false;
+  double z = 0;         // residual of the centre / sqrt(1 + H00), units of the input mean edge
+  double var = 0;       // residual variance of the fitted points, same units squared
+  double kurtosis = 0;  // (1 + sum a^4) / (1 + sum a^2)^2, a the centre's hat row (see below)
+  double own = 0;       // 1 / (1 + sum a^2): share of the centre's own noise in z's variance
+};
+
+struct FitScratch {
+  std::vector<std::array<double, 4>> points;  // u, v, h, weight (capacity reused across fits)
+};
+
+template <int P>
+Eigen::Matrix<double, P, 1> basis(double u, double v) {
+  Eigen::Matrix<double, P, 1> x;
+  if constexpr (P == 10) x << 1, u, v, u * u, u * v, v * v, u * u * u, u * u * v, u * v * v, v * v * v;
+  else if constexpr (P == 6) x << 1, u, v, u * u, u * v, v * v;
+  else x << 1, u, v;
+  return x;
+}
+
+// Weighted least-squares height field h(u, v) over the plane through p normal to n, fitted to
+// the ring points only: the centre's offset from it is the residual r = h_p - sum_j a_j h_j, so
+// Var(r) = sigma^2 (1 + sum a_j^2) for independent noise of deviation sigma along n, whatever the
+// ring's size, shape and weights; z = r / sqrt(1 + sum a^2) has deviation sigma. Linear terms
+// make the residual insensitive to a tilted frame. P = 10 cubic, 6 quadric, 3 plane.
+template <int P>
+Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
+               const Eigen::RowVector3d& n, double L, FitScratch& s) {
+  using Vec = Eigen::Matrix<double, P, 1>;
+  using Mat = Eigen::Matrix<double, P, P>;
+  const Eigen::RowVector3d t1 =
+      (std::abs(n(0)) < 0.6 ? Eigen::RowVector3d(1, 0, 0) : Eigen::RowVector3d(0, 1, 0))
+          .cross(n)
+          .normalized();
+  const Eigen::RowVector3d t2 = n.cross(t1);
+  auto& pts = s.points;
+  pts.clear();
+  double r2 = 0;
+  for (const int j : ring) {
+    const Eigen::RowVector3d d = (V.row(j) - p) / L;
+    const double u = d.dot(t1), v = d.dot(t2);
+    pts.push_back({u, v, d.dot(n), 0.0});
+    r2 += u * u + v * v;
+  }
+  const double width2 = kWeightWidth * kWeightWidth * r2 / static_cast<double>(pts.size());
+  if (!(width2 > 0)) return {};
+  Mat G = Mat::Zero();
+  Vec b = Vec::Zero();
+  for (auto& q : pts) {
+    q[3] = std::exp(-(q[0] * q[0] + q[1] * q[1]) / (2 * width2));
+    const Vec x = basis<P>(q[0], q[1]);
+    G.template selfadjointView<Eigen::Lower>().rankUpdate(x, q[3]);
+    b += (q[3] * q[2]) * x;
+  }
+  const Eigen::LDLT<Mat, Eigen::Lower> ldlt(G);
+  const Vec D = ldlt.vectorD();
+  if (ldlt.info() != Eigen::Success || !(D.minCoeff() > 1e-9 * D.cwiseAbs().maxCoeff())) return {};
+  const Vec beta = ldlt.solve(b);
+  const Vec g = ldlt.solve(Vec::Unit(0));  // the centre's hat row: a_j = w_j g . x_j
+  double a2 = 0, a4 = 0, rss = 0, sw = 0, sw2 = 0;
+  for (const auto& q : pts) {
+    const Vec x = basis<P>(q[0], q[1]);
+    const double a = q[3] * g.dot(x), r = q[2] - beta.dot(x);
+    a2 += a * a;
+    a4 += a * a * a * a;
+    rss += q[3] * r * r;
+    sw += q[3];
+    sw2 += q[3] * q[3];
+  }
+  const double neff = sw * sw / sw2;  // effective number of points
+  Fit fit;
+  fit.ok = true;
+  fit.z = -beta(0) / std::sqrt(1 + a2);
+  fit.var = neff > P + 0.5 ? rss / sw * neff / (neff - P) : 0;
+  fit.kurtosis = (1 + a4) / ((1 + a2) * (1 + a2));
+  fit.own = 1 / (1 + a2);
+  return fit;
+}
+
+Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
+               const Eigen::RowVector3d& n, double L, FitScratch& scratch) {
+  if (ring.size() >= 16) return fit_height<10>(V, ring, p, n, L, scratch);
+  if (ring.size() >= 10) return fit_height<6>(V, ring, p, n, L, scratch);
+  if (ring.size() >= 5) return fit_height<3>(V, ring, p, n, L, scratch);
+  return {};
+}
+
+// Robust standard deviation of zero-mean samples: RMS of those within kTrim deviations,
+// iterated from the MAD, corrected for the Gaussian's trimmed tails. Unlike the MAD it is right
+// for the heavier-tailed normal component of random-direction noise too (the MAD reads 17 % low).
+double robust_scale(const std::vector<double>& z) {
+  std::vector<double> a(z.size());
+  for (size_t i = 0; i < z.size(); ++i) a[i] = std::abs(z[i]);
+  const auto mid = a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2);
+  std::nth_element(a.begin(), mid, a.end());
+  double s = 1.482602218505602 * *mid;
+  const double c = kTrim;
+  const double kept_variance = 1 - 2 * c * std::exp(-c * c / 2) / std::sqrt(2 * kPi) /
+                                       std::erf(c / std::numbers::sqrt2);
+  for (int it = 0; it < 50 && s > 0; ++it) {
+    double sum = 0;
+    long long n = 0;
+    for (const double x : z)
+      if (std::abs(x) < c * s) {
+        sum += x * x;
+        ++n;
+      }
+    const double next = std::sqrt(sum / static_cast<double>(n) / kept_variance);
+    const bool done = std::abs(next - s) <= 1e-9 * s;
+    s = next;
+    if (done) break;
+  }
+  return s;
+}
+
+// E |(1, 0) + sqrt(2) k (Z1, Z2)|, Z ~ N(0, I): the mean length, in units of the clean edge, of
+// an edge whose two ends move tangentially by independent Gaussians of deviation k per axis.
+// Gauss-Hermite quadrature, 40 x 40 nodes (from the Golub-Welsch eigenproblem).
+double tangential_inflation(double k) {
+  static const auto rule = [] {
+    constexpr int n = 40;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 1; i < n; ++i) J(i, i - 1) = J(i - 1, i) = std::sqrt(i / 2.0);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(J);
+    std::vector<std::array<double, 2>> r(n);  // node x_i, weight w_i / sqrt(pi)
+    for (int i = 0; i < n; ++i)
+      r[static_cast<size_t>(i)] = {es.eigenvalues()(i), es.eigenvectors()(0, i) * es.eigenvectors()(0, i)};
+    return r;
+  }();
+  if (!(k > 0)) return 1;
+  double sum = 0;
+  for (const auto& [x, wx] : rule)
+    for (const auto& [y, wy] : rule) {  // Z = sqrt(2) x, so sqrt(2) k Z = 2 k x
+      sum += wx * wy * std::hypot(1 + 2 * k * x, 2 * k * y);
+    }
+  return sum;
+}
+
+}  // namespace
+
+void EstimateOptions::validate() const {
+  if (smoothing_iterations < 0 || smoothing_iterations > 100)
+    throw InvalidParameterError("smoothing_iterations = " + std::to_string(smoothing_iterations) +
+                                " is out of range [0, 100]");
+  if (!(smoothing_sigma > 0 && smoothing_sigma <= 10))
+    throw InvalidParameterError("smoothing_sigma = " + std::to_string(smoothing_sigma) +
+                                " is out of range (0, 10]");
+  if (!(feature_angle_deg >= 5 && feature_angle_deg <= 85))
+    throw InvalidParameterError("feature_angle_deg = " + std::to_string(feature_angle_deg) +
+                                " is out of range [5, 85]");
+}
+
+MeshEstimate estimate(const Vertices& V, const Faces& F, const EstimateOptions& options) {
+  options.validate();
+  validate_mesh(TriMesh{V, F});
+  const double L = mean_edge_length(V, F);
+  if (!(L > 0)) throw InvalidMeshError("estimate: the mesh's mean edge length is zero");
+  const int nv = static_cast<int>(V.rows());
+  const Topology topo = build_topology(F, nv);
+
+  // Consistent orientation (a copy, only for the normals): aligning signs locally instead turns
+  // heavy noise into a swirl of normals.
+  Faces Fo = F;
+  orient_consistently(V, Fo, topo);
+  const Eigen::VectorXd A = face_areas(V, Fo);
+  const FaceRing face_rings = face_ring(Fo, A, topo);
+  const Vectors M = smooth_face_normals(face_normals(V, Fo), face_rings,
+                                        options.smoothing_iterations, options.smoothing_sigma);
+  const Vectors frame = smooth_vertex_normals(vertex_normals(V, Fo), topo, kFramePasses);
+  const double cos_side = std::cos(options.feature_angle_deg * kPi / 180);
+  const double cos_same = std::cos(0.5 * options.feature_angle_deg * kPi / 180);
+
+  // Per vertex: a fit over the whole 2-ring and, where the smoothed normals split the ring into
+  // sides of a sharp feature, one over the side that most of the ring shares.
+  struct VertexFits {
+    Fit full, side;
+  };
+  std::vector<VertexFits> fits(static_cast<size_t>(nv));
+#pragma omp parallel
+  {
+    std::vector<int> mark(static_cast<size_t>(nv), -1);
+    std::vector<int> ring, side;
+    std::vector<Eigen::RowVector3d> candidates;
+    FitScratch scratch;
+    // Does a face around j have a smoothed normal within the feature angle of c?
+    const auto on_side = [&](int j, const Eigen::RowVector3d& c) {
+      for (int p = topo.vertex_face_offsets[j]; p < topo.vertex_face_offsets[j + 1]; ++p)
+        if (M.row(topo.vertex_faces[p]).dot(c) > cos_side) return true;
+      return false;
+    };
+#pragma omp for schedule(dynamic, 256)
+    for (int i = 0; i < nv; ++i) {
+      const int b0 = topo.vertex_face_offsets[i], b1 = topo.vertex_face_offsets[i + 1];
+      if (b0 == b1 || frame.row(i).squaredNorm() == 0) continue;
+      ring.clear();
+      mark[i] = i;
+      const auto add_faces_of = [&](int v) {
+        for (int q = topo.vertex_face_offsets[v]; q < topo.vertex_face_offsets[v + 1]; ++q)
+          for (int k = 0; k < 3; ++k) {
+            const int w = F(topo.vertex_faces[q], k);
+            if (mark[w] != i) {
+              mark[w] = i;
+              ring.push_back(w);
+            }
+          }
+      };
+      add_faces_of(i);
+      const size_t one_ring = ring.size();
+      for (size_t r = 0; r < one_ring; ++r) add_faces_of(ring[r]);
+
+      VertexFits& out = fits[static_cast<size_t>(i)];
+      out.full = fit_height(V, ring, V.row(i), frame.row(i), L, scratch);
+      if (!out.full.ok) continue;
+
+      candidates.clear();
+      size_t best = 0;
+      Eigen::RowVector3d best_normal = Eigen::RowVector3d::Zero();
+      for (int q = b0; q < b1; ++q) {
+        const Eigen::RowVector3d c = M.row(topo.vertex_faces[q]);
+        if (c.squaredNorm() == 0) continue;
+        bool seen = false;
+        for (const auto& d : candidates) seen = seen || c.dot(d) > cos_same;
+        if (seen) continue;
+        candidates.push_back(c);
+        size_t support = 0;
+        for (const int j : ring) support += on_side(j, c);
+        if (support > best) {
+          best = support;
+          best_normal = c;
+        }
+      }
+      if (best < 5 || best == ring.size()) continue;
+      side.clear();
+      for (const int j : ring)
+        if (on_side(j, best_normal)) side.push_back(j);
+      out.side = fit_height(V, side, V.row(i), best_normal, L, scratch);
+    }
+  }
+
+  // Noise deviation s (units of L) and the sides, consistently: a vertex uses its side fit when
+  // the whole ring fits worse than noise of deviation s explains. Starts from the side fits
+  // everywhere (the smallest s) and raises s until the choice no longer changes.
+  std::vector<char> sided(static_cast<size_t>(nv), 0);
+  std::vector<double> z;
+  const auto collect = [&](double s, bool all_sides) {
+    z.clear();
+    for (int i = 0; i < nv; ++i) {
+      const VertexFits& f = fits[static_cast<size_t>(i)];
+      if (!f.full.ok) continue;
+      const bool use_side = f.side.ok && f.side.var < f.full.var &&
+                            (all_sides || f.full.var > kFeatureVariance * s * s);
+      sided[static_cast<size_t>(i)] = use_side;
+      z.push_back(use_side ? f.side.z : f.full.z);
+    }
+  };
+  collect(0, true);
+  if (z.empty())
+    throw InvalidMeshError("estimate: no vertex has five neighbours to fit (mesh too small)");
+  double s = robust_scale(z);
+  for (int it = 0; it < 50; ++it) {
+    collect(s, false);
+    const double next = robust_scale(z);
+    const bool done = next == s;
+    s = next;
+    if (done) break;
+  }
+
+  // Share of tangential noise: the excess kurtosis of the residuals against that of pure
+  // random-direction noise (whose tangential deviation equals its normal one). Gaussian noise
+  // along the normals has none; features, detail and fits that fail where the noise exceeds the
+  // local edge length add some (up to 0.8 at level 0.8), hence the margin.
+  double tangential = 0;
+  if (s > 0) {
+    double m2 = 0, m4 = 0, expected = 0;
+    long long n = 0;
+    size_t k = 0;
+    for (int i = 0; i < nv; ++i) {
+      const VertexFits& f = fits[static_cast<size_t>(i)];
+      if (!f.full.ok) continue;
+      const double x = z[k++];
+      if (std::abs(x) >= kTrim * s) continue;
+      m2 += x * x;
+      m4 += x * x * x * x;
+      expected += kRandomKurtosis * (sided[static_cast<size_t>(i)] ? f.side.kurtosis : f.full.kurtosis);
+      ++n;
+    }
+    m2 /= static_cast<double>(n);
+    m4 /= static_cast<double>(n);
+    expected /= static_cast<double>(n);
+    tangential = std::clamp((m4 / (m2 * m2) - 3 - kKurtosisMargin) / (expected - kKurtosisMargin),
+                            0.0, 1.0);
+  }
+
+  // Clean mean edge length: every edge projected onto the tangent planes of the frame normals
+  // at its ends, keeping the longer projection (at a crease the edge along it lies in both),
+  // which removes normal noise; then the lengthening by tangential noise of deviation
+  // sqrt(tangential) s is inverted (l tangential_inflation(tau / l) increases with l). The side
+  // fits' normals would keep more of the edges beside a crease (the frames are blurred there and
+  // shorten a clean CAD mesh's edges by 2-3 %) but carry the noise at level 0.5 and above.
+  double sum = 0;
+  long long count = 0;
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
+    if (a == b) continue;
+    const Eigen::RowVector3d d = V.row(b) - V.row(a);
+    double len = 0;
+    bool any = false;
+    for (const int w : {a, b}) {
+      const Eigen::RowVector3d t = frame.row(w);
+      if (t.squaredNorm() == 0) continue;
+      len = std::max(len, (d - d.dot(t) * t).norm());
+      any = true;
+    }
+    sum += any ? len : d.norm();
+    ++count;
+  }
+  const double projected = sum / static_cast<double>(count);
+  // Tangential noise beyond half an edge would fold most triangles (random-direction noise of
+  // level 0.8 has 0.37); larger values come from a misread kurtosis and are capped.
+  const double tau = std::min(std::sqrt(tangential) * s * L, 0.5 * projected);
+  double clean_edge = projected;
+  if (tau > 0) {
+    double lo = 0, hi = projected;
+    for (int it = 0; it < 60; ++it) {
+      const double l = 0.5 * (lo + hi);
+      (l * tangential_inflation(tau / l) > projected ? hi : lo) = l;
+    }
+    clean_edge = 0.5 * (lo + hi);
+  }
+
+  MeshEstimate out;
+  out.input_mean_edge_length = L;
+  out.samples = static_cast<int>(z.size());
+  out.noise_std = s * L;
+  out.mean_edge_length = clean_edge;
+  out.noise_level = out.noise_std / clean_edge;
+
+  // Feature score: interior edges whose normals stay apart after more smoothing, wider with the
+  // noise so that noise does not read as features: kFeaturePasses more passes at width
+  // smoothing_sigma up to level 0.2, growing linearly to 1.5 x at level 0.5 and beyond.
+  const double widen = 1 + 0.5 * std::clamp((out.noise_level - 0.2) / 0.3, 0.0, 1.0);
+  const Vectors Mf = smooth_face_normals(M, face_rings, kFeaturePasses,
+                                         widen * options.smoothing_sigma);
+  int interior = 0, sharp = 0;
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    if (topo.edge_valence(e) != 2) continue;
+    const int f = topo.edge_faces[topo.edge_face_offsets[e]];
+    const int g = topo.edge_faces[topo.edge_face_offsets[e] + 1];
+    if (Mf.row(f).squaredNorm() == 0 || Mf.row(g).squaredNorm() == 0) continue;
+    ++interior;
+    if (Mf.row(f).dot(Mf.row(g)) < cos_side) ++sharp;
+  }
+  out.feature_score = interior ? static_cast<double>(sharp) / interior : 0.0;
+  return out;
+}
+
+}  // namespace meshdenoise
