@@ -316,10 +316,18 @@ int main(int argc, char** argv) {
       std::printf("| estimate: %s%s | %lld | %.3f |\n", name.c_str(),
                   level ? (", subdivided x" + std::to_string(level)).c_str() : "",
                   static_cast<long long>(base.F.rows()), t);
-      if (level == 0 && have_data) {
-        const double d = median3([&] { (void)denoise(base, AsoOptions::preset("smooth")); });
-        std::printf("| denoise (ASO, preset smooth): %s | %lld | %.3f |\n", name.c_str(),
-                    static_cast<long long>(base.F.rows()), d);
+      if (have_data && level != 1) {  // the large one once: it takes a minute
+        const auto run = [&] { (void)denoise(base, AsoOptions::preset("smooth")); };
+        double d = 0;
+        if (level == 0) {
+          d = median3(run);
+        } else {
+          const auto t0 = Clock::now();
+          run();
+          d = seconds(t0);
+        }
+        std::printf("| denoise (ASO, preset smooth)%s: same mesh | %lld | %.3f |\n",
+                    level ? ", 1 run" : "", static_cast<long long>(base.F.rows()), d);
       }
       if (level < 2) base = subdivide(base);
     }

@@ -40,7 +40,7 @@ struct MeshEstimate {
   double input_mean_edge_length = 0;
   /// How feature-rich the shape is: the share in [0, 1] of the interior edges whose two faces'
   /// normals stay more than feature_angle_deg apart after a feature-preserving smoothing that
-  /// widens with the noise. Clean CAD parts read 0.01-0.08, smooth organic shapes 0-0.01, but
+  /// widens with the noise. Clean CAD parts read 0.01-0.1, smooth organic shapes 0-0.015, but
   /// organic detail at the mesh's resolution reads like CAD and noise above 0.5 adds 0.1-0.2
   /// everywhere (docs/methods/estimate.md), so there is no cad/smooth class.
   double feature_score = 0;
