@@ -26,6 +26,7 @@
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/methods.h"
 #include "meshdenoise/metrics.h"
@@ -771,10 +772,15 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     OrientationReport orient;
     int degenerate = 0;
     double edge = 0, diagonal = 0;
+    std::optional<MeshEstimate> est;  // none for a mesh too small to fit, as in the CLI
   };
   const Out o = without_gil([&] {
     validate_mesh(mesh);
     Out x;
+    try {
+      x.est = estimate(mesh.V, mesh.F);
+    } catch (const InvalidMeshError&) {
+    }
     x.topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
     Faces oriented = mesh.F;
     x.orient = orient_consistently(mesh.V, oriented, x.topo);
@@ -796,6 +802,8 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
   d["mean_edge_length"] = o.edge;
   d["bbox_diagonal"] = o.diagonal;
+  d["noise_level"] = o.est ? py::object(py::float_(o.est->noise_level)) : py::object(py::none());
+  d["feature_score"] = o.est ? py::object(py::float_(o.est->feature_score)) : py::object(py::none());
   return d;
 }
 
