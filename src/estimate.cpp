@@ -19,7 +19,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // Passes of uniform 1-ring averaging of the vertex normals that give the fits' frames. A frame
 // computed from the ring's own noisy faces is correlated with their noise and makes the
-// residuals read low (by 6 % at level 0.8 with the bilateral normals); averaging wider fixes it.
+// residuals read low (by 7 % at level 0.8 with the bilateral normals); averaging wider fixes it.
 constexpr int kFramePasses = 8;
 // Width of the Gaussian weight of a ring point, relative to the RMS distance of the ring's
 // points from the centre: fits local detail better than uniform weights (a clean bunny reads
@@ -28,7 +28,7 @@ constexpr double kWeightWidth = 0.7;
 // A one-sided fit replaces the whole-ring fit when the ring's residual variance exceeds this
 // many times the noise variance: a feature the fit cannot follow (noise alone exceeds it at a few
 // per cent of the vertices, where the side fit is then an equally good fit). 3 let features
-// through at level 0.2-0.5 (CAD read 5-10 % high), 1.5 picks sides by chance at 0.8.
+// through at level 0.2-0.5 (CAD read 5-10 % high).
 constexpr double kFeatureVariance = 2.0;
 // Extra smoothing passes of the normals for the feature score (see there).
 constexpr int kFeaturePasses = 6;
@@ -145,7 +145,6 @@ struct Fit {
   double z = 0;         // residual of the centre / sqrt(1 + H00), units of the input mean edge
   double var = 0;       // residual variance of the fitted points, same units squared
   double kurtosis = 0;  // (1 + sum a^4) / (1 + sum a^2)^2, a the centre's hat row (see below)
-  double own = 0;       // 1 / (1 + sum a^2): share of the centre's own noise in z's variance
 };
 
 struct FitScratch {
@@ -216,7 +215,6 @@ Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::Row
   fit.z = -beta(0) / std::sqrt(1 + a2);
   fit.var = neff > P + 0.5 ? rss / sw * neff / (neff - P) : 0;
   fit.kurtosis = (1 + a4) / ((1 + a2) * (1 + a2));
-  fit.own = 1 / (1 + a2);
   return fit;
 }
 
