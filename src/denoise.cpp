@@ -42,17 +42,20 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
   validate_mesh(mesh);
   validate(options);
   const detail::Timer total;
+  detail::Timer clock;
   DenoiseResult result;
 
   // Filters need consistent winding; the result keeps the caller's F.
   Faces F = mesh.F;
   const int nv = static_cast<int>(mesh.V.rows());
   Topology topo = build_topology(F, nv);
+  result.profile.add_seconds("topology", clock.lap());
   if (topo.num_inconsistent_edges > 0) {
     const OrientationReport report = orient_consistently(mesh.V, F, topo);
     result.reoriented_faces = report.flipped_faces;
     result.non_orientable_components = report.non_orientable_components;
     if (report.flipped_faces > 0) topo = build_topology(F, nv);
+    result.profile.add_seconds("orient", clock.lap());
   }
 
   std::visit(
@@ -64,12 +67,16 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
         if constexpr (std::is_base_of_v<PositionResult, decltype(r)>) {
           result.V = std::move(r.V);
           result.seconds_vertices = stage.seconds();
+          result.profile.merge(r.profile, "vertices");
         } else {  // a normal filter, then the method's vertex stage
           result.normals = std::move(r.normals);
           result.seconds_normals = stage.seconds();
+          result.profile.merge(r.profile, "normals");
           const detail::Timer vertices;
-          result.V = update_vertices(mesh.V, F, topo, result.normals, o.vertex, progress).V;
+          PositionResult p = update_vertices(mesh.V, F, topo, result.normals, o.vertex, progress);
+          result.V = std::move(p.V);
           result.seconds_vertices = vertices.seconds();
+          result.profile.merge(p.profile, "vertices");
         }
       },
       options);

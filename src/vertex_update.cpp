@@ -9,6 +9,7 @@
 
 #include "meshdenoise/errors.h"
 #include "spd_solver.h"
+#include "timer.h"
 
 namespace meshdenoise {
 namespace {
@@ -37,7 +38,8 @@ double normal_deviation(const Vertices& X, const Faces& F, const Vectors& target
 // orientation-neutral target that lets the neighbours pull it back.
 Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
-                   const ProgressCallback& progress) {
+                   const ProgressCallback& progress, StageProfile& profile) {
+  detail::Timer clock;
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
                    static_cast<double>(std::max<Eigen::Index>(1, nv));
@@ -53,6 +55,7 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
   M.setFromTriplets(trip.begin(), trip.end());
   detail::SpdSolver solver({LinearSolver::Cholesky, 0, 0, "vertex update"});
   solver.factorize(M);
+  profile.add_seconds("factor", clock.lap());
 
   Vertices X = V0;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
@@ -77,6 +80,7 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
       }
       B.row(f) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(T.data());
     }
+    profile.add_seconds("iterations/projection", clock.lap());
 #pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < nv; ++v) {
       Eigen::RowVector3d s = w * V0.row(v);
@@ -87,15 +91,20 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
       }
       rhs.row(v) = s;
     }
+    profile.add_seconds("iterations/rhs", clock.lap());
     X = solver.solve_factored(rhs);
+    profile.add_seconds("iterations/solve", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
+    profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
 }
 
 // Sun et al. 2007: x_i += 1/|F(i)| sum_j n_j (n_j . (c_j - x_i)), all from the previous positions.
 Vertices sun2007(const Vertices& V0, const Faces& F, const Topology& topo, const Vectors& targets,
-                 const VertexUpdateOptions& o, const ProgressCallback& progress) {
+                 const VertexUpdateOptions& o, const ProgressCallback& progress,
+                 StageProfile& profile) {
+  detail::Timer clock;
   Vertices X = V0, next = V0;
   const Eigen::Index nv = V0.rows();
   for (int it = 0; it < o.iterations; ++it) {
@@ -114,7 +123,9 @@ Vertices sun2007(const Vertices& V0, const Faces& F, const Topology& topo, const
       next.row(v) = count ? Eigen::RowVector3d(X.row(v) + delta / count) : Eigen::RowVector3d(X.row(v));
     }
     X.swap(next);
+    profile.add_seconds("iterations", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
+    profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
 }
@@ -130,8 +141,8 @@ PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topolog
   check_topology(topo, V0, F, "update_vertices");
   PositionResult result;
   result.V = options.scheme == VertexUpdateScheme::Zhang2018
-                 ? zhang2018(V0, F, topo, target_normals, options, progress)
-                 : sun2007(V0, F, topo, target_normals, options, progress);
+                 ? zhang2018(V0, F, topo, target_normals, options, progress, result.profile)
+                 : sun2007(V0, F, topo, target_normals, options, progress, result.profile);
   result.iterations = options.iterations;
   result.residual = normal_deviation(result.V, F, target_normals);
   return result;

@@ -6,6 +6,7 @@
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/methods.h"
 #include "meshdenoise/progress.h"
+#include "meshdenoise/stage.h"
 
 namespace meshdenoise {
 
@@ -19,6 +20,9 @@ struct DenoiseResult {
   double seconds_vertices = 0;
   int reoriented_faces = 0;  ///< faces processed with reversed winding for consistency
   int non_orientable_components = 0;
+  /// Phases of the run (for benchmarks): "topology", "orient", "reorder", then the stages' own
+  /// entries under "normals/" and "vertices/" (StageProfile, meshdenoise/stage.h).
+  StageProfile profile;
 };
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.

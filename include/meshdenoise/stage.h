@@ -4,9 +4,30 @@
 // validated on entry (InvalidParameterError) and progress called once per iteration.
 #pragma once
 
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
 #include "meshdenoise/mesh.h"
 
 namespace meshdenoise {
+
+/// Where a stage spent its time, for benchmarks and profiling; it never affects results. Wall
+/// seconds per named phase, summed over the iterations ("assembly", "solve", ...), and event
+/// counts ("cg iterations", ...), each list in the order its names were first recorded.
+struct StageProfile {
+  std::vector<std::pair<std::string, double>> seconds;
+  std::vector<std::pair<std::string, long long>> counts;
+
+  void add_seconds(std::string_view name, double s);
+  void add_count(std::string_view name, long long n);
+  /// 0 when the name was never recorded.
+  double seconds_of(std::string_view name) const;
+  long long count_of(std::string_view name) const;
+  /// Adds every entry of other under prefix + "/" + its name.
+  void merge(const StageProfile& other, std::string_view prefix);
+};
 
 /// Result of a normal-filtering stage (aso, tv, bnf-local, bnf-global).
 struct NormalFilterResult {
@@ -14,6 +35,7 @@ struct NormalFilterResult {
   int iterations = 0;   ///< iterations of the stage's loop (1 for a single solve)
   double residual = 0;  ///< stage-specific convergence measure, see the method's docs
   double change = 0;    ///< final mean squared change of the normals
+  StageProfile profile;
 };
 
 /// Result of a stage that moves vertices (vertex update, l0, rhm).
@@ -21,6 +43,7 @@ struct PositionResult {
   Vertices V;           ///< #V x 3 new positions
   int iterations = 0;   ///< iterations performed
   double residual = 0;  ///< stage-specific convergence measure, see the method's docs
+  StageProfile profile;
 };
 
 }  // namespace meshdenoise

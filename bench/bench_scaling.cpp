@@ -1,0 +1,245 @@
+// ASO scaling benchmark: the fine-noise recipe of issue 11 at 70K, 280K, 1.1M and 4.4M faces.
+// Each size is the clean bunny of pairs/bunny-0.2 (or, without the data folder, cad_part(96),
+// ~69K faces) split 1-to-4 through its edge midpoints s = 0..3 times, then add_noise at level 0.3
+// x mean edge length along the normals, seed 1: noise at the finest scale, which is what a scan
+// has and what makes ASO run all its iterations (the subdivided *noisy* bunny of bench_aso is
+// the easy case: coplanar groups of four faces, it converges early).
+// Every (size, threads) case runs denoise() in a forked child, so its peak memory is its own:
+// `peak MiB` is VmHWM from the start of denoise() (input mesh included) to its end.
+// Prints one markdown table: per-stage seconds from DenoiseResult::profile, total, ALM
+// iterations, user CPU seconds, peak memory.
+//   bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] [--preset smooth|cad]
+//                 [--repeat R] [--phases]
+// --max-faces caps the largest size (default 1.2e6: 70K, 280K, 1.1M; 5e6 adds 4.4M);
+// --repeat runs each case R times and keeps the fastest; --phases prints every profile entry.
+#include <omp.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/io.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+#include "meshdenoise/topology.h"
+
+using namespace meshdenoise;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 1-to-4 midpoint subdivision: the midpoint of unique edge e becomes vertex #V + e (edges in
+// build_topology's order), the four children of face f are faces 4f .. 4f+3.
+TriMesh subdivide(const TriMesh& m) {
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const Eigen::Index nv = m.V.rows(), ne = t.num_edges(), nf = m.F.rows();
+  TriMesh out;
+  out.V.resize(nv + ne, 3);
+  out.V.topRows(nv) = m.V;
+  for (Eigen::Index e = 0; e < ne; ++e)
+    out.V.row(nv + e) = 0.5 * (m.V.row(t.edges(e, 0)) + m.V.row(t.edges(e, 1)));
+  out.F.resize(4 * nf, 3);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    // face_edges(f, k) is opposite corner k.
+    const int bc = static_cast<int>(nv) + t.face_edges(f, 0);
+    const int ca = static_cast<int>(nv) + t.face_edges(f, 1);
+    const int ab = static_cast<int>(nv) + t.face_edges(f, 2);
+    out.F.row(4 * f) << a, ab, ca;
+    out.F.row(4 * f + 1) << ab, b, bc;
+    out.F.row(4 * f + 2) << ca, bc, c;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  return out;
+}
+
+long vm_hwm_kib() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+void reset_hwm() {  // Linux >= 4.0: "5" resets VmHWM to the current RSS
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+double cpu_user_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec);
+}
+
+struct CaseResult {
+  long faces = 0, vertices = 0;
+  int iterations = 0;
+  double seconds = 0, user = 0, peak_mib = 0;
+  std::vector<std::pair<std::string, double>> phases;
+};
+
+std::string serialise(const CaseResult& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << r.faces << ' ' << r.vertices << ' ' << r.iterations << ' ' << r.seconds << ' ' << r.user
+    << ' ' << r.peak_mib << ' ' << r.phases.size();
+  for (const auto& [name, sec] : r.phases) s << ' ' << name << ' ' << sec;
+  return s.str();
+}
+
+CaseResult parse(const std::string& text) {
+  std::istringstream s(text);
+  CaseResult r;
+  size_t n = 0;
+  s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> n;
+  for (size_t i = 0; i < n; ++i) {
+    std::string name;
+    double sec = 0;
+    s >> name >> sec;
+    r.phases.emplace_back(name, sec);
+  }
+  return r;
+}
+
+CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
+  reset_hwm();
+  const double user0 = cpu_user_seconds();
+  const DenoiseResult d = denoise(mesh, o);
+  CaseResult r;
+  r.user = cpu_user_seconds() - user0;
+  r.peak_mib = static_cast<double>(vm_hwm_kib()) / 1024.0;
+  r.faces = static_cast<long>(mesh.F.rows());
+  r.vertices = static_cast<long>(mesh.V.rows());
+  r.iterations = d.iterations;
+  r.seconds = d.seconds;
+#ifndef BENCH_SCALING_NO_PROFILE
+  for (const auto& [name, sec] : d.profile.seconds) r.phases.emplace_back(name, sec);
+#else
+  r.phases = {{"normals", d.seconds_normals}, {"vertices", d.seconds_vertices}};
+#endif
+  return r;
+}
+
+// Runs f() in a forked child and returns what it printed; the child's memory is its own.
+CaseResult in_child(const TriMesh& mesh, const AsoOptions& o, int threads) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    omp_set_num_threads(threads);
+    const std::string text = serialise(run_case(mesh, o)) + "\n";
+    const ssize_t written = write(fd[1], text.data(), text.size());
+    _exit(written == static_cast<ssize_t>(text.size()) ? 0 : 1);
+  }
+  close(fd[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<size_t>(n));
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || text.empty())
+    throw std::runtime_error("benchmark child failed");
+  return parse(text);
+}
+
+double phase(const CaseResult& r, const std::string& name) {
+  double s = 0;
+  for (const auto& [n, sec] : r.phases)
+    if (n == name || n.rfind(name + "/", 0) == 0) s += sec;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = MESHDENOISE_DATA_DIR, preset = "smooth";
+  double max_faces = 1.2e6;
+  std::vector<int> threads = {1, 2};
+  int repeat = 1;
+  bool all_phases = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--data") data = next();
+    else if (a == "--max-faces") max_faces = std::stod(next());
+    else if (a == "--preset") preset = next();
+    else if (a == "--repeat") repeat = std::max(1, std::stoi(next()));
+    else if (a == "--phases") all_phases = true;
+    else if (a == "--threads") {
+      threads.clear();
+      std::stringstream s(next());
+      for (std::string t; std::getline(s, t, ',');) threads.push_back(std::stoi(t));
+    } else {
+      std::cerr << "usage: bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] "
+                   "[--preset smooth|cad] [--repeat R] [--phases]\n";
+      return 2;
+    }
+  }
+  const fs::path clean = fs::path(data) / "pairs/bunny-0.2/clean.obj";
+  TriMesh base;
+  std::string source;
+  if (fs::exists(clean)) {
+    base = read_mesh(clean.string());
+    source = "pairs/bunny-0.2/clean.obj";
+  } else {
+    base = cad_part(96);
+    source = "cad_part(96) (no data folder at " + data + ")";
+  }
+  const AsoOptions o = AsoOptions::preset(preset);
+  std::cout << "# bench_scaling: " << source << ", s midpoint subdivisions, add_noise level 0.3 "
+            << "normal seed 1, ASO preset " << preset << "\n";
+  std::cout << "| faces | threads | iters | topology | operator | assembly | solve | shrinkage "
+               "| weights | normals | vertex factor | vertex iterations | vertices | total s | "
+               "user s | peak MiB | us/face |\n"
+            << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+               "---:|\n";
+  TriMesh m = base;
+  for (int s = 0; static_cast<double>(m.F.rows()) <= max_faces; ++s) {
+    NoiseOptions n;
+    n.level = 0.3;
+    n.seed = 1;
+    TriMesh noisy{add_noise(m.V, m.F, n), m.F};
+    for (int t : threads) {
+      CaseResult best;
+      for (int k = 0; k < repeat; ++k) {
+        const CaseResult r = in_child(noisy, o, t);
+        if (k == 0 || r.seconds < best.seconds) best = r;
+      }
+      const CaseResult& r = best;
+      char line[1024];
+      std::snprintf(line, sizeof line,
+                    "| %ld | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+                    "%.3f | %.3f | %.3f | %.2f | %.0f | %.2f |",
+                    r.faces, t, r.iterations, phase(r, "topology") + phase(r, "reorder"),
+                    phase(r, "normals/operator"), phase(r, "normals/assembly"),
+                    phase(r, "normals/solve"), phase(r, "normals/shrinkage"),
+                    phase(r, "normals/weights"), phase(r, "normals"),
+                    phase(r, "vertices/factor"), phase(r, "vertices/iterations"),
+                    phase(r, "vertices"), r.seconds, r.user, r.peak_mib,
+                    1e6 * r.seconds / static_cast<double>(r.faces));
+      std::cout << line << std::endl;
+      if (all_phases) {
+        for (const auto& [name, sec] : r.phases) std::cout << "|   " << name << " " << sec << "\n";
+      }
+    }
+    if (static_cast<double>(m.F.rows()) * 4 > max_faces) break;
+    m = subdivide(m);
+  }
+  return 0;
+}
