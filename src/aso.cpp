@@ -3,84 +3,36 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "normal_system.h"
 #include "spd_solver.h"
+#include "timer.h"
 #include "meshdenoise/errors.h"
 
 namespace meshdenoise {
 namespace {
 
-using SpRow = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-using Block3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using detail::Block3;
 
-// Assembles M = diag(c) + D^T diag(m) D into a pattern fixed at construction: the pattern of D
-// never changes, so every (row of D, pair of its entries) maps to a fixed slot of M.
-class NormalMatrix {
- public:
-  explicit NormalMatrix(const SpRow& D) {
-    // Row i of M couples the faces that share a row of D with face i; built straight into CSR.
-    const int n = static_cast<int>(D.cols());
-    const Eigen::SparseMatrix<double> Dc = D;  // column access: the rows of D touching face i
-    std::vector<int> outer(n + 1, 0), inner, cols;
-    for (int i = 0; i < n; ++i) {
-      cols.assign(1, i);
-      for (Eigen::SparseMatrix<double>::InnerIterator it(Dc, i); it; ++it)
-        for (int p = D.outerIndexPtr()[it.row()]; p < D.outerIndexPtr()[it.row() + 1]; ++p)
-          cols.push_back(D.innerIndexPtr()[p]);
-      std::sort(cols.begin(), cols.end());
-      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-      inner.insert(inner.end(), cols.begin(), cols.end());
-      outer[i + 1] = static_cast<int>(inner.size());
-    }
-    std::vector<double> ones(inner.size(), 1.0);
-    M_ = Eigen::Map<const SpRow>(n, n, static_cast<Eigen::Index>(inner.size()), outer.data(),
-                                 inner.data(), ones.data());
-    diag_.resize(n);
-    for (int i = 0; i < n; ++i) diag_[i] = slot(i, i);
-    row_start_.reserve(static_cast<size_t>(D.rows()) + 1);
-    row_start_.push_back(0);
-    for (int r = 0; r < D.rows(); ++r) {
-      for (int p = D.outerIndexPtr()[r]; p < D.outerIndexPtr()[r + 1]; ++p)
-        for (int q = D.outerIndexPtr()[r]; q < D.outerIndexPtr()[r + 1]; ++q)
-          pairs_.push_back({slot(D.innerIndexPtr()[p], D.innerIndexPtr()[q]), p, q});
-      row_start_.push_back(static_cast<int>(pairs_.size()));
-    }
-  }
-
-  const SpRow& assemble(const SpRow& D, const Eigen::VectorXd& m, const Eigen::VectorXd& c) {
-    double* v = M_.valuePtr();
-    std::fill(v, v + M_.nonZeros(), 0.0);
-    for (int i = 0; i < c.size(); ++i) v[diag_[i]] = c(i);
-    const double* d = D.valuePtr();
-    for (int r = 0; r < D.rows(); ++r)
-      for (int k = row_start_[r]; k < row_start_[r + 1]; ++k)
-        v[pairs_[k].slot] += m(r) * d[pairs_[k].p] * d[pairs_[k].q];
-    return M_;
-  }
-
- private:
-  struct Pair {
-    int slot, p, q;
-  };
-  int slot(int row, int col) const {
-    const int* b = M_.innerIndexPtr() + M_.outerIndexPtr()[row];
-    const int* e = M_.innerIndexPtr() + M_.outerIndexPtr()[row + 1];
-    return static_cast<int>(std::lower_bound(b, e, col) - M_.innerIndexPtr());
-  }
-  SpRow M_;
-  std::vector<int> diag_, row_start_;
-  std::vector<Pair> pairs_;
-};
-
-void normalize_rows(const Block3& X, Vectors& N) {
-  const Eigen::Index n = X.rows();
+// Sums f(i) over 0 <= i < n in fixed blocks, in parallel, then the blocks in order: the result
+// does not depend on the number of threads.
+template <class Fn>
+double blocked_sum(Eigen::Index n, Fn&& f) {
+  constexpr Eigen::Index block = 4096;
+  const Eigen::Index blocks = (n + block - 1) / block;
+  std::vector<double> partial(static_cast<size_t>(blocks), 0.0);
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double len = X.row(i).norm();
-    N.row(i) = len > 1e-300 ? Eigen::RowVector3d(X.row(i) / len) : Eigen::RowVector3d::Zero();
+  for (Eigen::Index k = 0; k < blocks; ++k) {
+    double s = 0;
+    for (Eigen::Index i = k * block; i < std::min(n, (k + 1) * block); ++i) s += f(i);
+    partial[static_cast<size_t>(k)] = s;
   }
+  double sum = 0;
+  for (double s : partial) sum += s;
+  return sum;
 }
 
 }  // namespace
@@ -118,79 +70,96 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "aso_filter_normals");
+  detail::Timer clock;
+  NormalFilterResult result;
+  StageProfile& profile = result.profile;
   const Eigen::Index nf = F.rows();
   // Unit mean edge length: areas scale by 1/l^2, lengths by 1/l; normals are unchanged.
   const double l = mean_edge_length(V, F);
   if (!(l > 0)) throw InvalidMeshError("ASO: mesh has zero mean edge length");
-  const Vertices Vs = V / l;
-  const Vectors Nin = face_normals(Vs, F);
-  const Eigen::VectorXd area = face_areas(Vs, F);
-  const Eigen::VectorXd area_fraction = area / std::max(area.sum(), 1e-300);
-
-  FaceOperator op(o.regularizer, Vs, F, topo);
-  const Eigen::VectorXd& m = op.measure();
+  Block3 Nin;  // row-major internally: a face's normal is one cache line, not three
+  Eigen::VectorXd area;
+  std::optional<detail::NormalSystem> system_storage;
+  {
+    const Vertices Vs = V / l;
+    Nin = face_normals(Vs, F);
+    area = face_areas(Vs, F);
+    system_storage.emplace(o.regularizer, Vs, F, topo);
+  }
+  detail::NormalSystem& system = *system_storage;
+  const double area_sum = std::max(area.sum(), 1e-300);
+  const Eigen::VectorXd& m = system.measure();
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
-  Eigen::VectorXd w;
-  edge_weights(topo, Nin, sigma, w);
-  op.set_weights(w);
-  const SpRow* D = &op.matrix();
-  NormalMatrix normal_matrix(*D);
+  system.set_weights(Nin, sigma);
   // 1e-6 relative: tighter tolerances changed fandisk-0.3's MSAE in the fifth digit only.
   detail::SpdSolver solver({o.solver, 1e-6, 2000, "ASO N-step"});
 
+  // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.
+  const Eigen::VectorXd alpha_area = o.alpha * area;
   const Eigen::VectorXd fidelity =
-      (o.alpha * area).array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
-  const Block3 fidelity_rhs = Nin.array().colwise() * (o.alpha * area).array();
+      alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
   const Eigen::VectorXd rm = o.penalty * m;
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
 
-  // Work arrays live across iterations (no per-iteration allocation).
-  const Eigen::Index rows = op.rows();
-  Block3 X = Nin, rhs(nf, 3), P = Block3::Zero(rows, 3), lambda = P, DN = P, Y = P;
-  Vectors N = Nin, Nprev = Vectors::Zero(nf, 3);
-  NormalFilterResult result;
+  // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
+  // all the next N-step needs of P, so P itself is never stored.
+  const Eigen::Index rows = system.rows();
+  Block3 X = Nin, rhs(nf, 3), lambda = Block3::Zero(rows, 3), Y = Block3::Zero(rows, 3);
+  Block3 N = Nin;
+  profile.add_seconds("operator", clock.lap());
   for (int k = 1; k <= o.iterations; ++k) {
-    // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
-    const SpRow& M = normal_matrix.assemble(*D, rm, fidelity);
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index i = 0; i < rows; ++i) Y.row(i) = m(i) * (r * P.row(i) + lambda.row(i));
-    rhs = fidelity_rhs;
-    rhs.noalias() += D->transpose() * Y;
-    solver.solve(M, rhs, X);
-    normalize_rows(X, N);
+    system.assemble(rm, fidelity, alpha_area, Nin, Y, rhs);
+    profile.add_seconds("assembly", clock.lap());
+    const detail::SpdSolveReport report = solver.solve(system.matrix(), rhs, X);
+    profile.add_count("cg iterations", report.cg_iterations);
+    profile.add_count("factorisations", report.factorised ? 1 : 0);
+    profile.add_seconds("solve", clock.lap());
 
-    // P-step: shrinkage of W = D N - lambda / r with threshold 1/r; then the multiplier.
-    DN.noalias() = *D * N;
-    double res2 = 0;
-#pragma omp parallel for schedule(static) reduction(+ : res2)
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      const Eigen::RowVector3d W = DN.row(i) - lambda.row(i) / r;
-      const double len = W.norm();
-      P.row(i) = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                               : Eigen::RowVector3d::Zero();
-      const Eigen::RowVector3d gap = P.row(i) - DN.row(i);
-      lambda.row(i) += r * gap;
-      res2 += m(i) * gap.squaredNorm();
-    }
+    // Normalise, and the area-weighted mean squared change (against zero at k = 1).
+    const bool first = k == 1;
+    const double change = blocked_sum(nf, [&](Eigen::Index t) {
+      const double len = X.row(t).norm();
+      const Eigen::RowVector3d n =
+          len > 1e-300 ? Eigen::RowVector3d(X.row(t) / len) : Eigen::RowVector3d::Zero();
+      const double d = first ? n.squaredNorm() : (n - N.row(t)).squaredNorm();
+      N.row(t) = n;
+      return area(t) / area_sum * d;
+    });
+    profile.add_seconds("normalise", clock.lap());
+
+    // P-step: shrinkage of W = D N - lambda / r with threshold 1/r; then the multiplier, and Y
+    // for the next N-step. Rows of face t are contiguous.
+    const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
+      double s = 0;
+      const int ti = static_cast<int>(t);
+      for (int i = system.row_begin(ti); i < system.row_begin(ti + 1); ++i) {
+        const Eigen::RowVector3d DN = system.apply_row(i, ti, N);
+        const Eigen::RowVector3d W = DN - lambda.row(i) / r;
+        const double len = W.norm();
+        const Eigen::RowVector3d P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                                                   : Eigen::RowVector3d::Zero();
+        const Eigen::RowVector3d gap = P - DN;
+        lambda.row(i) += r * gap;
+        s += m(i) * gap.squaredNorm();
+        Y.row(i) = m(i) * (r * P + lambda.row(i));
+      }
+      return s;
+    });
+    profile.add_seconds("shrinkage", clock.lap());
     if (!o.fixed_weights && !o.isotropic) {
-      edge_weights(topo, N, sigma, w);
-      op.set_weights(w);
-      D = &op.matrix();
+      system.set_weights(N, sigma);
+      profile.add_seconds("weights", clock.lap());
     }
 
-    double change = 0;
-#pragma omp parallel for schedule(static) reduction(+ : change)
-    for (Eigen::Index t = 0; t < nf; ++t)
-      change += area_fraction(t) * (N.row(t) - Nprev.row(t)).squaredNorm();
     result.change = change;
     result.residual = std::sqrt(res2 / measure_sum);
     result.iterations = k;
     if (progress) progress({"normals", k, o.iterations, result.change});
+    clock.lap();
     if (result.change < o.tolerance) break;
-    Nprev = N;
   }
-  result.normals = std::move(N);
+  result.normals = N;
   return result;
 }
 

@@ -1,0 +1,85 @@
+// The N-step system of ASO's ALM loop (aso.cpp), assembled from the edge weights without
+// materialising D (private header):
+//   M = diag(c) + D^T diag(rm) D,   rhs = c_rhs + D^T Y,
+// with D the FaceOperator of the same kind. Rows of D are anchored at faces: row r of face t is
+//   D(u)|r = sum over the sides j of r of w(face_edges(t, j)) (u(face_neighbors(t, j)) - u(t)),
+// sides without a neighbour left out. Second order: rows 3t+k with sides k+1, k+2 (eq. 2);
+// Laplace: row t with every side; gradient: one row per interior edge, at its side k of the
+// smaller face t (FaceOperator's row times -1, which D^T L D does not see and which the ALM's
+// splitting variable and multiplier absorb). Rows, their order and their measures are
+// FaceOperator's, so test_normal_system compares the two.
+//
+// Row i of M and of rhs are gathered from the rows of D that touch face i (its own rows and the
+// rows of its edge neighbours that reach across to it), so assembly is parallel over faces with
+// no scatter, and its value slots are fixed at construction: each step rewrites values only.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+#include <cstdint>
+#include <vector>
+
+#include "meshdenoise/mesh.h"
+#include "meshdenoise/operators.h"
+#include "meshdenoise/topology.h"
+
+namespace meshdenoise::detail {
+
+using Block3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+class NormalSystem {
+ public:
+  NormalSystem(RegularizerOperator kind, const Vertices& V, const Faces& F, const Topology& topo);
+
+  /// Rows of D (#M), their measures (FaceOperator::measure()).
+  int rows() const { return static_cast<int>(row_sides_.size()); }
+  const Eigen::VectorXd& measure() const { return measure_; }
+  /// Rows of face t: row_begin(t) .. row_begin(t + 1).
+  int row_begin(int t) const { return row_start_[static_cast<size_t>(t)]; }
+
+  /// Sets the edge weights from unit normals N (#F x 3): w(e) = exp(-|n1 - n2|^2 / (2 sigma^2))
+  /// on every manifold-interior edge, 1 for sigma = inf (the values of edge_weights()).
+  void set_weights(const Block3& N, double sigma);
+  /// Sets the edge weights to w (#E, as from edge_weights()).
+  void set_weights(const Eigen::VectorXd& w);
+
+  /// Writes M's values for the weights set last, and rhs = c_rhs + D^T Y, where c_rhs row t is
+  /// c_rhs_scale(t) * c_rhs_dir(t) (#F x 3) and Y is #M x 3. rm, c: #M, #F.
+  void assemble(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+                const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
+                Block3& rhs);
+  /// M for the last assemble(): both triangles, compressed, the same pattern every time.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix() const { return M_; }
+
+  /// (D u)|r for row r of face t, with the weights set last.
+  Eigen::RowVector3d apply_row(int r, int t, const Block3& u) const {
+    const unsigned sides = row_sides_[static_cast<size_t>(r)];
+    const Eigen::RowVector3d ut = u.row(t);
+    Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
+    for (int j = 0; j < 3; ++j)
+      if (sides >> j & 1u) s += side_weight_(t, j) * (u.row(neighbor_(t, j)) - ut);
+    return s;
+  }
+  /// D u for every row (#M x 3).
+  void apply(const Block3& u, Block3& out) const;
+
+ private:
+  // Calls f(r, s, role) for every row r of D touching face i: r belongs to face s, and role is
+  // -1 when s == i is its anchor, else the side of s across which r reaches face i.
+  template <class Fn>
+  void for_each_touching_row(int i, Fn&& f) const;
+
+  const Topology& topo_;
+  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> neighbor_;  // topo.face_neighbors
+  Block3 side_weight_;  // #F x 3: w of side j's edge, 0 where there is no neighbour
+  std::vector<int> row_start_;             // #F + 1
+  std::vector<std::uint8_t> row_sides_;    // #M: bit j = side j of the row's face is a term
+  std::vector<std::uint8_t> across_;       // #F: bits 2j..2j+1 = side of the neighbour across j
+  std::vector<int> slot_start_;            // #F + 1 into slots_
+  std::vector<std::uint8_t> slots_;        // per touching row: anchor, then its sides; in M row
+  std::vector<std::uint8_t> diag_;         // #F: position of the diagonal in M's row
+  Eigen::VectorXd measure_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> M_;
+};
+
+}  // namespace meshdenoise::detail
