@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "meshdenoise/denoise.h"
@@ -15,6 +14,7 @@
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
+#include "bench_support.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
@@ -23,39 +23,6 @@ namespace {
 
 std::string g_data = MESHDENOISE_DATA_DIR;
 
-// Splits every triangle into four through its edge midpoints (shared midpoints welded).
-TriMesh subdivide(const TriMesh& m) {
-  std::map<std::pair<int, int>, int> mid;
-  std::vector<Eigen::RowVector3d> V;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
-  auto midpoint = [&](int a, int b) {
-    auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(V.size()));
-    if (fresh) V.push_back(0.5 * (m.V.row(a) + m.V.row(b)));
-    return it->second;
-  };
-  TriMesh out;
-  out.F.resize(m.F.rows() * 4, 3);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    out.F.row(4 * f) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
-  for (size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i];
-  return out;
-}
-
-long peak_rss_kib() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
 
 const TriMesh* bunny() {
   static TriMesh mesh;
@@ -80,7 +47,7 @@ void run(benchmark::State& state, const TriMesh& mesh, const AsoOptions& o) {
   state.counters["s_normals"] = r.seconds_normals;
   state.counters["s_vertices"] = r.seconds_vertices;
   state.counters["alm_iters"] = r.iterations;
-  state.counters["peak_MiB"] = peak_rss_kib() / 1024.0;
+  state.counters["peak_MiB"] = bench_support::status_kib("VmHWM:") / 1024.0;
 }
 
 void BM_AsoBunny(benchmark::State& state, const char* preset) {
@@ -98,7 +65,7 @@ void BM_AsoMillionFaces(benchmark::State& state) {
     state.SkipWithError("bunny-0.2 not found; pass --data DIR");
     return;
   }
-  static const TriMesh big = subdivide(subdivide(*m));
+  static const TriMesh big = subdivide_midpoint(subdivide_midpoint(*m));
   run(state, big, AsoOptions::preset("smooth"));
 }
 

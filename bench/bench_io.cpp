@@ -14,52 +14,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <string>
 #include <vector>
 
 #include "meshdenoise/io.h"
 #include "meshdenoise/shapes.h"
+#include "bench_support.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
 
 namespace {
 
-// Splits every triangle into four through its edge midpoints (shared midpoints welded).
-TriMesh subdivide(const TriMesh& m) {
-  std::map<std::pair<int, int>, int> mid;
-  std::vector<Eigen::RowVector3d> V;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
-  auto midpoint = [&](int a, int b) {
-    auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(V.size()));
-    if (fresh) V.push_back(0.5 * (m.V.row(a) + m.V.row(b)));
-    return it->second;
-  };
-  TriMesh out;
-  out.F.resize(m.F.rows() * 4, 3);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    out.F.row(4 * f) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
-  for (size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i];
-  return out;
-}
-
-long status_kib(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const size_t n = std::strlen(key);
-  while (std::getline(in, line))
-    if (line.compare(0, n, key) == 0) return std::stol(line.substr(n));
-  return -1;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -69,11 +35,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Child mode: one read in a fresh process; prints "seconds peak_kib faces".
 int read_once(const std::string& path) {
-  const long before = status_kib("VmRSS:");
+  const long before = bench_support::status_kib("VmRSS:");
   const auto t0 = std::chrono::steady_clock::now();
   const TriMesh m = read_mesh(path);
   const double s = seconds_since(t0);
-  std::printf("%.6f %ld %lld\n", s, status_kib("VmHWM:") - before, static_cast<long long>(m.F.rows()));
+  std::printf("%.6f %ld %lld\n", s, bench_support::status_kib("VmHWM:") - before, static_cast<long long>(m.F.rows()));
   return 0;
 }
 
@@ -100,7 +66,7 @@ int main(int argc, char** argv) {
   const fs::path bunny = fs::path(data) / "clean/bunny.obj";
   std::string source;
   if (fs::exists(bunny)) {
-    mesh = subdivide(subdivide(read_mesh(bunny.string())));
+    mesh = subdivide_midpoint(subdivide_midpoint(read_mesh(bunny.string())));
     source = "clean/bunny.obj subdivided twice";
   } else {
     mesh = icosphere(8);

@@ -23,7 +23,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,44 +32,13 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
+#include "bench_support.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
 
 namespace {
 
-// 1-to-4 midpoint subdivision: the midpoint of unique edge e becomes vertex #V + e (edges in
-// build_topology's order), the four children of face f are faces 4f .. 4f+3.
-TriMesh subdivide(const TriMesh& m) {
-  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
-  const Eigen::Index nv = m.V.rows(), ne = t.num_edges(), nf = m.F.rows();
-  TriMesh out;
-  out.V.resize(nv + ne, 3);
-  out.V.topRows(nv) = m.V;
-  for (Eigen::Index e = 0; e < ne; ++e)
-    out.V.row(nv + e) = 0.5 * (m.V.row(t.edges(e, 0)) + m.V.row(t.edges(e, 1)));
-  out.F.resize(4 * nf, 3);
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    // face_edges(f, k) is opposite corner k.
-    const int bc = static_cast<int>(nv) + t.face_edges(f, 0);
-    const int ca = static_cast<int>(nv) + t.face_edges(f, 1);
-    const int ab = static_cast<int>(nv) + t.face_edges(f, 2);
-    out.F.row(4 * f) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  return out;
-}
-
-long vm_hwm_kib() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
 
 void reset_hwm() {  // Linux >= 4.0: "5" resets VmHWM to the current RSS
   std::ofstream("/proc/self/clear_refs") << "5";
@@ -118,7 +86,7 @@ CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
   const DenoiseResult d = denoise(mesh, o);
   CaseResult r;
   r.user = cpu_user_seconds() - user0;
-  r.peak_mib = static_cast<double>(vm_hwm_kib()) / 1024.0;
+  r.peak_mib = static_cast<double>(bench_support::status_kib("VmHWM:")) / 1024.0;
   r.faces = static_cast<long>(mesh.F.rows());
   r.vertices = static_cast<long>(mesh.V.rows());
   r.iterations = d.iterations;
@@ -239,7 +207,7 @@ int main(int argc, char** argv) {
       }
     }
     if (static_cast<double>(m.F.rows()) * 4 > max_faces) break;
-    m = subdivide(m);
+    m = subdivide_midpoint(m);
   }
   return 0;
 }

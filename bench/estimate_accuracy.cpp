@@ -34,31 +34,6 @@ double seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Splits every triangle into four through its edge midpoints (shared midpoints welded).
-TriMesh subdivide(const TriMesh& m) {
-  std::map<std::pair<int, int>, int> mid;
-  std::vector<Eigen::RowVector3d> V;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
-  auto midpoint = [&](int a, int b) {
-    auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(V.size()));
-    if (fresh) V.push_back(0.5 * (m.V.row(a) + m.V.row(b)));
-    return it->second;
-  };
-  TriMesh out;
-  out.F.resize(m.F.rows() * 4, 3);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    out.F.row(4 * f) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
-  for (size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i];
-  return out;
-}
 
 struct Named {
   std::string name;
@@ -329,7 +304,7 @@ int main(int argc, char** argv) {
         std::printf("| denoise (ASO, preset smooth)%s: same mesh | %lld | %.3f |\n",
                     level ? ", 1 run" : "", static_cast<long long>(base.F.rows()), d);
       }
-      if (level < 2) base = subdivide(base);
+      if (level < 2) base = subdivide_midpoint(base);
     }
   }
   return 0;

@@ -148,6 +148,30 @@ TriMesh cube(int n) {
   return b.mesh();
 }
 
+TriMesh subdivide_midpoint(const TriMesh& mesh) {
+  validate_mesh(mesh);
+  const Topology topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
+  const Eigen::Index nv = mesh.V.rows();
+  TriMesh out;
+  out.V.resize(nv + topo.num_edges(), 3);
+  out.V.topRows(nv) = mesh.V;
+  for (int e = 0; e < topo.num_edges(); ++e)
+    out.V.row(nv + e) = 0.5 * (mesh.V.row(topo.edges(e, 0)) + mesh.V.row(topo.edges(e, 1)));
+  out.F.resize(4 * mesh.F.rows(), 3);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    // face_edges(f, k) is opposite corner k; m_k its midpoint.
+    const int v0 = mesh.F(f, 0), v1 = mesh.F(f, 1), v2 = mesh.F(f, 2);
+    const int m0 = static_cast<int>(nv) + topo.face_edges(f, 0);
+    const int m1 = static_cast<int>(nv) + topo.face_edges(f, 1);
+    const int m2 = static_cast<int>(nv) + topo.face_edges(f, 2);
+    out.F.row(4 * f + 0) << v0, m2, m1;
+    out.F.row(4 * f + 1) << v1, m0, m2;
+    out.F.row(4 * f + 2) << v2, m1, m0;
+    out.F.row(4 * f + 3) << m0, m1, m2;
+  }
+  return out;
+}
+
 TriMesh icosphere(int subdivisions) {
   check_range("icosphere subdivisions", subdivisions, 0, 9);
   const double p = (1 + std::sqrt(5.0)) / 2;
@@ -164,30 +188,14 @@ TriMesh icosphere(int subdivisions) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     if ((b - a).cross(c - a).dot(a + b + c) < 0) std::swap(F(f, 1), F(f, 2));
   }
+  TriMesh m{V, F};
   for (int s = 0; s < subdivisions; ++s) {
-    // One new vertex per edge (midpoint on the sphere), indexed #V + edge id.
-    const Topology topo = build_topology(F, static_cast<int>(V.rows()));
-    const Eigen::Index nv = V.rows();
-    Vertices V2(nv + topo.num_edges(), 3);
-    V2.topRows(nv) = V;
-    for (int e = 0; e < topo.num_edges(); ++e)
-      V2.row(nv + e) = (V.row(topo.edges(e, 0)) + V.row(topo.edges(e, 1))).normalized();
-    Faces F2(4 * F.rows(), 3);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      // face_edges(f, k) is opposite corner k; m_k its midpoint.
-      const int v0 = F(f, 0), v1 = F(f, 1), v2 = F(f, 2);
-      const int m0 = static_cast<int>(nv) + topo.face_edges(f, 0);
-      const int m1 = static_cast<int>(nv) + topo.face_edges(f, 1);
-      const int m2 = static_cast<int>(nv) + topo.face_edges(f, 2);
-      F2.row(4 * f + 0) << v0, m2, m1;
-      F2.row(4 * f + 1) << v1, m0, m2;
-      F2.row(4 * f + 2) << v2, m1, m0;
-      F2.row(4 * f + 3) << m0, m1, m2;
-    }
-    V = std::move(V2);
-    F = std::move(F2);
+    // The new vertices (#V onwards, one per edge) are projected onto the sphere.
+    const Eigen::Index nv = m.V.rows();
+    m = subdivide_midpoint(m);
+    m.V.bottomRows(m.V.rows() - nv).rowwise().normalize();
   }
-  return TriMesh{V, F};
+  return m;
 }
 
 TriMesh cad_part(int resolution) {

@@ -87,6 +87,56 @@ TEST(Shapes, Icosphere) {
   EXPECT_GT(v, 0.99 * 4.0 / 3 * std::numbers::pi);
 }
 
+TEST(Shapes, SubdivideMidpointOneTriangle) {
+  TriMesh t;
+  t.V.resize(3, 3);
+  t.V << 0, 0, 0, 2, 0, 0, 0, 4, 0;
+  t.F.resize(1, 3);
+  t.F << 0, 1, 2;
+  const TriMesh s = subdivide_midpoint(t);
+  ASSERT_EQ(s.V.rows(), 6);
+  ASSERT_EQ(s.F.rows(), 4);
+  EXPECT_TRUE(s.V.topRows(3) == t.V);
+  // Each corner face holds its corner and the two midpoints of the edges at that corner.
+  const Topology topo = build_topology(t.F, 3);
+  for (int k = 0; k < 3; ++k) {
+    const int e = topo.face_edges(0, k);  // opposite corner k
+    const Eigen::RowVector3d mid = 0.5 * (t.V.row(topo.edges(e, 0)) + t.V.row(topo.edges(e, 1)));
+    EXPECT_TRUE(s.V.row(3 + e) == mid);
+    EXPECT_EQ(s.F(3, k), 3 + e);
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(s.F(k, 0), k);
+  // Same winding: every child normal is +z, areas sum to the parent's (4 = 1/2 * 2 * 4).
+  double area = 0;
+  for (int f = 0; f < 4; ++f) {
+    const Eigen::RowVector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a);
+    EXPECT_GT(n.z(), 0);
+    EXPECT_DOUBLE_EQ(n.norm() / 2, 1.0);
+    area += n.norm() / 2;
+  }
+  EXPECT_DOUBLE_EQ(area, 4.0);
+}
+
+TEST(Shapes, SubdivideMidpointKeepsASolid) {
+  const TriMesh c = cube(2);
+  const TriMesh s = subdivide_midpoint(c);
+  const Topology topo = build_topology(c.F, static_cast<int>(c.V.rows()));
+  EXPECT_EQ(s.V.rows(), c.V.rows() + topo.num_edges());
+  EXPECT_EQ(s.F.rows(), 4 * c.F.rows());
+  expect_closed_solid(s);
+  EXPECT_NEAR(signed_volume(s), 1.0, 1e-12);
+  // icosphere(s + 1) is icosphere(s) subdivided with the new vertices projected on the sphere.
+  TriMesh i = subdivide_midpoint(icosphere(1));
+  i.V.bottomRows(i.V.rows() - icosphere(1).V.rows()).rowwise().normalize();
+  const TriMesh i2 = icosphere(2);
+  EXPECT_TRUE(i.F == i2.F);
+  EXPECT_TRUE(i.V == i2.V);
+  TriMesh bad = c;
+  bad.F(0, 0) = 1000;
+  EXPECT_THROW(subdivide_midpoint(bad), InvalidMeshError);
+}
+
 TEST(Shapes, CadPartIsAClosedSolid) {
   for (int r : {4, 10, 40}) {
     SCOPED_TRACE(r);

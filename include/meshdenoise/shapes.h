@@ -32,4 +32,10 @@ TriMesh icosphere(int subdivisions);
 /// per box edge along x and y, in [4, 1000]; the default 40 gives 6029 vertices / 12054 faces (20: 3002 faces, 60: 27084).
 TriMesh cad_part(int resolution = 40);
 
+/// 1-to-4 midpoint subdivision of any triangle mesh: the midpoint of unique edge e (edges in
+/// build_topology's order) becomes vertex #V + e; face f (a, b, c) becomes faces 4f .. 4f+3:
+/// (a, ab, ca), (b, bc, ab), (c, ca, bc), (bc, ca, ab). #V + #E vertices, 4 #F faces; the surface
+/// and the winding are unchanged. Throws InvalidMeshError for an invalid mesh.
+TriMesh subdivide_midpoint(const TriMesh& mesh);
+
 }  // namespace meshdenoise
