@@ -74,11 +74,20 @@ std::string read_file(const std::string& path) {
   return in ? s.str() : std::string();
 }
 
+enum class Outcome { Done, Skipped, Failed };
+
 struct Job {
   std::string input, output;
   JsonObject status;
-  bool failed = false;
+  Outcome outcome = Outcome::Done;
 };
+
+// Written next to its destination and renamed into place: a reader never sees half a file.
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  { std::ofstream(tmp) << text << "\n"; }
+  fs::rename(tmp, path);
+}
 
 }  // namespace
 
@@ -130,6 +139,7 @@ Command register_batch(CLI::App& parent) {
       if (fs::exists(j.output) &&
           previous.find("\"method\": " + json_escape(method)) != std::string::npos &&
           previous.find("\"parameters\": " + parameters) != std::string::npos) {
+        j.outcome = Outcome::Skipped;
         j.status.add("status", "skipped");
         report(j, "skipped  " + j.input + " (" + j.output + " is up to date)");
         return;
@@ -151,9 +161,7 @@ Command register_batch(CLI::App& parent) {
         record.add("parameters", method_parameters_json(options))
             .add("vertices", static_cast<int>(mesh.V.rows())).add("faces", static_cast<int>(mesh.F.rows()))
             .add("iterations", r.iterations).add("residual", r.residual).add("seconds", r.seconds);
-        const std::string tmp = sidecar + ".tmp";
-        { std::ofstream(tmp) << record.str() << "\n"; }
-        fs::rename(tmp, sidecar);
+        write_atomically(sidecar, record.str());
         std::string dropped_text;
         for (const auto& d : dropped) dropped_text += (dropped_text.empty() ? "" : "; ") + d;
         j.status.add("status", "done").add("iterations", r.iterations).add("residual", r.residual)
@@ -161,7 +169,7 @@ Command register_batch(CLI::App& parent) {
         report(j, "done     " + j.input + " -> " + j.output + " (" + std::to_string(r.iterations) +
                       " iterations, " + fmt(r.seconds, 3) + " s)");
       } catch (const std::exception& e) {  // per-file failure: reported, the batch goes on
-        j.failed = true;
+        j.outcome = Outcome::Failed;
         j.status.add("status", "failed").add("error", e.what());
         report(j, "FAILED   " + j.input + ": " + e.what());
       }
@@ -180,17 +188,18 @@ Command register_batch(CLI::App& parent) {
     int done = 0, skipped = 0, failed = 0;
     std::vector<JsonObject> statuses;
     for (const Job& j : jobs) {
-      const std::string s = j.status.str();
-      if (j.failed) ++failed;
-      else if (s.find("\"status\": \"skipped\"") != std::string::npos) ++skipped;
-      else ++done;
+      switch (j.outcome) {
+        case Outcome::Done: ++done; break;
+        case Outcome::Skipped: ++skipped; break;
+        case Outcome::Failed: ++failed; break;
+      }
       statuses.push_back(j.status);
     }
     JsonObject summary;
     summary.add("files", statuses).add("done", done).add("skipped", skipped).add("failed", failed)
         .add("seconds", seconds_since(start)).add("method", method)
         .add("parameters", method_parameters_json(options));
-    { std::ofstream((fs::path(a.output_dir) / "batch-summary.json").string()) << summary.str() << "\n"; }
+    write_atomically((fs::path(a.output_dir) / "batch-summary.json").string(), summary.str());
     if (a.json) print_json(summary);
     else if (!a.quiet)
       std::cout << done << " done, " << skipped << " skipped, " << failed << " failed" << std::endl;
