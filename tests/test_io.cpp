@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
 
@@ -141,24 +142,8 @@ bool same_bits(const Vertices& a, const Vertices& b) {
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
 }
 
-class IoTest : public ::testing::Test {
+class IoTest : public meshdenoise::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("meshdenoise_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string file(const std::string& name, const std::string& bytes) const {
-    // Unlink first: ext4 flushes a file truncated and rewritten on close, which is slow.
-    fs::remove(path(name));
-    std::ofstream(path(name), std::ios::binary) << bytes;
-    return path(name);
-  }
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_))
@@ -184,8 +169,6 @@ class IoTest : public ::testing::Test {
   TriMesh read_as(const std::string& name, const std::string& bytes, ReadReport* r = nullptr) {
     return read_mesh(file(name, bytes), r);
   }
-
-  fs::path dir_;
 };
 
 void expect_faces(const TriMesh& m, const Polys& F) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/mesh_data.h"
 
@@ -21,18 +22,8 @@ namespace {
 
 const char* const kPython = "/usr/bin/python3";
 
-class IoTools : public ::testing::Test {
+class IoTools : public meshdenoise::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("meshdenoise_iotools_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   bool has_module(const std::string& module) const {
     if (!fs::exists(kPython)) return false;
     const std::string cmd = std::string(kPython) + " -c 'import " + module + "' >/dev/null 2>&1";
@@ -51,7 +42,6 @@ class IoTools : public ::testing::Test {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << e.str();
     return o.str();
   }
-  fs::path dir_;
 };
 
 MeshData pyramid() {
