@@ -84,7 +84,7 @@ std::string help_text(const Shared& s) {
 
 }  // namespace
 
-void MethodArguments::add_to(CLI::App* app) {
+void MethodArguments::add_to(CLI::App* app, bool with_auto) {
   std::vector<std::string> names, presets;
   for (const MethodInfo& m : methods()) {
     names.emplace_back(m.name);
@@ -94,10 +94,16 @@ void MethodArguments::add_to(CLI::App* app) {
   app->add_option("--method", method_, "Denoising method (see 'meshdenoise methods')")
       ->check(CLI::IsMember(names))->group("Method");
   preset_ = presets.empty() ? "" : presets.front();
-  preset_option_ = app->add_option("--preset", preset_,
-                                   "Parameter preset of the methods that have them (aso: cad for "
-                                   "sharp features, smooth for organic shapes and scans); explicit "
-                                   "options override it")
+  std::string help =
+      "Parameter preset of the methods that have them (aso: cad for sharp features, smooth for "
+      "organic shapes and scans); explicit options override it";
+  if (with_auto) {
+    presets.insert(presets.begin(), "auto");
+    preset_ = "auto";
+    help += ". Default auto, for every method: parameters chosen from the mesh's estimated "
+            "noise level and feature score (docs/methods/auto.md)";
+  }
+  preset_option_ = app->add_option("--preset", preset_, help)
                        ->check(CLI::IsMember(presets))->group("Method");
 
   const std::string group = "Method parameters (each applies to the methods named in its help)";
@@ -123,14 +129,21 @@ void MethodArguments::add_to(CLI::App* app) {
 }
 
 std::string MethodArguments::preset() const {
+  if (is_auto()) return preset_;
   return method_info(method_).presets.empty() ? std::string() : preset_;
 }
 
 MethodOptions MethodArguments::build() const {
   const MethodInfo& m = method_info(method_);
-  if (preset_option_->count() > 0 && m.presets.empty())
-    throw UsageError("--preset does not apply to --method " + method_ + " (it has no presets)");
-  MethodOptions options = method_defaults(method_, preset());
+  if (preset_option_->count() > 0 && m.presets.empty() && !is_auto())
+    throw UsageError("--preset " + preset_ + " does not apply to --method " + method_ +
+                     " (it has no presets; auto applies to every method)");
+  return build(method_defaults(method_, is_auto() ? std::string() : preset()));
+}
+
+MethodOptions MethodArguments::build(const MethodOptions& base) const {
+  const MethodInfo& m = method_info(method_);
+  MethodOptions options = base;
   std::vector<std::string> given;
   for (const auto& [name, opt] : given_) {
     if (opt->count() == 0) continue;

@@ -14,16 +14,23 @@ namespace meshdenoise::cli {
 /// What the user typed for the method and its parameters.
 class MethodArguments {
  public:
-  /// Adds --method, --preset and one option per parameter name of any method to `app`.
-  void add_to(CLI::App* app);
+  /// Adds --method, --preset and one option per parameter name of any method to `app`. With
+  /// `with_auto` the preset "auto" (every method: parameters chosen from the mesh,
+  /// meshdenoise/choose_options.h) is offered and is the default.
+  void add_to(CLI::App* app, bool with_auto = false);
   /// The options of the chosen method: its defaults (or preset), then every given parameter.
   /// Throws UsageError for a parameter that the method lacks or that does not apply, and for an
-  /// invalid value (naming the option).
+  /// invalid value (naming the option). With preset auto the base is the method's defaults:
+  /// call it before reading the mesh to check the arguments, then build(choice.options).
   MethodOptions build() const;
+  /// The given parameters on top of `base` (the auto choice for the mesh), checked as build().
+  MethodOptions build(const MethodOptions& base) const;
 
   const std::string& method() const { return method_; }
-  /// The preset used, or empty for a method without presets.
+  /// The preset used, or empty for a method without presets (and not auto).
   std::string preset() const;
+  /// True when the parameters are to come from choose_options().
+  bool is_auto() const { return preset_ == "auto"; }
 
  private:
   std::string method_ = "aso";

@@ -1,12 +1,15 @@
 // meshdenoise denoise IN -o OUT [--method ...] [options]: one call of meshdenoise::denoise().
 // The method options come from the library's parameter tables (cli_parameters.h); options that
 // do not apply to the chosen method are a usage error rather than silently ignored; explicit
-// options override the preset.
+// options override the preset. The default preset, auto, chooses the parameters from the mesh
+// (choose_options), after reading it; the arguments are checked before that.
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "cli_parameters.h"
+#include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
@@ -27,7 +30,8 @@ Command register_denoise(CLI::App& parent) {
   auto st = std::make_shared<State>();
   CLI::App* sub = parent.add_subcommand(
       "denoise",
-      "Denoise a mesh. Default: ASO with preset cad. Options that do not apply to the chosen "
+      "Denoise a mesh. Default: ASO with preset auto (parameters chosen from the mesh's "
+      "estimated noise level and feature score). Options that do not apply to the chosen "
       "method are an error; explicit options override the preset.");
   sub->add_option("input", st->input, "Noisy input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("-o,--output", st->output, "Denoised output mesh; format by extension")
@@ -41,10 +45,11 @@ Command register_denoise(CLI::App& parent) {
   sub->add_flag("--strip", st->strip,
                 "Write the bare triangle mesh: positions and triangles only, no attributes or "
                 "polygons");
-  st->method.add_to(sub);
+  st->method.add_to(sub, /*with_auto=*/true);
   sub->footer(
       "Examples:\n"
       "  meshdenoise denoise noisy.obj -o clean.obj\n"
+      "  meshdenoise denoise noisy.obj -o clean.obj --method l0 --json\n"
       "  meshdenoise denoise scan.ply -o out.ply --preset smooth --alpha 6\n"
       "  meshdenoise denoise noisy.off -o out.off --method bnf-local --sigma-s 0.3 --json\n"
       "Everything in the file but the positions is written through unchanged (colours, texture\n"
@@ -55,7 +60,7 @@ Command register_denoise(CLI::App& parent) {
 
   auto run = [st]() -> int {
     const State& a = *st;
-    const MethodOptions options = a.method.build();
+    MethodOptions options = a.method.build();  // checks the arguments before any I/O
     const std::string preset = a.method.preset();
     check_output_extension(a.output);
 
@@ -63,6 +68,11 @@ Command register_denoise(CLI::App& parent) {
     MeshData data = read_mesh_data(a.input, &report);
     print_warnings(a.input, report.notes);
     const TriMesh mesh{std::move(data.V), std::move(data.F)};
+    std::optional<AutoChoice> choice;
+    if (a.method.is_auto()) {
+      choice = choose_options(mesh.V, mesh.F, a.method.method());
+      options = a.method.build(choice->options);
+    }
     const MainParameters p = main_parameters(options, mesh.V, mesh.F);
     DenoiseResult result;
     {
@@ -95,10 +105,22 @@ Command register_denoise(CLI::App& parent) {
           .add("reoriented_faces", result.reoriented_faces)
           .add("non_orientable_components", result.non_orientable_components)
           .add("parameters", method_parameters_json(options));
+      if (choice) {
+        JsonObject e;
+        e.add("noise_level", choice->estimate.noise_level)
+            .add("feature_score", choice->estimate.feature_score)
+            .add("noise_std", choice->estimate.noise_std)
+            .add("mean_edge_length", choice->estimate.mean_edge_length)
+            .add("samples", choice->estimate.samples);
+        j.add("estimate", e).add("auto_reason", choice->reason);
+      } else {
+        j.add_null("estimate").add_null("auto_reason");
+      }
       print_json(j);
     } else if (!a.quiet) {
       std::cout << "denoised " << a.input << " -> " << a.output << " with "
                 << method_name(options) << (preset.empty() ? "" : " (preset " + preset + ")") << "\n";
+      if (choice) std::cout << "  auto: " << choice->reason << "\n";
       if (p.alpha) {
         std::cout << "  alpha " << fmt(*p.alpha) << " (paper convention, unit bbox diagonal: "
                   << fmt(*p.alpha_bbox) << ")";

@@ -11,3 +11,11 @@ endforeach()
 # Accuracy table of estimate() (docs/methods/estimate.md): estimate_accuracy DATA_DIR.
 add_executable(estimate_accuracy ${CMAKE_CURRENT_SOURCE_DIR}/estimate_accuracy.cpp)
 target_link_libraries(estimate_accuracy PRIVATE meshdenoise)
+
+# Training corpus of the auto preset (docs/methods/auto.md; scripts/fit-auto.sh runs it).
+add_executable(auto_corpus ${CMAKE_CURRENT_SOURCE_DIR}/auto_corpus.cpp)
+target_link_libraries(auto_corpus PRIVATE meshdenoise)
+
+# Held-out evaluation of the auto preset (docs/results/auto; scripts/auto-results.sh runs it).
+add_executable(auto_eval ${CMAKE_CURRENT_SOURCE_DIR}/auto_eval.cpp)
+target_link_libraries(auto_eval PRIVATE meshdenoise)

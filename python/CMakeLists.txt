@@ -35,7 +35,7 @@ set(MESHDENOISE_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the meshdenoise package (relative: under the prefix)")
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise)
-pybind11_add_module(_meshdenoise MODULE src/module.cpp)
+pybind11_add_module(_meshdenoise MODULE src/module.cpp src/auto_binding.cpp)
 target_link_libraries(_meshdenoise PRIVATE meshdenoise)
 target_compile_definitions(_meshdenoise PRIVATE MESHDENOISE_VERSION="${PROJECT_VERSION}")
 target_compile_options(_meshdenoise PRIVATE -Wall -Wextra)

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "meshdenoise/aso.h"
+#include "meshdenoise/choose_options.h"
+#include "meshdenoise/io.h"
 
 #include "cli_support.h"
 
@@ -284,7 +286,7 @@ TEST_F(Cli, VersionAndTopLevelHelp) {
 
 TEST_F(Cli, EverySubcommandHelpShowsDefaults) {
   const std::map<std::string, std::vector<std::string>> expected = {
-      {"denoise", {"--method", "=aso", "--preset", "=cad", "--alpha", "--sigma", "--penalty",
+      {"denoise", {"--method", "=aso", "--preset", "=auto", "--alpha", "--sigma", "--penalty",
                    "--iterations", "--vertex-iterations", "--fixed-weights", "--operator",
                    "--vertex-update", "--lambda", "--sigma-s", "--sigma-c", "--solver", "--cg-tolerance",
                    "--json", "--quiet", "Default: aso cad"}},
@@ -341,19 +343,25 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   const Json d = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("out.obj") + " --json");
   expect_keys(d, {"method", "seconds", "seconds_normals", "seconds_vertices", "iterations",
                   "residual", "vertices", "faces", "alpha", "sigma", "penalty", "alpha_bbox",
-                  "reoriented_faces", "output", "preset", "parameters"});
+                  "reoriented_faces", "output", "preset", "parameters", "estimate",
+                  "auto_reason"});
   EXPECT_EQ(d["method"].string, "aso");
-  EXPECT_EQ(d["preset"].string, "cad");
+  EXPECT_EQ(d["preset"].string, "auto");
   EXPECT_EQ(d["output"].string, path("out.obj"));
   EXPECT_EQ(num(d, "vertices"), 6 * 36 + 2);
   EXPECT_EQ(num(d, "faces"), 12 * 36);
   EXPECT_GE(num(d, "iterations"), 1);
   EXPECT_GE(num(d, "seconds"), 0.0);
   EXPECT_EQ(num(d, "reoriented_faces"), 0);
-  const auto cad = meshdenoise::AsoOptions::preset("cad");
-  EXPECT_EQ(num(d, "alpha"), cad.alpha);
-  EXPECT_EQ(num(d, "sigma"), cad.sigma);
-  EXPECT_EQ(num(d, "penalty"), cad.penalty);
+  // Preset auto: what choose_options() gives for the file's mesh, and the estimates it used.
+  const meshdenoise::TriMesh noisy = meshdenoise::read_mesh(path("noisy.obj"));
+  const meshdenoise::AutoChoice c = meshdenoise::choose_options(noisy.V, noisy.F, "aso");
+  EXPECT_EQ(num(d, "alpha"), std::get<double>(meshdenoise::get_parameter(c.options, "alpha")));
+  EXPECT_EQ(num(d, "sigma"), std::get<double>(meshdenoise::get_parameter(c.options, "sigma")));
+  EXPECT_EQ(num(d, "penalty"), std::get<double>(meshdenoise::get_parameter(c.options, "penalty")));
+  EXPECT_NEAR(num(d["estimate"], "noise_level"), c.estimate.noise_level, 1e-12);
+  EXPECT_NEAR(num(d["estimate"], "feature_score"), c.estimate.feature_score, 1e-12);
+  EXPECT_EQ(d["auto_reason"].string, c.reason);
   EXPECT_GT(num(d, "alpha_bbox"), num(d, "alpha"));  // bbox diagonal >> mean edge length
   ASSERT_TRUE(fs::exists(path("out.obj")));
 
@@ -376,6 +384,32 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("rad^2"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("degrees"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, PresetCadIsExactAndFlagsOverrideAuto) {
+  make_cube_pair(4);
+  const auto cad = meshdenoise::AsoOptions::preset("cad");
+  const Json d = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("out.obj") +
+                          " --preset cad --json");
+  EXPECT_EQ(d["preset"].string, "cad");
+  EXPECT_EQ(num(d, "alpha"), cad.alpha);
+  EXPECT_EQ(num(d, "sigma"), cad.sigma);
+  EXPECT_EQ(d["estimate"].type, Json::Null);
+  // An explicit flag replaces one field of the auto choice and keeps the others.
+  const meshdenoise::TriMesh noisy = meshdenoise::read_mesh(path("noisy.obj"));
+  const auto c = meshdenoise::choose_options(noisy.V, noisy.F, "aso");
+  const Json e = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("out.obj") +
+                          " --alpha 7.25 --json");
+  EXPECT_EQ(e["preset"].string, "auto");
+  EXPECT_EQ(num(e, "alpha"), 7.25);
+  EXPECT_EQ(num(e, "sigma"), std::get<double>(meshdenoise::get_parameter(c.options, "sigma")));
+  // Every method has auto; l0's lambda comes from its rule unless given.
+  const auto l = meshdenoise::choose_options(noisy.V, noisy.F, "l0");
+  const Json f = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("out.obj") +
+                          " --method l0 --json");
+  EXPECT_EQ(f["preset"].string, "auto");
+  EXPECT_EQ(num(f["parameters"], "lambda"),
+            std::get<double>(meshdenoise::get_parameter(l.options, "lambda")));
 }
 
 TEST_F(Cli, ExplicitOptionsOverrideThePreset) {
@@ -413,7 +447,7 @@ TEST_F(Cli, EveryBaselineRunsWithItsOwnOptions) {
                             method + " " + args + " --json");
     EXPECT_EQ(d["method"].string, method);
     EXPECT_TRUE(fs::exists(out)) << method;
-    EXPECT_EQ(d["preset"].type, Json::Null) << method;
+    EXPECT_EQ(d["preset"].string, "auto") << method;  // every method has the auto preset
     if (method == "tv") {
       EXPECT_EQ(num(d, "alpha"), 10);
       EXPECT_EQ(d["sigma"].type, Json::Null);

@@ -3,7 +3,7 @@ compared with), on numpy arrays.
 
     import meshdenoise as md
     mesh = md.read("noisy.obj")                  # Mesh(V, F): float64 (n, 3), int32 (m, 3)
-    r = md.denoise(mesh.V, mesh.F, preset="cad", alpha=5)
+    r = md.denoise(mesh.V, mesh.F)               # preset "auto": parameters from the mesh
     md.write("clean.obj", r.V, mesh.F)
 
 Every method's parameters are keyword arguments named as the CLI's options ('-' as '_'), with
@@ -68,6 +68,8 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    #: preset "auto": {"noise_level", "feature_score", "reason"} the parameters came from
+    auto: Optional[Dict[str, Any]] = None
 
 
 @_dataclasses.dataclass
@@ -100,12 +102,30 @@ class VerticesResult:
 ProgressCallable = Callable[[str, int, int, float], Any]
 
 
-def denoise(V, F, method="aso", preset=None, progress=None, **params) -> Result:
-    return Result(**_core.denoise(V, F, method, preset, params, progress))
+def _resolve_auto(V, F, method, preset, params):
+    """preset "auto" (every method): the parameters choose_options() gives for the mesh's
+    estimates, under the caller's own keywords. Returns (preset, params, auto record or None)."""
+    if preset != "auto":
+        return preset, params, None
+    est = _core.info(V, F)
+    c = _core.choose_options(est["noise_level"], est["feature_score"], method)
+    merged = dict(c["parameters"])
+    merged.update({k: v for k, v in params.items() if v is not None})
+    return None, merged, {"noise_level": est["noise_level"],
+                          "feature_score": est["feature_score"], "reason": c["reason"]}
 
 
-def filter_normals(V, F, method="aso", preset=None, progress=None, **params) -> NormalsResult:
-    return NormalsResult(**_core.filter_normals(V, F, method, preset, params, progress))
+def denoise(V, F, method="aso", preset="auto", progress=None, **params) -> Result:
+    core_preset, params, auto = _resolve_auto(V, F, method, preset, params)
+    d = _core.denoise(V, F, method, core_preset, params, progress)
+    if auto is not None:
+        d["preset"] = "auto"
+    return Result(**d, auto=auto)
+
+
+def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -> NormalsResult:
+    core_preset, params, _ = _resolve_auto(V, F, method, preset, params)
+    return NormalsResult(**_core.filter_normals(V, F, method, core_preset, params, progress))
 
 
 def update_vertices(V, F, normals, progress=None, **params) -> VerticesResult:

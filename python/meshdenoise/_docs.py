@@ -73,7 +73,9 @@ def method_section(m, indent="    "):
 DENOISE_HEAD = """Denoise the mesh (V, F) with `method`; returns a Result.
 
 V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-named starting point of the method (None: its defaults, the first preset); every other keyword
+named starting point of the method: "auto" (the default, every method) chooses the parameters
+from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+denoise`; None gives the method's defaults (the first preset); every other keyword
 is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
 value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
 ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -83,7 +85,8 @@ exception propagates. The GIL is released while the library computes.
 Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
 residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
 non_orientable_components, method, preset, parameters (every parameter's value, None where it
-does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+({noise_level, feature_score, reason} with preset "auto", else None).
 """
 
 FILTER_HEAD = """Filter the face normals of (V, F) with a normal-filtering method (no vertex update).

@@ -852,9 +852,14 @@ py::tuple py_shape(const std::string& name, int n) {
 
 }  // namespace
 
+namespace meshdenoise {
+void register_auto(py::module_& m);  // auto_binding.cpp
+}  // namespace meshdenoise
+
 PYBIND11_MODULE(_meshdenoise, m) {
   m.doc() = "Compiled core of the meshdenoise package; use `import meshdenoise`.";
   register_exceptions(m);
+  meshdenoise::register_auto(m);
   m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
   m.def("vertex_update_parameters", &vertex_update_parameters,
         "The vertex stage's parameter table (update_vertices keywords).");

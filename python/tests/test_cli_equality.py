@@ -25,7 +25,7 @@ def cli_args(params):
     return out
 
 
-def compare(tmp_path, V, F, method, params=None, preset=None):
+def compare(tmp_path, V, F, method, params=None, preset="auto"):
     params = params or {}
     src = tmp_path / "in.obj"
     md.write(src, V, F)
@@ -80,3 +80,20 @@ def test_shared_pair_fandisk_matches_cli(tmp_path, method):
         assert md.evaluate(md.read(out), clean) == e
         assert md.msae(r.V, mesh.F, clean.V) == e["msae"]
         assert md.ev2(r.V, mesh.F, clean.V, clean.F) == e["ev2"]
+
+
+def test_auto_is_the_default_and_reports_its_estimates(tmp_path, noisy):
+    V, F = noisy
+    r = md.denoise(V, F, iterations=2)
+    assert r.preset == "auto"
+    est = md.info(V, F)
+    assert r.auto["noise_level"] == est["noise_level"]
+    assert r.auto["feature_score"] == est["feature_score"]
+    assert "alpha" in r.auto["reason"]
+    assert r.parameters["iterations"] == 2  # a keyword overrides one field of the auto choice
+    # preset=None is the method's defaults (preset cad), without estimates.
+    d = md.denoise(V, F, preset=None, iterations=2)
+    assert d.auto is None and d.parameters["alpha"] == md.presets("aso")["cad"]["alpha"]
+    # l0 with auto removes noise that its defaults leave (the rule sets lambda).
+    assert md.denoise(V, F, method="l0").parameters["lambda"] != \
+        md.denoise(V, F, method="l0", preset=None).parameters["lambda"]

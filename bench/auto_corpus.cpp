@@ -1,0 +1,208 @@
+// Training corpus of the auto preset (docs/methods/auto.md): seeded noise on clean meshes (the
+// shared clean meshes and the generated shapes, never the published noisy pairs), the estimate of
+// each noisy input, and the MSAE (rad^2) of one method over a grid of its parameters. One CSV
+// line per (input, grid point) on stdout; scripts/fit-auto.py fits the rule from it.
+//   auto_corpus DATA_DIR --meshes a,b,... [--method aso] [--grid name=v1,v2,...]...
+//               [--point "name=v name=v"]... [--levels 0.05,0.2,...] [--random-levels ...]
+//               [--impulsive level:fraction,...] [--seeds N]
+// Mesh names: a clean mesh's file stem in DATA_DIR/clean, or gen-cube, gen-icosphere,
+// gen-cad_part, gen-plane; NAME@N is a connected patch of about N faces of it (grown from the
+// middle face in breadth-first order over shared vertices), to keep the corpus small. Grid: the Cartesian product of the --grid lists, plus every --point,
+// each on top of the method's defaults.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/estimate.h"
+#include "meshdenoise/io.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+
+using namespace meshdenoise;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// The faces reached first by a breadth-first walk over shared vertices from face #F/2, reindexed.
+TriMesh patch(const TriMesh& m, int faces) {
+  const int nf = static_cast<int>(m.F.rows()), nv = static_cast<int>(m.V.rows());
+  if (faces >= nf) return m;
+  std::vector<std::vector<int>> vf(static_cast<size_t>(nv));
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(m.F(f, k))].push_back(f);
+  std::vector<char> seen(static_cast<size_t>(nf), 0);
+  std::vector<int> order{nf / 2};
+  seen[static_cast<size_t>(nf / 2)] = 1;
+  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
+    for (int k = 0; k < 3; ++k)
+      for (int g : vf[static_cast<size_t>(m.F(order[i], k))])
+        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
+          seen[static_cast<size_t>(g)] = 1;
+          order.push_back(g);
+        }
+  std::vector<int> index(static_cast<size_t>(nv), -1);
+  TriMesh out;
+  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
+  int next = 0;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& j = index[static_cast<size_t>(m.F(order[i], k))];
+      if (j < 0) j = next++;
+      out.F(static_cast<Eigen::Index>(i), k) = j;
+    }
+  out.V.resize(next, 3);
+  for (int v = 0; v < nv; ++v)
+    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = m.V.row(v);
+  return out;
+}
+
+TriMesh load_whole(const std::string& data, const std::string& name);
+
+TriMesh load(const std::string& data, const std::string& name) {
+  const auto at = name.find('@');
+  if (at == std::string::npos) return load_whole(data, name);
+  return patch(load_whole(data, name.substr(0, at)), std::stoi(name.substr(at + 1)));
+}
+
+TriMesh load_whole(const std::string& data, const std::string& name) {
+  // Generated shapes at a size comparable to the small shared meshes.
+  if (name == "gen-cube") return cube(10);
+  if (name == "gen-icosphere") return icosphere(3);
+  if (name == "gen-cad_part") return cad_part(20);
+  if (name == "gen-plane") return plane_grid(40);
+  for (const char* ext : {".obj", ".off", ".ply"}) {
+    const fs::path p = fs::path(data) / "clean" / (name + ext);
+    if (fs::exists(p)) return read_mesh(p.string());
+  }
+  throw std::runtime_error("no mesh " + name + " in " + data + "/clean");
+}
+
+struct Input {
+  double level, fraction;
+  NoiseDirection direction;
+  std::uint64_t seed;
+};
+
+using Setting = std::vector<std::pair<std::string, std::string>>;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: auto_corpus DATA_DIR --meshes a,b [options]\n");
+    return 2;
+  }
+  const std::string data = argv[1];
+  std::string method = "aso";
+  std::vector<std::string> meshes;
+  std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+  std::vector<Setting> points;
+  std::vector<double> levels{0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8}, random_levels{0.2, 0.45, 0.8};
+  std::vector<std::pair<double, double>> impulsive{{0.4, 0.2}};
+  int seeds = 1;
+  auto numbers = [](const std::string& s) {
+    std::vector<double> v;
+    for (const auto& t : split(s, ',')) v.push_back(std::stod(t));
+    return v;
+  };
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--meshes") meshes = split(v, ',');
+    else if (k == "--method") method = v;
+    else if (k == "--grid") {
+      const auto eq = v.find('=');
+      grid.push_back({v.substr(0, eq), split(v.substr(eq + 1), ',')});
+    } else if (k == "--point") {
+      Setting s;
+      for (const auto& kv : split(v, ' ')) {
+        const auto eq = kv.find('=');
+        s.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+      }
+      points.push_back(s);
+    } else if (k == "--levels") levels = numbers(v);
+    else if (k == "--random-levels") random_levels = v == "none" ? std::vector<double>{} : numbers(v);
+    else if (k == "--impulsive") {
+      impulsive.clear();
+      if (v != "none")
+        for (const auto& t : split(v, ',')) {
+          const auto c = t.find(':');
+          impulsive.push_back({std::stod(t.substr(0, c)), std::stod(t.substr(c + 1))});
+        }
+    } else if (k == "--seeds") seeds = std::stoi(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  // The grid: Cartesian product, then the extra points.
+  std::vector<Setting> settings{{}};
+  for (const auto& [name, values] : grid) {
+    std::vector<Setting> next;
+    for (const auto& s : settings)
+      for (const auto& v : values) {
+        Setting t = s;
+        t.push_back({name, v});
+        next.push_back(t);
+      }
+    settings = next;
+  }
+  if (grid.empty()) settings.clear();
+  settings.insert(settings.end(), points.begin(), points.end());
+  if (settings.empty()) settings.push_back({});
+
+  // Inputs: the seed differs per level so that "several seeds" cover the corpus even at --seeds 1.
+  std::vector<Input> inputs;
+  std::uint64_t seed0 = 1;
+  for (int s = 0; s < seeds; ++s) {
+    for (double l : levels) inputs.push_back({l, 1.0, NoiseDirection::Normal, seed0++});
+    for (double l : random_levels) inputs.push_back({l, 1.0, NoiseDirection::Random, seed0++});
+    for (auto [l, f] : impulsive) inputs.push_back({l, f, NoiseDirection::Normal, seed0++});
+  }
+
+  std::printf("mesh,faces,level,direction,fraction,seed,noise_level,feature_score,method,setting,"
+              "msae,flipped,seconds\n");
+  for (const auto& name : meshes) {
+    const TriMesh clean = load(data, name);
+    for (const Input& in : inputs) {
+      NoiseOptions no;
+      no.level = in.level;
+      no.direction = in.direction;
+      no.fraction = in.fraction;
+      no.seed = in.seed;
+      const TriMesh noisy{add_noise(clean.V, clean.F, no), clean.F};
+      const MeshEstimate e = estimate(noisy.V, noisy.F);
+      for (const Setting& s : settings) {
+        MethodOptions o = method_defaults(method);
+        std::string text;
+        for (const auto& [k, v] : s) {
+          set_parameter_text(o, k, v);
+          text += (text.empty() ? "" : " ") + k + "=" + v;
+        }
+        const DenoiseResult r = denoise(noisy, o);
+        const NormalError err = normal_error(r.V, clean.V, clean.F);
+        std::printf("%s,%d,%g,%s,%g,%llu,%.5f,%.5f,%s,%s,%.6g,%d,%.3f\n", name.c_str(),
+                    static_cast<int>(clean.F.rows()), in.level,
+                    in.direction == NoiseDirection::Normal ? "normal" : "random", in.fraction,
+                    static_cast<unsigned long long>(in.seed), e.noise_level, e.feature_score,
+                    method.c_str(), text.c_str(), err.msae, err.flipped, r.seconds);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,136 @@
+// Held-out evaluation of the auto preset (docs/results/auto/): MSAE (rad^2) of a method with
+// auto parameters (choose_options), with fixed settings (presets, a tuning grid) on the shared
+// noisy pairs and on seeded noise added to clean meshes. None of these meshes is in the auto
+// corpus (bench/auto_corpus). One CSV line per (input, setting) on stdout.
+//   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
+// SPEC: pair:NAME-LEVEL (DATA_DIR/pairs/NAME-LEVEL) or noise:MESH:LEVEL:SEED (normal-direction
+// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "preset=cad",
+// "preset=smooth", or "name=v name=v" on top of the method's defaults.
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "meshdenoise/choose_options.h"
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/io.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+
+using namespace meshdenoise;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+TriMesh read_clean(const std::string& data, const std::string& name) {
+  for (const char* ext : {".obj", ".off", ".ply"}) {
+    const fs::path p = fs::path(data) / "clean" / (name + ext);
+    if (fs::exists(p)) return read_mesh(p.string());
+  }
+  throw std::runtime_error("no mesh " + name + " in " + data + "/clean");
+}
+
+struct Input {
+  std::string mesh, kind;  // kind: "pair" or "noise"
+  double level = 0;
+  int seed = 0;
+  TriMesh clean, noisy;
+};
+
+Input load(const std::string& data, const std::string& spec) {
+  const auto parts = split(spec, ':');
+  Input in;
+  if (parts.at(0) == "pair") {
+    const auto dash = parts.at(1).rfind('-');
+    in.mesh = parts[1].substr(0, dash);
+    in.level = std::stod(parts[1].substr(dash + 1));
+    in.kind = "pair";
+    const fs::path dir = fs::path(data) / "pairs" / parts[1];
+    in.clean = read_mesh((dir / "clean.obj").string());
+    in.noisy = read_mesh((dir / "noisy.obj").string());
+  } else {
+    in.mesh = parts.at(1);
+    in.level = std::stod(parts.at(2));
+    in.seed = std::stoi(parts.at(3));
+    in.kind = "noise";
+    in.clean = read_clean(data, in.mesh);
+    NoiseOptions o;
+    o.level = in.level;
+    o.seed = static_cast<std::uint64_t>(in.seed);
+    in.noisy = TriMesh{add_noise(in.clean.V, in.clean.F, o), in.clean.F};
+  }
+  return in;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: auto_eval DATA_DIR --inputs SPEC,... --setting TEXT...\n");
+    return 2;
+  }
+  const std::string data = argv[1];
+  std::string method = "aso";
+  std::vector<std::string> specs, settings;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--inputs") specs = split(v, ',');
+    else if (k == "--method") method = v;
+    else if (k == "--setting") settings.push_back(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  std::printf("mesh,input,level,seed,faces,noise_level,feature_score,method,setting,chosen,msae,"
+              "flipped,seconds,msae_input\n");
+  for (const auto& spec : specs) {
+    const Input in = load(data, spec);
+    const AutoChoice auto_choice = choose_options(in.noisy.V, in.noisy.F, method);
+    const double msae_input = normal_error(in.noisy.V, in.clean.V, in.clean.F).msae;
+    for (const auto& text : settings) {
+      auto words = split(text, ' ');
+      MethodOptions o = method_defaults(method);
+      if (!words.empty() && words[0] == "auto") {
+        o = auto_choice.options;
+        words.erase(words.begin());
+      }
+      for (const auto& kv : words) {
+        const auto eq = kv.find('=');
+        if (kv.substr(0, eq) == "preset") o = method_defaults(method, kv.substr(eq + 1));
+        else set_parameter_text(o, kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      // The main parameters actually used, for the report.
+      std::string chosen;
+      for (const char* p : {"alpha", "sigma", "lambda", "sigma-s", "iterations"})
+        if (find_parameter(method_info(method), p)) {
+          const ParameterValue v = get_parameter(o, p);
+          if (const double* d = std::get_if<double>(&v)) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "%s%s=%.4g", chosen.empty() ? "" : " ", p, *d);
+            chosen += buf;
+          }
+        }
+      const DenoiseResult r = denoise(in.noisy, o);
+      const NormalError err = normal_error(r.V, in.clean.V, in.clean.F);
+      std::printf("%s,%s,%g,%d,%d,%.5f,%.5f,%s,%s,%s,%.6g,%d,%.3f,%.6g\n", in.mesh.c_str(),
+                  in.kind.c_str(), in.level, in.seed, static_cast<int>(in.clean.F.rows()),
+                  auto_choice.estimate.noise_level, auto_choice.estimate.feature_score,
+                  method.c_str(), text.c_str(), chosen.c_str(), err.msae, err.flipped, r.seconds,
+                  msae_input);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
+# (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
+# Stages (default all): presets tuned auto methods report. Each writes OUT/STAGE.csv.
+# Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
+# direction), seeds 1-3 on fandisk and block, seed 1 on the four large ones (cut for time).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+shift || true
+stages=("$@")
+[ ${#stages[@]} -eq 0 ] && stages=(presets tuned auto methods report)
+out=docs/results/auto
+data=../shared/data
+mkdir -p "$out"
+pairs=pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,pair:bunny-0.2
+small=() large=()
+for l in 0.2 0.4 0.7; do
+  for s in 1 2 3; do small+=("noise:fandisk:$l:$s" "noise:block:$l:$s"); done
+  for m in casting joint bunny gargoyle; do large+=("noise:$m:$l:1"); done
+done
+all="$pairs,$(IFS=,; echo "${small[*]}"),$(IFS=,; echo "${large[*]}")"
+tuned_inputs="pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.4:1,noise:fandisk:0.7:1,noise:block:0.2:1,noise:block:0.4:1,noise:block:0.7:1"
+ev() { OMP_NUM_THREADS=1 nice -n 10 "$build/bench/auto_eval" "$data" "$@"; }
+for stage in "${stages[@]}"; do
+  case $stage in
+    presets) ev --inputs "$all" --setting preset=cad --setting preset=smooth > "$out/presets.csv" ;;
+    tuned)
+      grid=()
+      for a in 3 5 8 13 21; do for s in 0.5 0.8 1.3 3; do grid+=(--setting "alpha=$a sigma=$s"); done; done
+      ev --inputs "$tuned_inputs" "${grid[@]}" > "$out/tuned.csv" ;;
+    auto) ev --inputs "$all" --setting auto > "$out/auto.csv" ;;
+    methods)
+      { for m in l0 bnf-local bnf-global rhm tv; do
+          ev --inputs "pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.7:1" \
+             --method $m --setting "" --setting auto
+        done; } | awk 'NR == 1 || !/^mesh,/' > "$out/methods.csv" ;;
+    report) /usr/bin/python3 scripts/auto-report.py "$out" ;;
+    *) echo "unknown stage $stage" >&2; exit 2 ;;
+  esac
+done

@@ -1,0 +1,80 @@
+#include "meshdenoise/choose_options.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "meshdenoise/errors.h"
+
+namespace meshdenoise {
+namespace {
+
+// One fitted parameter of one method:
+//   value = clamp(exp(c0 + cx x + cf f + cxf x f), lo, hi),
+//   x = log(max(noise_level, kNoiseFloor)), f = feature_score
+// [lo, hi] is the range of the corpus grid, so the rule never extrapolates; integer parameters
+// are rounded.
+struct Rule {
+  std::string_view method, parameter;
+  double c0, cx, cf, cxf, lo, hi;
+};
+
+// Below this the estimate cannot tell noise from fine detail (docs/methods/estimate.md).
+constexpr double kNoiseFloor = 0.02;
+
+// The auto preset's coefficients: written here and nowhere else (docs/methods/auto.md shows
+// them by running the rule, never by copying them).
+// - aso: `bash scripts/fit-auto.sh` (corpus docs/results/auto/corpus/corpus-aso.csv: 12 clean
+//   meshes, patches and generated shapes, 8 noise settings, 6 x 4 alpha/sigma grid; fit log and
+//   leave-one-mesh-out table in fit.md there).
+// - l0, bnf-local, bnf-global: `bash scripts/fit-auto-methods.sh` (corpus-methods.csv there; log
+//   in methods-fit.md).
+// Methods or parameters not listed (rhm, tv, every other field) keep their defaults.
+constexpr Rule kRules[] = {
+    // method, parameter, c0, cx, cf, cxf, lo, hi
+    {"aso", "alpha", 0.3335, -0.7446, 0.8100, 0, 3, 34},
+    {"aso", "sigma", 0.7164, 0.5040, -0.0142, 0, 0.5, 3},
+    {"l0", "lambda", 1.9524, 2.9367, 0, 0, 0.05, 1.6},
+    {"bnf-local", "sigma-s", -0.7975, 0.0009, 0, 0, 0.2, 0.9},
+    {"bnf-local", "iterations", 2.9964, 0.0013, 0, 0, 5, 20},
+    {"bnf-global", "lambda", -10.4320, -0.5201, 0, 0, 0.003, 0.03},
+    {"bnf-global", "sigma-s", -0.1345, 0.3992, 0, 0, 0.2, 0.7},
+};
+
+double evaluate(const Rule& r, const MeshEstimate& e) {
+  const double x = std::log(std::max(e.noise_level, kNoiseFloor));
+  const double f = e.feature_score;
+  return std::clamp(std::exp(r.c0 + r.cx * x + r.cf * f + r.cxf * x * f), r.lo, r.hi);
+}
+
+}  // namespace
+
+AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
+  const MethodInfo& m = method_info(method);  // throws for an unknown method
+  AutoChoice c{method_defaults(m.name), estimate, {}};
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "estimated noise level %.3g mean edge lengths, feature score %.3g",
+                estimate.noise_level, estimate.feature_score);
+  c.reason = buf;
+  std::string set;
+  for (const Rule& r : kRules) {
+    if (r.method != m.name) continue;
+    double v = evaluate(r, estimate);
+    if (find_parameter(m, r.parameter)->kind == ParameterKind::Integer) v = std::round(v);
+    set_parameter(c.options, r.parameter, v);
+    std::snprintf(buf, sizeof buf, "%s%s %.3g", set.empty() ? "" : ", ",
+                  std::string(r.parameter).c_str(), v);
+    set += buf;
+  }
+  c.reason += set.empty() ? "; no fitted rule for " + std::string(m.name) + ": its defaults"
+                          : " -> " + set + " (rule fitted on seeded noise, docs/methods/auto.md)";
+  validate(c.options);
+  return c;
+}
+
+AutoChoice choose_options(const Vertices& V, const Faces& F, std::string_view method) {
+  method_info(method);  // an unknown method fails before the estimate's cost
+  return choose_options(estimate(V, F), method);
+}
+
+}  // namespace meshdenoise

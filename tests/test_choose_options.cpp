@@ -1,0 +1,109 @@
+#include "meshdenoise/choose_options.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/errors.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+
+using namespace meshdenoise;
+
+namespace {
+
+TriMesh noisy(const TriMesh& m, double level, std::uint64_t seed = 1) {
+  NoiseOptions o;
+  o.level = level;
+  o.seed = seed;
+  return {add_noise(m.V, m.F, o), m.F};
+}
+
+double param(const MethodOptions& o, const char* name) {
+  return std::get<double>(get_parameter(o, name));
+}
+
+double msae_with(const TriMesh& input, const TriMesh& clean, const MethodOptions& o) {
+  return normal_error(denoise(input, o).V, clean.V, clean.F).msae;
+}
+
+MeshEstimate estimate_of(double noise_level, double feature_score) {
+  MeshEstimate e;
+  e.noise_level = noise_level;
+  e.feature_score = feature_score;
+  return e;
+}
+
+}  // namespace
+
+TEST(ChooseOptions, MeshPathIsEstimateThenRule) {
+  const TriMesh m = noisy(cad_part(12), 0.3);
+  const AutoChoice a = choose_options(m.V, m.F, "aso");
+  const MeshEstimate e = estimate(m.V, m.F);
+  EXPECT_EQ(a.estimate.noise_level, e.noise_level);
+  EXPECT_EQ(a.estimate.feature_score, e.feature_score);
+  const AutoChoice b = choose_options(e, "aso");
+  EXPECT_EQ(param(a.options, "alpha"), param(b.options, "alpha"));
+  EXPECT_EQ(param(a.options, "sigma"), param(b.options, "sigma"));
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
+}
+
+TEST(ChooseOptions, EveryMethodGetsValidOptionsOfItsOwnKind) {
+  for (const MethodInfo& m : methods())
+    for (const double level : {0.0, 0.01, 0.2, 0.8, 5.0})
+      for (const double score : {0.0, 0.05, 0.5}) {
+        const AutoChoice c = choose_options(estimate_of(level, score), m.name);
+        EXPECT_EQ(method_name(c.options), m.name);
+        EXPECT_NO_THROW(validate(c.options)) << m.name << " " << level << " " << score;
+        EXPECT_FALSE(c.reason.empty());
+      }
+}
+
+TEST(ChooseOptions, NoisierInputsGetLessFidelityAndMoreL0Smoothing) {
+  // The fitted rules are monotone in the noise level where the corpus says so: ASO's fidelity
+  // weight falls, L0's lambda grows.
+  double prev_alpha = 1e300, prev_lambda = 0;
+  for (const double level : {0.05, 0.1, 0.2, 0.4, 0.8}) {
+    const double alpha = param(choose_options(estimate_of(level, 0.05), "aso").options, "alpha");
+    const double lambda = param(choose_options(estimate_of(level, 0.05), "l0").options, "lambda");
+    EXPECT_LE(alpha, prev_alpha) << level;
+    EXPECT_GE(lambda, prev_lambda) << level;
+    prev_alpha = alpha;
+    prev_lambda = lambda;
+  }
+  EXPECT_LT(prev_alpha, param(choose_options(estimate_of(0.05, 0.05), "aso").options, "alpha"));
+}
+
+TEST(ChooseOptions, UnknownMethodThrowsBeforeEstimating) {
+  const TriMesh m = cube(2);
+  EXPECT_THROW(choose_options(m.V, m.F, "gnf"), InvalidParameterError);
+  EXPECT_THROW(choose_options(estimate_of(0.2, 0.1), "gnf"), InvalidParameterError);
+}
+
+TEST(ChooseOptions, AsoAutoIsNoWorseThanTheBetterPresetOnAHeldOutShape) {
+  // cad_part is not in the auto corpus at this resolution (docs/methods/auto.md); bound: the
+  // better of the two presets plus 5 %, the target, at two noise levels.
+  const TriMesh clean = cad_part(16);
+  for (const double level : {0.2, 0.5}) {
+    const TriMesh in = noisy(clean, level, 3);
+    const double a = msae_with(in, clean, choose_options(in.V, in.F, "aso").options);
+    const double cad = msae_with(in, clean, method_defaults("aso", "cad"));
+    const double smooth = msae_with(in, clean, method_defaults("aso", "smooth"));
+    EXPECT_LE(a, 1.05 * std::min(cad, smooth)) << level << ": cad " << cad << " smooth " << smooth;
+  }
+}
+
+TEST(ChooseOptions, L0AutoRemovesMostOfTheNoise) {
+  // The default lambda (the paper's 0.02) leaves most of the noise at level 0.3; auto must
+  // remove at least 80 % of the input's MSAE (5x), as on fandisk-0.3.
+  const TriMesh clean = cad_part(12);
+  const TriMesh in = noisy(clean, 0.3, 2);
+  const double before = normal_error(in.V, clean.V, clean.F).msae;
+  const double after = msae_with(in, clean, choose_options(in.V, in.F, "l0").options);
+  EXPECT_LT(after, before / 5) << before << " -> " << after;
+}
