@@ -99,9 +99,11 @@ void MethodArguments::add_to(CLI::App* app, bool with_auto) {
       "organic shapes and scans); explicit options override it";
   if (with_auto) {
     presets.insert(presets.begin(), "auto");
+    presets.emplace_back("defaults");
     preset_ = "auto";
     help += ". Default auto, for every method: parameters chosen from the mesh's estimated "
-            "noise level and feature score (docs/methods/auto.md)";
+            "noise level and feature score (docs/methods/auto.md); defaults: the method's plain "
+            "defaults (aso: cad), as batch uses them";
   }
   preset_option_ = app->add_option("--preset", preset_, help)
                        ->check(CLI::IsMember(presets))->group("Method");
@@ -129,16 +131,17 @@ void MethodArguments::add_to(CLI::App* app, bool with_auto) {
 }
 
 std::string MethodArguments::preset() const {
-  if (is_auto()) return preset_;
+  if (is_auto() || preset_ == "defaults") return preset_;
   return method_info(method_).presets.empty() ? std::string() : preset_;
 }
 
 MethodOptions MethodArguments::build() const {
   const MethodInfo& m = method_info(method_);
-  if (preset_option_->count() > 0 && m.presets.empty() && !is_auto())
+  const bool any_method = is_auto() || preset_ == "defaults";
+  if (preset_option_->count() > 0 && m.presets.empty() && !any_method)
     throw UsageError("--preset " + preset_ + " does not apply to --method " + method_ +
-                     " (it has no presets; auto applies to every method)");
-  return build(method_defaults(method_, is_auto() ? std::string() : preset()));
+                     " (it has no presets; auto and defaults apply to every method)");
+  return build(method_defaults(method_, any_method ? std::string() : preset()));
 }
 
 MethodOptions MethodArguments::build(const MethodOptions& base) const {

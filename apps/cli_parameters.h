@@ -27,7 +27,7 @@ class MethodArguments {
   MethodOptions build(const MethodOptions& base) const;
 
   const std::string& method() const { return method_; }
-  /// The preset used, or empty for a method without presets (and not auto).
+  /// The preset used ("auto", "defaults", a method preset), or empty for a method without presets.
   std::string preset() const;
   /// True when the parameters are to come from choose_options().
   bool is_auto() const { return preset_ == "auto"; }

@@ -64,6 +64,7 @@ def main():
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     n_pre = n_pre_ok = n_tun = n_tun_ok = 0
     ratios_pre, ratios_tun = [], []
+    by_level = defaultdict(list)
     for k in sorted(rows, key=lambda k: (k[1] != "pair", k[0], k[2], k[3])):
         s = rows[k]
         a, c, sm = s.get("auto"), s.get("preset=cad"), s.get("preset=smooth")
@@ -77,6 +78,7 @@ def main():
         rp = ma / min(mc, ms) if ma else None
         rt = ma / mt if (ma and mt) else None
         if rp is not None:
+            by_level[k[2]].append(rp)
             n_pre += 1
             n_pre_ok += rp <= 1.05
             ratios_pre.append(rp)
@@ -84,7 +86,8 @@ def main():
             n_tun += 1
             n_tun_ok += rt <= 1.10
             ratios_tun.append(rt)
-        chosen = a["chosen"].replace("alpha=", "").replace(" sigma=", ", ") if a else "–"
+        kv = dict(t.split("=") for t in a["chosen"].split()) if a else {}
+        chosen = f"{float(kv['alpha']):.3g}, {float(kv['sigma']):.3g}" if a else "–"
         tch = (t["setting"].replace("alpha=", "").replace(" sigma=", ", ").replace("preset=", "")
                if t else "")
         w(f"| {label(k)} | {k[2]:g} | {float(any_row['noise_level']):.3f} | "
@@ -100,6 +103,24 @@ def main():
       f"auto / min(cad, smooth): {gm(ratios_pre):.3f}); auto <= 1.10 x tuned on {n_tun_ok} of "
       f"{n_tun} (geometric mean {gm(ratios_tun):.3f}).")
     w("")
+    w("| noise level | inputs | auto / min(cad, smooth), geometric mean | best | worst | within 1.05 |")
+    w("|---|---|---|---|---|---|")
+    for lv in sorted(by_level):
+        v = by_level[lv]
+        w(f"| {lv:g} | {len(v)} | {gm(v):.3f} | {min(v):.2f} | {max(v):.2f} | "
+          f"{sum(x <= 1.05 for x in v)} |")
+    w("")
+    sheets = sorted(f for f in os.listdir(f"{d}/sheets")) if os.path.isdir(f"{d}/sheets") else []
+    if sheets:
+        w("## Where auto and the better preset differ most")
+        w("")
+        w("Face normal error against the ground truth (`meshdenoise render --error-against`, "
+          "0-20 degrees): fandisk-0.3, where auto loses most to cad, and joint at noise 0.7 "
+          "(seed 1), where it wins most.")
+        w("")
+        for f in sheets:
+            w(f"![{f}](sheets/{f})")
+        w("")
     if methods:
         w("## The other methods: defaults vs auto")
         w("")

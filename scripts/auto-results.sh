@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
-# Stages (default all): presets tuned auto methods report. Each writes OUT/STAGE.csv.
+# Stages (default all): presets tuned auto methods sheets report. Each but sheets and report
+# writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
+# and the better preset differ most in each direction (fandisk-0.3 and joint at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
 # direction), seeds 1-3 on fandisk and block, seed 1 on the four large ones (cut for time).
 set -euo pipefail
@@ -9,7 +11,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 shift || true
 stages=("$@")
-[ ${#stages[@]} -eq 0 ] && stages=(presets tuned auto methods report)
+[ ${#stages[@]} -eq 0 ] && stages=(presets tuned auto methods sheets report)
 out=docs/results/auto
 data=../shared/data
 mkdir -p "$out"
@@ -35,6 +37,23 @@ for stage in "${stages[@]}"; do
           ev --inputs "pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.7:1" \
              --method $m --setting "" --setting auto
         done; } | awk 'NR == 1 || !/^mesh,/' > "$out/methods.csv" ;;
+    sheets)
+      cli="$build/meshdenoise"
+      tmp=$(mktemp -d)
+      mkdir -p "$out/sheets"
+      cp "$data/pairs/fandisk-0.3/noisy.obj" "$tmp/fandisk-0.3.obj"
+      cp "$data/pairs/fandisk-0.3/clean.obj" "$tmp/fandisk-0.3-clean.obj"
+      "$cli" noise "$data/clean/joint.obj" -o "$tmp/joint-0.7.obj" --level 0.7 --seed 1 --quiet
+      cp "$data/clean/joint.obj" "$tmp/joint-0.7-clean.obj"
+      for case in fandisk-0.3:cad joint-0.7:cad; do
+        name=${case%%:*} preset=${case##*:}
+        for p in auto "$preset"; do
+          OMP_NUM_THREADS=1 nice -n 10 "$cli" denoise "$tmp/$name.obj" -o "$tmp/$name-$p.obj" --preset "$p" --quiet
+          "$cli" render "$tmp/$name-$p.obj" -o "$out/sheets/$name-$p.png" \
+            --error-against "$tmp/$name-clean.obj" --size 500x500 --quiet
+        done
+      done
+      rm -r "$tmp" ;;
     report) /usr/bin/python3 scripts/auto-report.py "$out" ;;
     *) echo "unknown stage $stage" >&2; exit 2 ;;
   esac

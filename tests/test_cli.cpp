@@ -654,7 +654,9 @@ TEST_F(Cli, BatchDenoisesManyFilesAndResumes) {
   EXPECT_EQ(num(s["parameters"], "iterations"), 3);
   ASSERT_TRUE(fs::exists(path("out/batch-summary.json")));
   EXPECT_FALSE(fs::exists(path("out/broken.obj")));
-  ASSERT_EQ(run("denoise " + qpath("in/a.obj") + " -o " + qpath("single.obj") + args).code, 0);
+  // batch uses the method's plain defaults (no auto): denoise --preset defaults.
+  ASSERT_EQ(run("denoise " + qpath("in/a.obj") + " -o " + qpath("single.obj") + args +
+                " --preset defaults").code, 0);
   EXPECT_EQ(read_text(path("out/a.obj")), read_text(path("single.obj")));
   // Re-run: the finished files are skipped, the broken one fails again.
   r = run("batch " + qpath("in") + " -o " + qpath("out") + args);

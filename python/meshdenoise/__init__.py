@@ -109,8 +109,10 @@ def _resolve_auto(V, F, method, preset, params):
         return preset, params, None
     est = _core.info(V, F)
     c = _core.choose_options(est["noise_level"], est["feature_score"], method)
-    merged = dict(c["parameters"])
-    merged.update({k: v for k, v in params.items() if v is not None})
+    # The caller's keywords win, under either spelling (lambda_ or lambda).
+    given = {k.rstrip("_") for k, v in params.items() if v is not None}
+    merged = {k: v for k, v in c["parameters"].items() if k not in given}
+    merged.update(params)
     return None, merged, {"noise_level": est["noise_level"],
                           "feature_score": est["feature_score"], "reason": c["reason"]}
 

@@ -42,6 +42,7 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    auto: Optional[Dict[str, Any]] = None
 
 class NormalsResult:
     normals: npt.NDArray[np.float64]
@@ -70,7 +71,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['aso'] = 'aso',
-    preset: Optional[Literal['cad', 'smooth']] = None,
+    preset: Optional[Literal['auto', 'cad', 'smooth']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     alpha: Optional[float] = None,
@@ -90,7 +91,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -100,7 +103,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='aso': ASO: anisotropic second-order normal filtering (Liu et al. 2019)
       presets: 'cad' (sharp features (CAD parts): the defaults); 'smooth' (organic shapes and scans)
@@ -135,7 +139,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['bnf-local'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     sigma_c: Optional[float] = None,
@@ -149,7 +153,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -159,7 +165,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='bnf-local': local bilateral normal filtering (Zheng et al. 2011)
       sigma_c : float, default 1, range (0, 100]
@@ -181,7 +188,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['bnf-global'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     lambda_: Optional[float] = None,
@@ -195,7 +202,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -205,7 +214,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='bnf-global': global bilateral normal filtering (Zheng et al. 2011)
       lambda_ : float, default 0.003, range (0, 1)
@@ -227,7 +237,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['tv'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     alpha: Optional[float] = None,
@@ -243,7 +253,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -253,7 +265,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='tv': TV normal filtering (Zhang et al. 2015a)
       alpha : float, default 4, range (0, 1e8]
@@ -279,7 +292,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['l0'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     lambda_: Optional[float] = None,
@@ -296,7 +309,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -306,7 +321,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='l0': L0 minimisation (He and Schaefer 2013)
       lambda_ : float, default 0.02, range (0, 100]
@@ -334,7 +350,7 @@ def denoise(
     V: Vertices,
     F: Faces,
     method: Literal['rhm'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     iterations: Optional[int] = None,
@@ -348,7 +364,9 @@ def denoise(
     Denoise the mesh (V, F) with `method`; returns a Result.
 
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
-    named starting point of the method (None: its defaults, the first preset); every other keyword
+    named starting point of the method: "auto" (the default, every method) chooses the parameters
+    from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
+    denoise`; None gives the method's defaults (the first preset); every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -358,7 +376,8 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox.
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
+    ({noise_level, feature_score, reason} with preset "auto", else None).
 
     method='rhm': robust and high fidelity mesh denoising (Yadav et al. 2018b)
       iterations : int, default 100, range [1, 10000]
@@ -380,7 +399,7 @@ def filter_normals(
     V: Vertices,
     F: Faces,
     method: Literal['aso'] = 'aso',
-    preset: Optional[Literal['cad', 'smooth']] = None,
+    preset: Optional[Literal['auto', 'cad', 'smooth']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     alpha: Optional[float] = None,
@@ -437,7 +456,7 @@ def filter_normals(
     V: Vertices,
     F: Faces,
     method: Literal['bnf-local'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     sigma_c: Optional[float] = None,
@@ -475,7 +494,7 @@ def filter_normals(
     V: Vertices,
     F: Faces,
     method: Literal['bnf-global'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     lambda_: Optional[float] = None,
@@ -513,7 +532,7 @@ def filter_normals(
     V: Vertices,
     F: Faces,
     method: Literal['tv'],
-    preset: None = None,
+    preset: Optional[Literal['auto']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
     alpha: Optional[float] = None,

@@ -58,6 +58,7 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    auto: Optional[Dict[str, Any]] = None
 
 class NormalsResult:
     normals: npt.NDArray[np.float64]
@@ -127,9 +128,9 @@ def _keywords(parameters):
 def _overload(function, m, head, result, first):
     method = f"method: Literal[{m['name']!r}] = {m['name']!r}" if first else \
         f"method: Literal[{m['name']!r}]"
-    presets = [p["name"] for p in m["presets"]]
-    preset = ("preset: Optional[Literal[" + ", ".join(repr(p) for p in presets) + "]] = None"
-              if presets else "preset: None = None")
+    # "auto" (the default) applies to every method; None gives the method's defaults.
+    presets = ["auto"] + [p["name"] for p in m["presets"]]
+    preset = "preset: Optional[Literal[" + ", ".join(repr(p) for p in presets) + "]] = 'auto'"
     args = ["V: Vertices", "F: Faces", method, preset, "progress: Optional[ProgressCallable] = None"]
     keywords = _keywords(m["parameters"])
     if keywords:

@@ -35,7 +35,9 @@ def test_serial_failures_and_resume(tmp_path, inputs):
     assert json.loads((tmp_path / "out" / "batch-summary.json").read_text())["done"] == 4
     # each output is what md.denoise gives
     m = md.read(inputs / "m0.obj")
-    assert (md.read(tmp_path / "out" / "m0.obj").V == md.denoise(m.V, m.F, iterations=10).V).all()
+    # md.batch uses the method's defaults (preset=None), not auto
+    assert (md.read(tmp_path / "out" / "m0.obj").V ==
+            md.denoise(m.V, m.F, preset=None, iterations=10).V).all()
     mtimes = {p: os.stat(p).st_mtime_ns for p in (tmp_path / "out").glob("m*")}
     again = md.batch(inputs, tmp_path / "out", iterations=10)
     assert (again["done"], again["skipped"], again["failed"]) == (0, 4, 1)
