@@ -62,11 +62,11 @@ AsoOptions AsoOptions::preset(std::string_view name) {
                               names + ")");
 }
 
-double alpha_bbox_equivalent(double alpha, const Vertices& V, const Faces& F) {
+double alpha_bbox_equivalent(double alpha, const VerticesRef& V, const FacesRef& F) {
   return alpha * bounding_box_diagonal(V, F) / mean_edge_length(V, F);
 }
 
-NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "aso_filter_normals");

@@ -28,7 +28,7 @@ Vectors matrix_of(const std::vector<Vec3>& rows) {
 }
 
 // Fixed part of the bilateral weight for every ring entry: A_j Wc(|c_i - c_j|).
-std::vector<double> spatial_weights(const Vertices& V, const Faces& F, const Topology& topo,
+std::vector<double> spatial_weights(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                     const FaceRings& rings, double sigma_c) {
   const Vectors C = face_centroids(V, F);
   const Eigen::VectorXd A = face_areas(V, F);
@@ -51,7 +51,7 @@ void BnfLocalOptions::validate() const { check_parameters(*this, method); }
 
 void BnfGlobalOptions::validate() const { check_parameters(*this, method); }
 
-NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
+NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef& F,
                                             const Topology& topo, const BnfLocalOptions& o,
                                             const ProgressCallback& progress) {
   o.validate();
@@ -164,7 +164,7 @@ double dot(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 }  // namespace
 
-NormalFilterResult bnf_global_filter_normals(const Vertices& V, const Faces& F,
+NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRef& F,
                                              const Topology& topo, const BnfGlobalOptions& o,
                                              const ProgressCallback& progress) {
   o.validate();

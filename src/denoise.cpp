@@ -10,34 +10,34 @@ namespace meshdenoise {
 namespace {
 
 // The stage function of each method: one line per method.
-NormalFilterResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+NormalFilterResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                              const AsoOptions& o, const ProgressCallback& p) {
   return aso_filter_normals(V, F, t, o, p);
 }
-NormalFilterResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+NormalFilterResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                              const TvOptions& o, const ProgressCallback& p) {
   return tv_filter_normals(V, F, t, o, p);
 }
-NormalFilterResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+NormalFilterResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                              const BnfLocalOptions& o, const ProgressCallback& p) {
   return bnf_local_filter_normals(V, F, t, o, p);
 }
-NormalFilterResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+NormalFilterResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                              const BnfGlobalOptions& o, const ProgressCallback& p) {
   return bnf_global_filter_normals(V, F, t, o, p);
 }
-PositionResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+PositionResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                          const L0Options& o, const ProgressCallback& p) {
   return l0_denoise(V, F, t, o, p);
 }
-PositionResult run_stage(const Vertices& V, const Faces& F, const Topology& t,
+PositionResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology& t,
                          const RhmOptions& o, const ProgressCallback& p) {
   return rhm_denoise(V, F, t, o, p);
 }
 
 }  // namespace
 
-DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
+DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
                       const ProgressCallback& progress) {
   validate_mesh(mesh);
   validate(options);

@@ -47,7 +47,7 @@ struct FaceRing {
   std::vector<double> weights;
 };
 
-FaceRing face_ring(const Faces& F, const Eigen::VectorXd& A, const Topology& topo) {
+FaceRing face_ring(const FacesRef& F, const Eigen::VectorXd& A, const Topology& topo) {
   const int nf = static_cast<int>(F.rows());
   FaceRing r;
   r.offsets.assign(static_cast<size_t>(nf) + 1, 0);
@@ -166,7 +166,7 @@ Eigen::Matrix<double, P, 1> basis(double u, double v) {
 // ring's size, shape and weights; z = r / sqrt(1 + sum a^2) has deviation sigma. Linear terms
 // make the residual insensitive to a tilted frame. P = 10 cubic, 6 quadric, 3 plane.
 template <int P>
-Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
+Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
                const Eigen::RowVector3d& n, double L, FitScratch& s) {
   using Vec = Eigen::Matrix<double, P, 1>;
   using Mat = Eigen::Matrix<double, P, P>;
@@ -218,7 +218,7 @@ Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::Row
   return fit;
 }
 
-Fit fit_height(const Vertices& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
+Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
                const Eigen::RowVector3d& n, double L, FitScratch& scratch) {
   if (ring.size() >= 16) return fit_height<10>(V, ring, p, n, L, scratch);
   if (ring.size() >= 10) return fit_height<6>(V, ring, p, n, L, scratch);
@@ -291,9 +291,9 @@ void EstimateOptions::validate() const {
                                 " is out of range [5, 85]");
 }
 
-MeshEstimate estimate(const Vertices& V, const Faces& F, const EstimateOptions& options) {
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options) {
   options.validate();
-  validate_mesh(TriMesh{V, F});
+  validate_mesh(TriMeshRef{V, F});
   const double L = mean_edge_length(V, F);
   if (!(L > 0)) throw InvalidMeshError("estimate: the mesh's mean edge length is zero");
   const int nv = static_cast<int>(V.rows());

@@ -495,7 +495,7 @@ void write_mesh_data(const std::string& path, const MeshData& mesh, const WriteO
   if (dropped) *dropped = dropped_attributes(mesh, format, options.binary);
 }
 
-void write_mesh(const std::string& path, const TriMesh& mesh, const WriteOptions& options) {
+void write_mesh(const std::string& path, const TriMeshRef& mesh, const WriteOptions& options) {
   const Format format = format_of(path);
   if (options.binary && (format == Format::obj || format == Format::off))
     fail(path, "binary output is available for .ply and .stl only");

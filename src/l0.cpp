@@ -35,7 +35,7 @@ using SpMat = Eigen::SparseMatrix<double>;  // column-major
 
 // Rows of D: manifold-interior edges whose four vertices are distinct. Boundary and non-manifold
 // edges (valence != 2) and faces with repeated vertices get no row.
-std::vector<Quad> operator_quads(const Faces& F, const Topology& topo) {
+std::vector<Quad> operator_quads(const FacesRef& F, const Topology& topo) {
   std::vector<Quad> quads;
   quads.reserve(static_cast<size_t>(topo.num_edges()));
   auto corner_of = [&](int f, int e) {
@@ -100,7 +100,7 @@ Row3 apply_r(const Quad& q, const Vertices& P) {
 }
 
 // Mean angle between the two face normals over the operator edges (radians), orientation-neutral.
-double mean_dihedral_angle(const Vertices& P, const Faces& F, const std::vector<Quad>& quads) {
+double mean_dihedral_angle(const Vertices& P, const FacesRef& F, const std::vector<Quad>& quads) {
   const Vectors N = face_normals(P, F);
   double sum = 0;
   long count = 0;
@@ -196,7 +196,7 @@ void L0Options::validate() const {
                                 std::to_string(kMaxRounds) + " rounds from beta-min to beta-max");
 }
 
-L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                     const L0Options& options, const ProgressCallback& progress) {
   options.validate();
   check_topology(topo, V, F, "l0_denoise");

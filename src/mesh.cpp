@@ -9,7 +9,7 @@
 
 namespace meshdenoise {
 
-void validate_mesh(const TriMesh& mesh) {
+void validate_mesh(const TriMeshRef& mesh) {
   if (mesh.F.rows() == 0) throw InvalidMeshError("mesh has no faces");
   if (!mesh.V.allFinite()) throw InvalidMeshError("mesh has non-finite (NaN or inf) coordinates");
   const int n = static_cast<int>(mesh.V.rows());
@@ -21,7 +21,7 @@ void validate_mesh(const TriMesh& mesh) {
                                std::to_string(n) + " vertices");
 }
 
-Vectors face_normals(const Vertices& V, const Faces& F) {
+Vectors face_normals(const VerticesRef& V, const FacesRef& F) {
   Vectors N(F.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -32,7 +32,7 @@ Vectors face_normals(const Vertices& V, const Faces& F) {
   return N;
 }
 
-Eigen::VectorXd face_areas(const Vertices& V, const Faces& F) {
+Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F) {
   Eigen::VectorXd A(F.rows());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -41,14 +41,14 @@ Eigen::VectorXd face_areas(const Vertices& V, const Faces& F) {
   return A;
 }
 
-Vectors face_centroids(const Vertices& V, const Faces& F) {
+Vectors face_centroids(const VerticesRef& V, const FacesRef& F) {
   Vectors C(F.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
   return C;
 }
 
-Vectors vertex_normals(const Vertices& V, const Faces& F) {
+Vectors vertex_normals(const VerticesRef& V, const FacesRef& F) {
   Vectors N = Vectors::Zero(V.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -62,7 +62,7 @@ Vectors vertex_normals(const Vertices& V, const Faces& F) {
   return N;
 }
 
-double mean_edge_length(const Vertices& V, const Faces& F) {
+double mean_edge_length(const VerticesRef& V, const FacesRef& F) {
   std::unordered_set<long long> seen;
   seen.reserve(static_cast<size_t>(F.rows()) * 2);
   double sum = 0;
@@ -78,7 +78,7 @@ double mean_edge_length(const Vertices& V, const Faces& F) {
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-double bounding_box_diagonal(const Vertices& V, const Faces& F) {
+double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F) {
   if (F.rows() == 0) return 0;
   Eigen::RowVector3d lo = V.row(F(0, 0)), hi = lo;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -89,7 +89,7 @@ double bounding_box_diagonal(const Vertices& V, const Faces& F) {
   return (hi - lo).norm();
 }
 
-int count_degenerate_faces(const Vertices& V, const Faces& F, double tol) {
+int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol) {
   const double l = mean_edge_length(V, F);
   const Eigen::VectorXd A = face_areas(V, F);
   int n = 0;

@@ -126,7 +126,7 @@ void check_columns(const std::vector<RawColumn>& cols, std::size_t items, const 
 }  // namespace
 
 void validate_mesh_data(const MeshData& m) {
-  validate_mesh(TriMesh{m.V, m.F});  // copies; meshes to write are validated once
+  validate_mesh(TriMeshRef{m.V, m.F});
   const std::size_t V = static_cast<std::size_t>(m.V.rows());
   std::size_t P = static_cast<std::size_t>(m.F.rows());
   if (!m.polygon_sizes.empty()) {

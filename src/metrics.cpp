@@ -26,14 +26,14 @@ using TriangleIterator = std::vector<Triangle>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleIterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
-void check_same_size(const Vertices& result, const Vertices& reference, const char* what) {
+void check_same_size(const VerticesRef& result, const VerticesRef& reference, const char* what) {
   if (result.rows() != reference.rows())
     throw MismatchError(std::string(what) + ": the result has " + std::to_string(result.rows()) +
                         " vertices but the reference has " + std::to_string(reference.rows()) +
                         "; per-face errors need the same vertices and faces");
 }
 
-Eigen::RowVector3d unit_face_normal(const Vertices& V, const Faces& F, Eigen::Index f) {
+Eigen::RowVector3d unit_face_normal(const VerticesRef& V, const FacesRef& F, Eigen::Index f) {
   const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
   const Eigen::RowVector3d n = (b - a).cross(c - a);
   const double len = n.norm();
@@ -42,11 +42,11 @@ Eigen::RowVector3d unit_face_normal(const Vertices& V, const Faces& F, Eigen::In
 
 }  // namespace
 
-Eigen::VectorXd face_normal_angles(const Vertices& result, const Vertices& reference,
-                                   const Faces& F) {
+Eigen::VectorXd face_normal_angles(const VerticesRef& result, const VerticesRef& reference,
+                                   const FacesRef& F) {
   check_same_size(result, reference, "face_normal_angles");
-  validate_mesh(TriMesh{result, F});
-  validate_mesh(TriMesh{reference, F});
+  validate_mesh(TriMeshRef{result, F});
+  validate_mesh(TriMeshRef{reference, F});
   Eigen::VectorXd theta(F.rows());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d n1 = unit_face_normal(result, F, f);
@@ -62,7 +62,8 @@ Eigen::VectorXd face_normal_angles(const Vertices& result, const Vertices& refer
   return theta;
 }
 
-NormalError normal_error(const Vertices& result, const Vertices& reference, const Faces& F) {
+NormalError normal_error(const VerticesRef& result, const VerticesRef& reference,
+                         const FacesRef& F) {
   const Eigen::VectorXd theta = face_normal_angles(result, reference, F);
   NormalError e;
   const double n = static_cast<double>(theta.size());
@@ -72,7 +73,7 @@ NormalError normal_error(const Vertices& result, const Vertices& reference, cons
   return e;
 }
 
-VertexError vertex_error(const TriMesh& result, const TriMesh& reference) {
+VertexError vertex_error(const TriMeshRef& result, const TriMeshRef& reference) {
   validate_mesh(result);
   validate_mesh(reference);
 
@@ -89,7 +90,7 @@ VertexError vertex_error(const TriMesh& result, const TriMesh& reference) {
 
   std::vector<Triangle> triangles;
   triangles.reserve(static_cast<size_t>(reference.F.rows()));
-  const auto point = [](const Vertices& V, int i) { return Point(V(i, 0), V(i, 1), V(i, 2)); };
+  const auto point = [](const VerticesRef& V, int i) { return Point(V(i, 0), V(i, 1), V(i, 2)); };
   for (Eigen::Index f = 0; f < reference.F.rows(); ++f)
     triangles.emplace_back(point(reference.V, reference.F(f, 0)),
                            point(reference.V, reference.F(f, 1)),

@@ -5,7 +5,7 @@
 
 namespace meshdenoise {
 
-FaceRings face_vertex_rings(const Faces& F, const Topology& topo) {
+FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
   const int nf = static_cast<int>(F.rows()), nv = topo.num_vertices;
   const std::vector<int>& vo = topo.vertex_face_offsets;
   const std::vector<int>& vf = topo.vertex_faces;
@@ -78,7 +78,7 @@ FaceRings face_vertex_rings(const Faces& F, const Topology& topo) {
   return rings;
 }
 
-double mean_centroid_distance(const Vertices& V, const Faces& F, const Topology& topo) {
+double mean_centroid_distance(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
   const Vectors C = face_centroids(V, F);
   double sum = 0;
   long long count = 0;

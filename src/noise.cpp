@@ -115,9 +115,9 @@ void NoiseOptions::validate() const {
     throw InvalidParameterError("noise direction is not Normal or Random");
 }
 
-Vertices add_noise(const Vertices& V, const Faces& F, const NoiseOptions& options) {
+Vertices add_noise(const VerticesRef& V, const FacesRef& F, const NoiseOptions& options) {
   options.validate();
-  validate_mesh(TriMesh{V, F});
+  validate_mesh(TriMeshRef{V, F});
   const double sigma = options.level * mean_edge_length(V, F);
   if (!(sigma > 0)) throw InvalidMeshError("add_noise: the mesh's mean edge length is zero");
 

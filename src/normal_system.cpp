@@ -19,7 +19,7 @@ void NormalSystem::for_each_touching_row(int i, Fn&& f) const {
   }
 }
 
-NormalSystem::NormalSystem(RegularizerOperator kind, const Vertices& V, const Faces& F,
+NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const FacesRef& F,
                            const Topology& topo)
     : topo_(topo), neighbor_(topo.face_neighbors), side_weight_(Block3::Zero(F.rows(), 3)) {
   const int nf = static_cast<int>(F.rows());

@@ -29,7 +29,8 @@ using Block3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 class NormalSystem {
  public:
-  NormalSystem(RegularizerOperator kind, const Vertices& V, const Faces& F, const Topology& topo);
+  NormalSystem(RegularizerOperator kind, const VerticesRef& V, const FacesRef& F,
+               const Topology& topo);
 
   /// Rows of D (#M), their measures (FaceOperator::measure()).
   int rows() const { return static_cast<int>(row_sides_.size()); }

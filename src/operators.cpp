@@ -6,7 +6,7 @@
 
 namespace meshdenoise {
 
-FaceOperator::FaceOperator(RegularizerOperator kind, const Vertices& V, const Faces& F,
+FaceOperator::FaceOperator(RegularizerOperator kind, const VerticesRef& V, const FacesRef& F,
                            const Topology& topo)
     : kind_(kind), num_faces_(static_cast<int>(F.rows())) {
   const int nf = num_faces_;

@@ -64,7 +64,7 @@ VertexRings vertex_rings(const Topology& topo) {
 
 void RhmOptions::validate() const { check_parameters(*this, method); }
 
-PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& topo,
+PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                            const RhmOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V0, F, "rhm_denoise");

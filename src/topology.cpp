@@ -21,11 +21,11 @@ int find_root(std::vector<int>& parent, int x) {
 }
 
 // Directed edge of face f opposite corner k goes F(f,k+1) -> F(f,k+2).
-int edge_from(const Faces& F, int f, int k) { return F(f, (k + 1) % 3); }
+int edge_from(const FacesRef& F, int f, int k) { return F(f, (k + 1) % 3); }
 
 }  // namespace
 
-Topology build_topology(const Faces& F, int num_vertices) {
+Topology build_topology(const FacesRef& F, int num_vertices) {
   Topology t;
   const int nf = static_cast<int>(F.rows());
   t.num_vertices = num_vertices;
@@ -107,7 +107,7 @@ Topology build_topology(const Faces& F, int num_vertices) {
   return t;
 }
 
-OrientationReport orient_consistently(const Vertices& V, Faces& F, const Topology& topo) {
+OrientationReport orient_consistently(const VerticesRef& V, Faces& F, const Topology& topo) {
   OrientationReport report;
   const int nf = static_cast<int>(F.rows());
   const Eigen::VectorXd area = face_areas(V, F);
@@ -150,7 +150,7 @@ OrientationReport orient_consistently(const Vertices& V, Faces& F, const Topolog
   return report;
 }
 
-void check_topology(const Topology& topo, const Vertices& V, const Faces& F, std::string_view who) {
+void check_topology(const Topology& topo, const VerticesRef& V, const FacesRef& F, std::string_view who) {
   if (topo.num_vertices != V.rows() || topo.num_faces != F.rows())
     throw InvalidParameterError(std::string(who) + ": the topology was built for " +
                                 std::to_string(topo.num_vertices) + " vertices / " +

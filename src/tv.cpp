@@ -18,7 +18,7 @@ AsoOptions TvOptions::as_aso() const {
 
 void TvOptions::validate() const { check_parameters(*this, method); }
 
-NormalFilterResult tv_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+NormalFilterResult tv_filter_normals(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                      const TvOptions& options, const ProgressCallback& progress) {
   options.validate();
   return aso_filter_normals(V, F, topo, options.as_aso(), progress);

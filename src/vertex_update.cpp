@@ -16,17 +16,17 @@ namespace {
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
-void validate(const VertexUpdateOptions& o, const Faces& F, const Vectors& targets) {
+void validate(const VertexUpdateOptions& o, const FacesRef& F, const Vectors& targets) {
   o.validate();
   if (targets.rows() != F.rows())
     throw InvalidParameterError("target normals must have one row per face");
 }
 
-Eigen::RowVector3d corner(const Vertices& X, const Faces& F, Eigen::Index f, int k) {
+Eigen::RowVector3d corner(const Vertices& X, const FacesRef& F, Eigen::Index f, int k) {
   return X.row(F(f, k));
 }
 
-double normal_deviation(const Vertices& X, const Faces& F, const Vectors& targets) {
+double normal_deviation(const Vertices& X, const FacesRef& F, const Vectors& targets) {
   const Vectors n = face_normals(X, F);
   double sum = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) sum += (n.row(f) - targets.row(f)).squaredNorm();
@@ -36,7 +36,7 @@ double normal_deviation(const Vertices& X, const Faces& F, const Vectors& target
 // Zhang et al. 2018: per face, the mean-centred corners P are projected onto the target plane; a
 // face flipped against its target is collapsed onto its best-fitting line in that plane, an
 // orientation-neutral target that lets the neighbours pull it back.
-Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
+Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
                    const ProgressCallback& progress, StageProfile& profile) {
   detail::Timer clock;
@@ -101,7 +101,7 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
 }
 
 // Sun et al. 2007: x_i += 1/|F(i)| sum_j n_j (n_j . (c_j - x_i)), all from the previous positions.
-Vertices sun2007(const Vertices& V0, const Faces& F, const Topology& topo, const Vectors& targets,
+Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo, const Vectors& targets,
                  const VertexUpdateOptions& o, const ProgressCallback& progress,
                  StageProfile& profile) {
   detail::Timer clock;
@@ -134,7 +134,7 @@ Vertices sun2007(const Vertices& V0, const Faces& F, const Topology& topo, const
 
 void VertexUpdateOptions::validate() const { check_parameters(*this, "vertex update"); }
 
-PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
+PositionResult update_vertices(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                                const Vectors& target_normals, const VertexUpdateOptions& options,
                                const ProgressCallback& progress) {
   validate(options, F, target_normals);

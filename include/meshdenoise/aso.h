@@ -90,11 +90,11 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
 
 /// Filters the face normals of (V, F) by the L1 model with the chosen operator and ALM.
 /// F must be consistently oriented (see orient_consistently). Throws InvalidParameterError.
-NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                       const AsoOptions& options,
                                       const ProgressCallback& progress = {});
 
 /// The paper's alpha (unit bounding-box diagonal) equivalent to alpha at unit mean edge length.
-double alpha_bbox_equivalent(double alpha, const Vertices& V, const Faces& F);
+double alpha_bbox_equivalent(double alpha, const VerticesRef& V, const FacesRef& F);
 
 }  // namespace meshdenoise

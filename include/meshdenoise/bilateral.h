@@ -101,7 +101,7 @@ inline const std::vector<Parameter<BnfGlobalOptions>>& BnfGlobalOptions::paramet
 /// every iteration, residual = area-weighted mean of |n_i^t - n_i^(t-1)|^2 (also the result's
 /// residual). Degenerate (zero-area) faces carry no weight; they receive the weighted average of
 /// their neighbours (zero only when that is zero too).
-NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
+NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef& F,
                                             const Topology& topo, const BnfLocalOptions& options,
                                             const ProgressCallback& progress = {});
 
@@ -109,7 +109,7 @@ NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
 /// gradients on the three columns at once), then rows normalised. Progress: stage "normals" per
 /// CG iteration with the relative residual |b - Mx| / |b|; the result has iterations 1 and that
 /// residual at the end.
-NormalFilterResult bnf_global_filter_normals(const Vertices& V, const Faces& F,
+NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRef& F,
                                              const Topology& topo, const BnfGlobalOptions& options,
                                              const ProgressCallback& progress = {});
 

@@ -27,7 +27,7 @@ struct DenoiseResult {
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.
 /// Throws InvalidMeshError, InvalidParameterError.
-DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
+DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
                       const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

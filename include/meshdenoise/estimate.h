@@ -54,6 +54,6 @@ struct MeshEstimate {
 /// scaling and rigid motion. Throws InvalidParameterError for bad options, InvalidMeshError for
 /// an invalid mesh (validate_mesh), a zero mean edge length, or when no vertex has a
 /// neighbourhood to fit (fewer than five usable neighbours everywhere: a mesh too small to tell).
-MeshEstimate estimate(const Vertices& V, const Faces& F, const EstimateOptions& options = {});
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options = {});
 
 }  // namespace meshdenoise

@@ -64,7 +64,7 @@ struct WriteOptions {
 /// The bytes are written to a temporary sibling file, flushed, and renamed onto `path` only when
 /// complete: on failure nothing is left at `path` (an existing file there is untouched) and the
 /// temporary is removed. Throws IoError naming the file, also for a mesh that fails validate_mesh.
-void write_mesh(const std::string& path, const TriMesh& mesh, const WriteOptions& options = {});
+void write_mesh(const std::string& path, const TriMeshRef& mesh, const WriteOptions& options = {});
 
 /// Writes everything of `mesh` that the format of `path` can hold, polygons as polygons (STL:
 /// their triangles), atomically like write_mesh(). Binary PLY keeps each attribute's storage type

@@ -125,7 +125,7 @@ struct L0Result : PositionResult {
 /// Returns #V x 3 denoised positions. Boundary and non-manifold edges get no operator row;
 /// vertices on no operator edge stay where they are. Calls progress with stage "positions" after
 /// every round (residual as L0Round::residual). Throws InvalidParameterError.
-L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                     const L0Options& options, const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

@@ -18,22 +18,38 @@ struct TriMesh {
   Faces F;     ///< #F x 3
 };
 
+/// Read-only #V x 3 positions / #F x 3 indices as the library's functions take them: they bind a
+/// Vertices / Faces, and any other buffer of doubles / ints with positive strides (row- or
+/// column-major: numpy C or F order, also strided views), without a copy. Any stride, not just
+/// Eigen's column-major default, so that callers' row-major arrays need no copy either.
+using VerticesRef = Eigen::Ref<const Vertices, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+using FacesRef = Eigen::Ref<const Faces, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+
+/// A triangle mesh viewed, not owned: a TriMesh, or V and F from elsewhere (no copy). The viewed
+/// arrays must outlive it.
+struct TriMeshRef {
+  VerticesRef V;  ///< #V x 3
+  FacesRef F;     ///< #F x 3
+  TriMeshRef(const VerticesRef& V_, const FacesRef& F_) : V(V_), F(F_) {}
+  TriMeshRef(const TriMesh& mesh) : V(mesh.V), F(mesh.F) {}  // NOLINT: implicit on purpose
+};
+
 /// Throws InvalidMeshError unless F indexes V in range, V is finite and F is non-empty.
-void validate_mesh(const TriMesh& mesh);
+void validate_mesh(const TriMeshRef& mesh);
 
 /// #F x 3 unit face normals (right-hand rule over F's winding); zero rows for degenerate faces.
-Vectors face_normals(const Vertices& V, const Faces& F);
+Vectors face_normals(const VerticesRef& V, const FacesRef& F);
 /// #F face areas.
-Eigen::VectorXd face_areas(const Vertices& V, const Faces& F);
+Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F);
 /// #F x 3 face centroids.
-Vectors face_centroids(const Vertices& V, const Faces& F);
+Vectors face_centroids(const VerticesRef& V, const FacesRef& F);
 /// #V x 3 area-weighted vertex normals, unit; zero rows for unreferenced vertices.
-Vectors vertex_normals(const Vertices& V, const Faces& F);
+Vectors vertex_normals(const VerticesRef& V, const FacesRef& F);
 /// Mean length of the unique (undirected) edges of F.
-double mean_edge_length(const Vertices& V, const Faces& F);
+double mean_edge_length(const VerticesRef& V, const FacesRef& F);
 /// Length of the diagonal of the axis-aligned bounding box of the referenced vertices.
-double bounding_box_diagonal(const Vertices& V, const Faces& F);
+double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F);
 /// Number of faces with area <= tol * mean_edge_length^2 (slivers and collapsed faces).
-int count_degenerate_faces(const Vertices& V, const Faces& F, double tol = 1e-12);
+int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol = 1e-12);
 
 }  // namespace meshdenoise

@@ -14,11 +14,13 @@ struct NormalError {
 /// Per-face #F angles theta in [0, pi] radians between the face normals of result and reference
 /// (same F), atan2(|n1 x n2|, n1 . n2). A face degenerate (zero area) in exactly one of the two
 /// gets pi/2, in both 0. Throws MismatchError if V sizes differ, InvalidMeshError if F is invalid.
-Eigen::VectorXd face_normal_angles(const Vertices& result, const Vertices& reference, const Faces& F);
+Eigen::VectorXd face_normal_angles(const VerticesRef& result, const VerticesRef& reference,
+                                   const FacesRef& F);
 
 /// MSAE and friends over face_normal_angles. Faces degenerate in either mesh count with theta = 0
 /// only if both are degenerate, else pi/2. Throws MismatchError if V sizes differ.
-NormalError normal_error(const Vertices& result, const Vertices& reference, const Faces& F);
+NormalError normal_error(const VerticesRef& result, const VerticesRef& reference,
+                         const FacesRef& F);
 
 struct VertexError {
   double ev2 = 0;       ///< E_v,2 in the mesh's length unit
@@ -31,6 +33,6 @@ struct VertexError {
 /// any connectivity; unreferenced result vertices weigh nothing. Queries run on two threads; the
 /// result does not depend on that. Throws InvalidMeshError if either mesh is invalid, the result
 /// has zero total area or the reference a zero bounding-box diagonal.
-VertexError vertex_error(const TriMesh& result, const TriMesh& reference);
+VertexError vertex_error(const TriMeshRef& result, const TriMeshRef& reference);
 
 }  // namespace meshdenoise

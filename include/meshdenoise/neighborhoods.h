@@ -18,11 +18,11 @@ struct FaceRings {
   std::vector<int> offsets;  ///< #F + 1
   std::vector<int> faces;
 };
-FaceRings face_vertex_rings(const Faces& F, const Topology& topo);
+FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo);
 
 /// Mean distance between the centroids of faces adjacent across manifold-interior edges: the
 /// length unit of sigma_c and of RhmOptions::radius. Without any such pair, the mean edge length
 /// divided by sqrt(3) (the value for equilateral triangles); 1 if the mesh has no extent at all.
-double mean_centroid_distance(const Vertices& V, const Faces& F, const Topology& topo);
+double mean_centroid_distance(const VerticesRef& V, const FacesRef& F, const Topology& topo);
 
 }  // namespace meshdenoise

@@ -40,7 +40,7 @@ struct NoiseOptions {
 /// increasing index order, then (Random only) one direction per moved vertex in the same order.
 /// Throws InvalidParameterError for out-of-range options, InvalidMeshError for an invalid mesh or
 /// one whose mean edge length is zero.
-Vertices add_noise(const Vertices& V, const Faces& F, const NoiseOptions& options);
+Vertices add_noise(const VerticesRef& V, const FacesRef& F, const NoiseOptions& options);
 
 /// The generator behind add_noise, usable wherever reproducible randomness is needed:
 /// xoshiro256** (Blackman and Vigna 2018) with its state filled by splitmix64 from the seed.

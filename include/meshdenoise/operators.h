@@ -37,7 +37,8 @@ struct EnumNames<RegularizerOperator> {
 /// Row r is  sum over its terms of w(edge) * (u(a) - u(b)).
 class FaceOperator {
  public:
-  FaceOperator(RegularizerOperator kind, const Vertices& V, const Faces& F, const Topology& topo);
+  FaceOperator(RegularizerOperator kind, const VerticesRef& V, const FacesRef& F,
+               const Topology& topo);
 
   RegularizerOperator kind() const { return kind_; }
   int rows() const { return static_cast<int>(measure_.size()); }

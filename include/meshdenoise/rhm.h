@@ -71,7 +71,7 @@ inline const std::vector<Parameter<RhmOptions>>& RhmOptions::parameters() {
 /// outer iteration, residual = area-weighted mean of |n'_i - n_i|^2 (change made by the normal
 /// pass). Faces are never coupled across boundaries or non-manifold edges; vertices on boundary or
 /// non-manifold edges are not faired. Throws InvalidParameterError.
-PositionResult rhm_denoise(const Vertices& V, const Faces& F, const Topology& topo,
+PositionResult rhm_denoise(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                            const RhmOptions& options, const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

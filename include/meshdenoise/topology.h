@@ -41,11 +41,12 @@ struct Topology {
 };
 
 /// Builds the topology of F over num_vertices vertices. F must index in range.
-Topology build_topology(const Faces& F, int num_vertices);
+Topology build_topology(const FacesRef& F, int num_vertices);
 
 /// Throws InvalidParameterError, naming `who`, unless topo was built for a mesh with the vertex
 /// and face counts of (V, F). Every stage function that takes a Topology calls it.
-void check_topology(const Topology& topo, const Vertices& V, const Faces& F, std::string_view who);
+void check_topology(const Topology& topo, const VerticesRef& V, const FacesRef& F,
+                    std::string_view who);
 
 struct OrientationReport {
   int flipped_faces = 0;              ///< faces whose winding was reversed
@@ -55,6 +56,6 @@ struct OrientationReport {
 /// Makes the winding consistent within each component by breadth-first propagation across
 /// manifold edges, keeping the winding of the face that covers the larger area share in each
 /// component's majority. Returns what it changed. F is modified in place.
-OrientationReport orient_consistently(const Vertices& V, Faces& F, const Topology& topo);
+OrientationReport orient_consistently(const VerticesRef& V, Faces& F, const Topology& topo);
 
 }  // namespace meshdenoise

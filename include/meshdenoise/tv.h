@@ -46,7 +46,7 @@ inline const std::vector<Parameter<TvOptions>>& TvOptions::parameters() {
 }
 
 /// TV normal filtering: aso_filter_normals with as_aso(). F consistently oriented.
-NormalFilterResult tv_filter_normals(const Vertices& V, const Faces& F, const Topology& topo,
+NormalFilterResult tv_filter_normals(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                      const TvOptions& options,
                                      const ProgressCallback& progress = {});
 

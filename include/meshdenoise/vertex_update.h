@@ -65,7 +65,7 @@ inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::p
 /// progress): RMS over faces of |n_f - target_f|. Faces whose target is zero keep their current
 /// shape (Zhang2018) or exert no pull (Sun2007).
 /// Throws InvalidParameterError.
-PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topology& topo,
+PositionResult update_vertices(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                                const Vectors& target_normals, const VertexUpdateOptions& options,
                                const ProgressCallback& progress = {});
 
