@@ -209,7 +209,8 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
 
   // Work in units of l̄ about the centroid: the method is then exactly scale invariant and the
   // round-off is the same for any placement of the mesh.
-  const Row3 centre = V.colwise().mean();
+  // From the owning copy: a column sum over V's free strides would round differently.
+  const Row3 centre = result.V.colwise().mean();
   const Vertices P0 = (V.rowwise() - centre) / lbar;
   const std::vector<Quad> quads = operator_quads(F, topo);
   const double gamma = mean_dihedral_angle(P0, F, quads);

@@ -19,14 +19,16 @@ struct TriMesh {
 };
 
 /// Read-only #V x 3 positions / #F x 3 indices as the library's functions take them: they bind a
-/// Vertices / Faces, and any other buffer of doubles / ints with positive strides (row- or
-/// column-major: numpy C or F order, also strided views), without a copy. Any stride, not just
-/// Eigen's column-major default, so that callers' row-major arrays need no copy either.
+/// Vertices / Faces, or any buffer of doubles / ints mapped column-major with positive strides,
+/// without a copy. Free strides cover row-major memory too (numpy C order: inner stride 3, outer
+/// 1), e.g. Eigen::Map<const Vertices, 0, Eigen::Stride<-1, -1>>(p, n, 3, {1, 3}); an Eigen
+/// RowMajor matrix type itself is copied into a temporary by Eigen::Ref (storage orders differ).
 using VerticesRef = Eigen::Ref<const Vertices, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
 using FacesRef = Eigen::Ref<const Faces, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
 
 /// A triangle mesh viewed, not owned: a TriMesh, or V and F from elsewhere (no copy). The viewed
-/// arrays must outlive it.
+/// arrays must outlive it; one built from arguments that Eigen::Ref had to copy (an expression, a
+/// RowMajor matrix) is valid only until the end of the full expression, e.g. as an argument.
 struct TriMeshRef {
   VerticesRef V;  ///< #V x 3
   FacesRef F;     ///< #F x 3

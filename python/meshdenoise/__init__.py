@@ -2,9 +2,9 @@
 compared with), on numpy arrays.
 
     import meshdenoise as md
-    mesh = md.read("noisy.obj")                  # Mesh(V, F): float64 (n, 3), int32 (m, 3)
+    mesh = md.read("noisy.ply")                  # Mesh: V float64 (n, 3), F int32 (m, 3), attributes
     r = md.denoise(mesh.V, mesh.F, preset="cad", alpha=5)
-    md.write("clean.obj", r.V, mesh.F)
+    md.write("clean.ply", mesh.with_vertices(r.V))   # colours, polygons, ... as read
 
 Every method's parameters are keyword arguments named as the CLI's options ('-' as '_'), with
 the library's defaults, ranges and messages; md.methods() lists them. docs/python.md has more.
@@ -14,19 +14,21 @@ from __future__ import annotations
 import copy as _copy
 import dataclasses as _dataclasses
 import os as _os
+import warnings as _warnings
 from typing import Any, Callable, Dict, List, Optional
 
 import numpy as _np
 
 from . import _docs
 from . import _meshdenoise as _core
-from ._meshdenoise import Error, InvalidMeshError, InvalidParameterError, IoError, MismatchError
+from ._meshdenoise import (Attributes, Error, InvalidMeshError, InvalidParameterError, IoError,
+                           MismatchError)
 
 __version__ = _core.__version__
 
 __all__ = [
     "Error", "IoError", "InvalidMeshError", "InvalidParameterError", "MismatchError",
-    "Mesh", "Result", "NormalsResult", "VerticesResult",
+    "DroppedAttributesWarning", "Attributes", "Mesh", "Result", "NormalsResult", "VerticesResult",
     "denoise", "filter_normals", "update_vertices", "add_noise",
     "msae", "ev2", "face_normal_angles", "evaluate", "info",
     "read", "write", "methods", "presets", "shape", "batch", "from_open3d", "to_open3d",
@@ -36,19 +38,32 @@ __all__ = [
 NATIVE_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
 
 
+class DroppedAttributesWarning(UserWarning):
+    """md.write wrote to a format that cannot hold some of the mesh's attributes (the CLI's
+    "warning: OUT: dropped: ..."); the message names them."""
+
+
 @_dataclasses.dataclass
 class Mesh:
-    """A triangle mesh: V float64 (n, 3), F int32 (m, 3); `path` and the reader's `report`
-    (format, binary, polygons_read, non_triangles, welded_vertices) when read from a file.
-    Unpacks as `V, F = mesh`."""
+    """A triangle mesh: V float64 (n, 3), F int32 (m, 3) (polygons fan-triangulated); for a mesh
+    read from a file also `path`, the reader's `report` (format, binary, polygons_read,
+    non_triangles, welded_vertices, attributes, notes) and `attributes`: everything else the file
+    held (an md.Attributes: polygons, colours, normals, texture coordinates, groups, materials,
+    comments, unknown PLY data), which md.write writes back. Unpacks as `V, F = mesh`."""
 
     V: _np.ndarray
     F: _np.ndarray
     path: Optional[str] = None
     report: Optional[Dict[str, Any]] = None
+    attributes: Optional[Attributes] = None
 
     def __iter__(self):
         return iter((self.V, self.F))
+
+    def with_vertices(self, V) -> "Mesh":
+        """The same mesh (F, attributes, path, report) with positions V, e.g. a denoised
+        result: md.write(out, mesh.with_vertices(r.V)) keeps everything the file had."""
+        return _dataclasses.replace(self, V=V)
 
 
 @_dataclasses.dataclass
@@ -194,14 +209,16 @@ def _meshio():
 
 
 def read(path) -> Mesh:
-    """Reads a mesh with the library's readers (.obj .off .ply .stl), or with meshio
-    (python3-meshio) for other extensions when it is installed. Raises IoError (an OSError)."""
+    """Reads a mesh with the library's readers (.obj .off .ply .stl), with everything the file
+    holds in `.attributes` (read_mesh_data), or with meshio (python3-meshio) for other
+    extensions when it is installed (positions and cells only, `.attributes` None).
+    Raises IoError (an OSError)."""
     path = _os.fspath(path)
     ext = _os.path.splitext(path)[1].lower()
     meshio = None if ext in NATIVE_EXTENSIONS else _meshio()
     if meshio is None:
-        V, F, report = _core.read(path)
-        return Mesh(V, F, path, report)
+        V, F, report, attributes = _core.read(path)
+        return Mesh(V, F, path, report, attributes)
     try:
         m = meshio.read(path)
     except Exception as e:  # meshio raises many kinds
@@ -233,17 +250,32 @@ def read(path) -> Mesh:
     return Mesh(V, F, path, report)
 
 
-def write(path, mesh, F=None, binary=False) -> None:
+def write(path, mesh, F=None, binary=False, keep_normals=False) -> List[str]:
     """Writes a Mesh, or V and F, by extension: the library's writers (.obj .off .ply .stl;
-    17 significant digits, atomic rename; binary=True for PLY/STL), or meshio for other
-    extensions when it is installed (also written to a temporary file and renamed)."""
-    V, F, _ = _split_mesh(mesh, F, "write")
+    shortest round-trip digits, atomic rename; binary=True for PLY/STL), or meshio for other
+    extensions when it is installed (also written to a temporary file and renamed).
+
+    A Mesh read by md.read is written with its attributes, as `meshdenoise denoise` writes its
+    output: polygons as polygons, colours, texture coordinates, groups, unknown PLY data, and the
+    stored normals recomputed from V unless keep_normals=True. V and F (or a Mesh without
+    attributes) are written bare. Returns what the format could not hold (e.g. ["texture
+    coordinates (STL has none)"]), also issued as a DroppedAttributesWarning."""
+    dropped = _write(path, mesh, F, binary, keep_normals)
+    if dropped:
+        _warnings.warn(f"{path}: dropped: {'; '.join(dropped)}", DroppedAttributesWarning,
+                       stacklevel=2)
+    return dropped
+
+
+def _write(path, mesh, F, binary, keep_normals) -> List[str]:
+    """write() without the warning: returns what was dropped (md.batch reports it per file)."""
+    V, F, whole = _split_mesh(mesh, F, "write")
+    attributes = whole.attributes if whole is not None else None
     path = _os.fspath(path)
     ext = _os.path.splitext(path)[1].lower()
     meshio = None if ext in NATIVE_EXTENSIONS else _meshio()
     if meshio is None:
-        _core.write(path, V, F, bool(binary))
-        return
+        return _core.write(path, V, F, attributes, bool(binary), bool(keep_normals))
     # Check the arrays as the library would, then let meshio write.
     _core.info(V, F)
     directory, name = _os.path.split(path)
@@ -256,6 +288,8 @@ def write(path, mesh, F=None, binary=False) -> None:
         if _os.path.exists(tmp):
             _os.remove(tmp)
         raise IoError(f"{path}: meshio could not write it: {e}") from e
+    return [f"{name} (meshio is given positions and triangles only)"
+            for name, _, _ in (attributes.describe() if attributes is not None else [])]
 
 
 def methods() -> List[Dict[str, Any]]:

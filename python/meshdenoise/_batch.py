@@ -1,9 +1,10 @@
 """md.batch: denoise many files, serially, on N threads, or one task per file on a Dask cluster.
 
-Every file is read, denoised and written with the library (outputs are written to a temporary
-file and renamed, so an output that exists is complete), then a sidecar OUTPUT.json records the
-method, parameters and result. On a re-run a file whose output and sidecar exist with the same
-method and parameters is skipped (resume). A file that fails is reported with its error and the
+Every file is read, denoised and written with the library, losslessly as `meshdenoise batch`
+(attributes and polygons written through, stored normals recomputed; outputs are written to a
+temporary file and renamed, so an output that exists is complete), then a sidecar OUTPUT.json
+records the method, parameters and result. On a re-run a file whose output and sidecar exist with
+the same method and parameters is skipped (resume). A file that fails is reported with its error and the
 others go on. The summary (per file status plus counts) is returned and written to
 OUTPUT_DIR/batch-summary.json.
 """
@@ -65,7 +66,8 @@ def run_one(source: str, output: str, method: str, preset: Optional[str], params
     try:
         mesh = md.read(source)
         r = md.denoise(mesh.V, mesh.F, method=method, preset=preset, **params)
-        md.write(output, r.V, mesh.F, binary=binary)
+        # Lossless as the CLI's batch: attributes and polygons go through, normals recomputed.
+        dropped = md._write(output, mesh.with_vertices(r.V), None, binary, False)
         record = {"input": source, "output": output, "method": r.method, "preset": r.preset,
                   "parameters": r.parameters, "vertices": int(len(r.V)), "faces": int(len(mesh.F)),
                   "iterations": r.iterations, "residual": r.residual, "seconds": r.seconds}
@@ -74,7 +76,7 @@ def run_one(source: str, output: str, method: str, preset: Optional[str], params
             json.dump(record, f)
         os.replace(tmp, _sidecar(output))
         status.update(status="done", iterations=r.iterations, residual=r.residual,
-                      seconds=r.seconds)
+                      seconds=r.seconds, dropped="; ".join(dropped))
     except Exception as e:  # per-file failure: reported, the batch goes on
         status.update(status="failed", error=f"{type(e).__name__}: {e}")
     status["wall_seconds"] = time.perf_counter() - t0
@@ -106,7 +108,8 @@ def batch(inputs: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
     for denoise(), checked before any file is touched.
 
     Returns {"files": [per-file status dicts: input, output, status ("done", "skipped" or
-    "failed"), error, iterations, residual, seconds], "done": n, "skipped": n, "failed": n,
+    "failed"), error, iterations, residual, seconds, dropped (what the output format could not
+    hold, "; "-separated)], "done": n, "skipped": n, "failed": n,
     "seconds": wall time, "method", "parameters"}, also written to OUTPUT_DIR/batch-summary.json.
     """
     from . import _core

@@ -3,10 +3,12 @@
 // library's tables (methods(), method_info(), get/set_parameter): this file names no method
 // parameter.
 //
-// Arrays: V is copied once into the library's column-major Vertices (the library's functions take
-// `const Vertices&` / `TriMesh`, which own their storage, so a numpy buffer cannot be passed
-// without that copy); results are moved into heap objects that numpy arrays wrap without a
-// further copy (the arrays own them through a capsule, column-major, i.e. F-ordered).
+// Arrays: V and F are passed to the library as read-only views (VerticesRef / FacesRef, free
+// strides) of the numpy buffers, so C- and F-ordered arrays and positively strided views are not
+// copied; reversed or broadcast strides, misaligned buffers and int64 F (the library's indices are
+// int) are copied once (ArrayView). Results are moved into heap objects that numpy arrays wrap
+// without a further copy (the arrays own them through a capsule, column-major, i.e. F-ordered).
+// md.read keeps the rest of the file (MeshData) in an Attributes object for md.write.
 // The GIL is released around every computation; the progress callable runs with it re-acquired.
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -14,11 +16,13 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -28,6 +32,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/mesh_data.h"
 #include "meshdenoise/methods.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
@@ -109,34 +114,73 @@ bool native_kind(const py::array& a, char kind, py::ssize_t size) {
          (d.attr("byteorder").cast<std::string>() != ">");
 }
 
-// Copies an (n, 3) array of any strides into a column-major Eigen matrix: the one copy that the
-// library's owning types need. Contiguous layouts go through Eigen::Map (a straight memcpy for
-// F order), others element by element.
+// Copies an (n, 3) array of any strides into a column-major Eigen matrix: for the layouts that
+// cannot be viewed in place (see ArrayView) and for int64 indices.
 template <class Scalar, class Out>
 void copy_n_by_3(const py::array& a, Out& out) {
   const py::ssize_t n = a.shape(0);
   out.resize(n, 3);
-  if (n == 0) return;
   const auto* base = static_cast<const char*>(a.data());
-  const py::ssize_t s0 = a.strides(0), s1 = a.strides(1), sz = sizeof(Scalar);
-  using Col = Eigen::Matrix<Scalar, Eigen::Dynamic, 3>;
-  using Row = Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  const auto* p = reinterpret_cast<const Scalar*>(base);
-  if (s0 == sz && s1 == sz * n) {
-    out = Eigen::Map<const Col>(p, n, 3).template cast<typename Out::Scalar>();
-  } else if (s1 == sz && s0 == 3 * sz) {
-    out = Eigen::Map<const Row>(p, n, 3).template cast<typename Out::Scalar>();
-  } else {
-    for (py::ssize_t i = 0; i < n; ++i)
-      for (py::ssize_t j = 0; j < 3; ++j) {
-        Scalar v;
-        std::memcpy(&v, base + i * s0 + j * s1, sizeof v);
-        out(i, j) = static_cast<typename Out::Scalar>(v);
-      }
-  }
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < 3; ++j) {
+      Scalar v;
+      std::memcpy(&v, base + i * a.strides(0) + j * a.strides(1), sizeof v);
+      out(i, j) = static_cast<typename Out::Scalar>(v);
+    }
 }
 
-Vertices to_vertices(const py::handle& obj, const char* name) {
+// Inputs that had to be copied (all threads), for the tests of what is not copied.
+std::atomic<long long> g_input_copies{0};
+
+// An (n, 3) numpy array as the library's read-only view (VerticesRef / FacesRef, whose strides
+// are free): viewed in place when its strides are positive multiples of the item size and its
+// data is aligned, which every C- or F-ordered array and most slices are; otherwise (reversed or
+// broadcast strides, misaligned buffers) copied once. The array is kept alive with the view.
+// Neither copyable nor movable: the view may point into `copy_`.
+template <class M>
+class ArrayView {
+ public:
+  using Scalar = typename M::Scalar;
+  using Ref = Eigen::Ref<const M, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+
+  static bool viewable(const py::array& a) {
+    constexpr auto sz = static_cast<py::ssize_t>(sizeof(Scalar));
+    const auto ok = [&](py::ssize_t s, py::ssize_t extent) {
+      return extent <= 1 || (s > 0 && s % sz == 0);
+    };
+    return ok(a.strides(0), a.shape(0)) && ok(a.strides(1), 3) &&
+           reinterpret_cast<std::uintptr_t>(a.data()) % alignof(Scalar) == 0;
+  }
+  explicit ArrayView(const py::array& a) : array_(a), ref_(view(a)) {}
+  explicit ArrayView(M copy) : copy_(std::move(copy)), ref_(copy_) { ++g_input_copies; }
+  ArrayView(const ArrayView&) = delete;
+  ArrayView& operator=(const ArrayView&) = delete;
+
+  operator const Ref&() const { return ref_; }  // NOLINT: passed straight to the library
+  const Ref& ref() const { return ref_; }
+  const Ref* operator->() const { return &ref_; }
+
+ private:
+  static Ref view(const py::array& a) {
+    constexpr auto sz = static_cast<py::ssize_t>(sizeof(Scalar));
+    const py::ssize_t n = a.shape(0);
+    // Eigen's column-major stride pair: outer between columns, inner between rows.
+    const Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic> stride(a.strides(1) / sz,
+                                                               n > 1 ? a.strides(0) / sz : 1);
+    return Ref(Eigen::Map<const M, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>(
+        static_cast<const Scalar*>(a.data()), n, 3, stride));
+  }
+
+  py::object array_;  // keeps the viewed buffer alive (None for a copy)
+  M copy_;
+  Ref ref_;
+};
+
+using VerticesView = ArrayView<Vertices>;
+using FacesView = ArrayView<Faces>;
+static_assert(sizeof(Faces::Scalar) == 4, "int32 F is viewed as the library's int indices");
+
+VerticesView to_vertices(const py::handle& obj, const char* name) {
   if (!py::isinstance<py::array>(obj) ||
       !native_kind(py::reinterpret_borrow<py::array>(obj), 'f', 8) ||
       !is_n_by_3(py::reinterpret_borrow<py::array>(obj)))
@@ -144,12 +188,14 @@ Vertices to_vertices(const py::handle& obj, const char* name) {
                          " must be a numpy float64 array of shape (n, 3) (C or F order), got " +
                          describe(obj) + "; numpy.asarray(" + name +
                          ", dtype=numpy.float64) converts");
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (VerticesView::viewable(a)) return VerticesView(a);
   Vertices V;
-  copy_n_by_3<double>(py::reinterpret_borrow<py::array>(obj), V);
-  return V;
+  copy_n_by_3<double>(a, V);
+  return VerticesView(std::move(V));
 }
 
-Faces to_faces(const py::handle& obj, const char* name) {
+FacesView to_faces(const py::handle& obj, const char* name) {
   const bool ok = py::isinstance<py::array>(obj) &&
                   is_n_by_3(py::reinterpret_borrow<py::array>(obj)) &&
                   (native_kind(py::reinterpret_borrow<py::array>(obj), 'i', 4) ||
@@ -160,21 +206,24 @@ Faces to_faces(const py::handle& obj, const char* name) {
                          "got " + describe(obj) + "; numpy.asarray(" + name +
                          ", dtype=numpy.int64) converts");
   const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (a.dtype().itemsize() == 4 && FacesView::viewable(a)) return FacesView(a);
   Faces F;
   if (a.dtype().itemsize() == 4) {
     copy_n_by_3<std::int32_t>(a, F);
-  } else {
-    Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3> wide;
-    copy_n_by_3<std::int64_t>(a, wide);
-    for (Eigen::Index i = 0; i < wide.rows(); ++i)
-      for (int j = 0; j < 3; ++j)
-        if (wide(i, j) < std::numeric_limits<int>::min() || wide(i, j) > std::numeric_limits<int>::max())
-          throw InvalidMeshError(std::string(name) + "[" + std::to_string(i) + ", " +
-                                 std::to_string(j) + "] = " + std::to_string(wide(i, j)) +
-                                 " does not fit a 32-bit vertex index");
-    F = wide.cast<int>();
+    return FacesView(std::move(F));
   }
-  return F;
+  // int64: the library's indices are int, so these are always converted (and range-checked).
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 3> wide;
+  copy_n_by_3<std::int64_t>(a, wide);
+  for (Eigen::Index i = 0; i < wide.rows(); ++i)
+    for (int j = 0; j < 3; ++j)
+      if (wide(i, j) < std::numeric_limits<int>::min() ||
+          wide(i, j) > std::numeric_limits<int>::max())
+        throw InvalidMeshError(std::string(name) + "[" + std::to_string(i) + ", " +
+                               std::to_string(j) + "] = " + std::to_string(wide(i, j)) +
+                               " does not fit a 32-bit vertex index");
+  F = wide.cast<int>();
+  return FacesView(std::move(F));
 }
 
 // A numpy array owning `m` (moved to the heap, freed with the array): no copy.
@@ -490,7 +539,7 @@ struct Oriented {
 };
 
 // What denoise() does before its stage: consistent winding, topology.
-Oriented orient(const Vertices& V, const Faces& F) {
+Oriented orient(const VerticesRef& V, const FacesRef& F) {
   Oriented o{F, {}, 0, 0};
   const int nv = static_cast<int>(V.rows());
   o.topo = build_topology(o.F, nv);
@@ -504,7 +553,7 @@ Oriented orient(const Vertices& V, const Faces& F) {
 }
 
 // Rows of `normals` of faces whose winding orient() reversed, negated (both directions).
-void flip_reoriented(Vectors& normals, const Faces& given, const Faces& oriented) {
+void flip_reoriented(Vectors& normals, const FacesRef& given, const Faces& oriented) {
   if (normals.rows() != given.rows()) return;
   for (Eigen::Index f = 0; f < given.rows(); ++f)
     if (given(f, 1) != oriented(f, 1)) normals.row(f) *= -1.0;
@@ -522,7 +571,9 @@ py::dict py_options(const std::string& method, const py::object& preset, const p
 py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
                     const py::object& preset, const py::dict& params, const py::object& progress) {
   const MethodOptions options = build_options(method, preset, params, "denoise");
-  TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const TriMeshRef mesh{V, F};
   ProgressBridge bridge(progress);
   DenoiseResult r = bridge.run([&] { return denoise(mesh, options, bridge.callback()); });
   py::dict d;
@@ -554,8 +605,8 @@ py::dict py_filter_normals(const py::handle& Vobj, const py::handle& Fobj,
                            const std::string& method, const py::object& preset,
                            const py::dict& params, const py::object& progress) {
   const MethodOptions options = build_options(method, preset, params, "filter_normals");
-  const Vertices V = to_vertices(Vobj, "V");
-  const Faces F = to_faces(Fobj, "F");
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
   ProgressBridge bridge(progress);
   struct Out {
     NormalFilterResult r;
@@ -563,7 +614,7 @@ py::dict py_filter_normals(const py::handle& Vobj, const py::handle& Fobj,
     double seconds = 0;
   };
   Out out = bridge.run([&] {
-    validate_mesh(TriMesh{V, F});
+    validate_mesh(TriMeshRef{V, F});
     const auto t0 = std::chrono::steady_clock::now();
     Oriented o = orient(V, F);
     Out x;
@@ -629,12 +680,13 @@ py::dict py_update_vertices(const py::handle& Vobj, const py::handle& Fobj, cons
       throw InvalidParameterError("update_vertices: " + snake_name(p.info.name) +
                                   " applies only with " + python_condition(p.info.applies_when));
   opt.validate();
-  const Vertices V = to_vertices(Vobj, "V");
-  const Faces F = to_faces(Fobj, "F");
-  Vectors N = to_vertices(Nobj, "normals");
-  if (N.rows() != F.rows())
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  // A working copy: the normals of faces that orient() flips are negated.
+  Vectors N = to_vertices(Nobj, "normals").ref();
+  if (N.rows() != F->rows())
     throw MismatchError("update_vertices: normals has " + std::to_string(N.rows()) +
-                        " rows but F has " + std::to_string(F.rows()) + " faces");
+                        " rows but F has " + std::to_string(F->rows()) + " faces");
   ProgressBridge bridge(progress);
   struct Out {
     PositionResult r;
@@ -642,7 +694,7 @@ py::dict py_update_vertices(const py::handle& Vobj, const py::handle& Fobj, cons
     int flipped = 0;
   };
   Out out = bridge.run([&] {
-    validate_mesh(TriMesh{V, F});
+    validate_mesh(TriMeshRef{V, F});
     const auto t0 = std::chrono::steady_clock::now();
     Oriented o = orient(V, F);
     flip_reoriented(N, F, o.F);  // targets in the processing winding, as denoise() has them
@@ -681,12 +733,13 @@ py::array py_add_noise(const py::handle& Vobj, const py::handle& Fobj, double le
     throw InvalidParameterError("noise seed = " + std::string(py::repr(s)) +
                                 " is out of range [0, 2^64)");
   o.seed = s.cast<std::uint64_t>();
-  const Vertices V = to_vertices(Vobj, "V");
-  const Faces F = to_faces(Fobj, "F");
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
   return owned(without_gil([&] { return add_noise(V, F, o); }));
 }
 
-void check_same_connectivity(const Vertices& V, const Faces& F, const Vertices& Vr, const Faces& Fr) {
+void check_same_connectivity(const VerticesRef& V, const FacesRef& F, const VerticesRef& Vr,
+                             const FacesRef& Fr) {
   const std::string both = "result and reference";
   if (V.rows() != Vr.rows())
     throw MismatchError(both + " do not share connectivity: " + std::to_string(V.rows()) + " vs " +
@@ -700,11 +753,11 @@ void check_same_connectivity(const Vertices& V, const Faces& F, const Vertices& 
 }
 
 py::dict py_normal_error(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj) {
-  const Vertices V = to_vertices(Vobj, "V");
-  const Faces F = to_faces(Fobj, "F");
-  const Vertices Vr = to_vertices(Robj, "V_ref");
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const VerticesView Vr = to_vertices(Robj, "V_ref");
   const NormalError e = without_gil([&] {
-    validate_mesh(TriMesh{V, F});
+    validate_mesh(TriMeshRef{V, F});
     return normal_error(V, Vr, F);
   });
   py::dict d;
@@ -715,19 +768,20 @@ py::dict py_normal_error(const py::handle& Vobj, const py::handle& Fobj, const p
 }
 
 py::array py_face_normal_angles(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj) {
-  const Vertices V = to_vertices(Vobj, "V");
-  const Faces F = to_faces(Fobj, "F");
-  const Vertices Vr = to_vertices(Robj, "V_ref");
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const VerticesView Vr = to_vertices(Robj, "V_ref");
   return owned_vector(without_gil([&] {
-    validate_mesh(TriMesh{V, F});
+    validate_mesh(TriMeshRef{V, F});
     return face_normal_angles(V, Vr, F);
   }));
 }
 
 py::dict py_vertex_error(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj,
                          const py::handle& RFobj) {
-  const TriMesh result{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
-  const TriMesh reference{to_vertices(Robj, "V_ref"), to_faces(RFobj, "F_ref")};
+  const VerticesView V = to_vertices(Vobj, "V"), Vr = to_vertices(Robj, "V_ref");
+  const FacesView F = to_faces(Fobj, "F"), Fr = to_faces(RFobj, "F_ref");
+  const TriMeshRef result{V, F}, reference{Vr, Fr};
   const VertexError e = without_gil([&] { return vertex_error(result, reference); });
   py::dict d;
   d["ev2"] = e.ev2;
@@ -738,8 +792,9 @@ py::dict py_vertex_error(const py::handle& Vobj, const py::handle& Fobj, const p
 // `meshdenoise eval --json` without the file names.
 py::dict py_evaluate(const py::handle& Vobj, const py::handle& Fobj, const py::handle& Robj,
                      const py::handle& RFobj) {
-  const TriMesh result{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
-  const TriMesh reference{to_vertices(Robj, "V_ref"), to_faces(RFobj, "F_ref")};
+  const VerticesView V = to_vertices(Vobj, "V"), Vr = to_vertices(Robj, "V_ref");
+  const FacesView F = to_faces(Fobj, "F"), Fr = to_faces(RFobj, "F_ref");
+  const TriMeshRef result{V, F}, reference{Vr, Fr};
   struct Out {
     NormalError ne;
     VertexError ve;
@@ -766,7 +821,9 @@ py::dict py_evaluate(const py::handle& Vobj, const py::handle& Fobj, const py::h
 
 // `meshdenoise info --json` without what only the reader knows (file, format, counts of the file).
 py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
-  const TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const TriMeshRef mesh{V, F};
   struct Out {
     Topology topo;
     OrientationReport orient;
@@ -807,36 +864,175 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   return d;
 }
 
-py::tuple py_read(const std::string& path) {
-  ReadReport report;
-  MeshData data = without_gil([&] { return read_mesh_data(path, &report); });
-  const std::vector<AttributeInfo> attributes = describe_attributes(data);
+// Everything a file held beside V and F (its MeshData, with V and F moved out into the numpy
+// arrays of md.Mesh), so that md.write writes it back as `meshdenoise denoise` does.
+struct Attributes {
+  MeshData data;                    // V and F empty
+  std::vector<int> corners;         // #C polygon corners, polygon by polygon (polygon_corners)
+  std::vector<std::size_t> starts;  // #P + 1
+};
+
+// A read-only numpy view of a member of the Attributes object `self` (which it keeps alive).
+template <class M>
+py::array matrix_view(const M& m, const py::object& self) {
+  using Scalar = typename M::Scalar;
+  const py::ssize_t rows = m.rows(), cols = m.cols(), sz = sizeof(Scalar);
+  py::array a = py::array_t<Scalar>({rows, cols}, {sz, sz * rows}, m.data(), self);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+template <class T>
+py::array vector_view(const std::vector<T>& v, const py::object& self) {
+  py::array a = py::array_t<T>({static_cast<py::ssize_t>(v.size())}, v.data(), self);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+py::dict report_dict(const ReadReport& report, const MeshData& data) {
   py::dict r, attrs, notes;
-  for (const AttributeInfo& at : attributes) {
+  for (const AttributeInfo& at : describe_attributes(data)) {
     py::dict one;
     one["type"] = at.type;
     one["count"] = at.count;
     attrs[py::str(at.name)] = one;
   }
   for (std::size_t i = 0; i < report.notes.size(); ++i) notes[py::str(std::to_string(i))] = report.notes[i];
-  r["attributes"] = attrs;  // as `info --json`; Mesh keeps positions and triangles only
+  r["attributes"] = attrs;  // as `info --json`
   r["notes"] = notes;
   r["format"] = report.format;
   r["binary"] = report.binary;
   r["polygons_read"] = report.polygons_read;
   r["non_triangles"] = report.non_triangles;
   r["welded_vertices"] = report.welded_vertices;
-  return py::make_tuple(owned(std::move(data.V)), owned(std::move(data.F)), r);
+  return r;
 }
 
-void py_write(const std::string& path, const py::handle& Vobj, const py::handle& Fobj, bool binary) {
-  const TriMesh mesh{to_vertices(Vobj, "V"), to_faces(Fobj, "F")};
-  WriteOptions o;
-  o.binary = binary;
+py::tuple py_read(const std::string& path) {
+  ReadReport report;
+  auto attributes = std::make_shared<Attributes>();
+  MeshData& data = attributes->data;
   without_gil([&] {
-    write_mesh(path, mesh, o);
+    data = read_mesh_data(path, &report);
+    polygon_corners(data, attributes->corners, attributes->starts);
     return 0;
   });
+  py::dict r = report_dict(report, data);
+  py::array V = owned(std::move(data.V)), F = owned(std::move(data.F));
+  data.V.resize(0, 3);
+  data.F.resize(0, 3);
+  return py::make_tuple(V, F, r, py::cast(attributes));
+}
+
+// Writes V, F and (when not None) the attributes of a file that was read, with the stored normals
+// recomputed from V unless keep_normals: the CLI's `denoise` / `batch`. Returns what the format
+// could not hold (dropped_attributes()).
+std::vector<std::string> py_write(const std::string& path, const py::handle& Vobj,
+                                  const py::handle& Fobj, const py::object& attributes,
+                                  bool binary, bool keep_normals) {
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  WriteOptions o;
+  o.binary = binary;
+  std::vector<std::string> dropped;
+  if (attributes.is_none()) {
+    const TriMeshRef mesh{V, F};
+    without_gil([&] {
+      write_mesh(path, mesh, o);
+      return 0;
+    });
+    return dropped;
+  }
+  const auto& a = attributes.cast<const Attributes&>();
+  without_gil([&] {
+    MeshData data = a.data;
+    data.V = V.ref();
+    data.F = F.ref();
+    if (!keep_normals) recompute_normals(data);
+    write_mesh_data(path, data, o, &dropped);
+    return 0;
+  });
+  return dropped;
+}
+
+void bind_attributes(py::module_& m) {
+  using A = Attributes;
+  auto matrix = [](auto member) {
+    return [member](const py::object& self) {
+      return matrix_view(self.cast<const A&>().data.*member, self);
+    };
+  };
+  auto vector = [](auto member) {
+    return [member](const py::object& self) {
+      return vector_view(self.cast<const A&>().data.*member, self);
+    };
+  };
+  auto type_name = [](auto member) {
+    return [member](const A& a) { return std::string(scalar_name(a.data.*member)); };
+  };
+  py::class_<A, std::shared_ptr<A>>(
+      m, "Attributes",
+      "What a mesh file held beside V and F, as md.read found it (read-only): polygons, colours, "
+      "normals, texture coordinates, OBJ statements, PLY comments and unknown PLY properties and "
+      "elements. md.write writes all of it back. An attribute the file does not have is empty "
+      "(0 rows). #P polygons, #C corners (the polygons' corners in file order).")
+      .def_property_readonly("polygon_sizes", vector(&MeshData::polygon_sizes),
+                             "#P corner counts; empty when every polygon is a triangle")
+      .def_property_readonly(
+          "polygons",
+          [](const py::object& self) {
+            const A& a = self.cast<const A&>();
+            return py::make_tuple(vector_view(a.corners, self), vector_view(a.starts, self));
+          },
+          "(corners, starts): #C vertex indices, polygon p is corners[starts[p]:starts[p + 1]]")
+      .def_property_readonly("vertex_colors", matrix(&MeshData::vertex_colors),
+                             "#V x 3 or #V x 4 (r g b [a]), in vertex_color_type's range")
+      .def_property_readonly("vertex_color_type", type_name(&MeshData::vertex_color_type),
+                             "PLY type name: uchar (0..255) or float/double (0..1)")
+      .def_property_readonly("vertex_normals", matrix(&MeshData::vertex_normals), "#V x 3")
+      .def_property_readonly("vertex_texcoords", matrix(&MeshData::vertex_texcoords), "#V x 2")
+      .def_property_readonly("face_colors", matrix(&MeshData::face_colors), "#P x 3 or #P x 4")
+      .def_property_readonly("face_color_type", type_name(&MeshData::face_color_type),
+                             "as vertex_color_type")
+      .def_property_readonly("texcoords", matrix(&MeshData::texcoords), "OBJ vt: #VT x 2 (or 3)")
+      .def_property_readonly("normals", matrix(&MeshData::normals), "OBJ vn: #VN x 3")
+      .def_property_readonly("corner_texcoords", vector(&MeshData::corner_texcoords),
+                             "#C rows of texcoords, -1 for none; empty when no corner has one")
+      .def_property_readonly("corner_normals", vector(&MeshData::corner_normals),
+                             "#C rows of normals, -1 for none; empty when no corner has one")
+      .def_property_readonly("comments", [](const A& a) { return a.data.comments; },
+                             "PLY comment / OFF comment lines")
+      .def_property_readonly(
+          "obj_statements",
+          [](const A& a) {
+            std::vector<std::string> out;
+            for (const ObjStatement& s : a.data.obj_statements) out.push_back(s.text);
+            return out;
+          },
+          "OBJ lines other than v, vt, vn and f (o, g, s, usemtl, mtllib, ...), in file order")
+      .def_property_readonly(
+          "ply_properties",
+          [](const A& a) {
+            std::vector<std::string> out;
+            for (const RawColumn& c : a.data.vertex_extra) out.push_back("vertex " + c.name);
+            for (const RawColumn& c : a.data.face_extra) out.push_back("face " + c.name);
+            for (const RawElement& e : a.data.elements) out.push_back("element " + e.name);
+            return out;
+          },
+          "unknown PLY vertex and face properties and elements, kept value-exact")
+      .def("describe",
+           [](const A& a) {
+             py::list out;
+             for (const AttributeInfo& at : describe_attributes(a.data))
+               out.append(py::make_tuple(at.name, at.type, at.count));
+             return out;
+           },
+           "[(name, type, count)] as `meshdenoise info` lists them")
+      .def("__repr__", [](const A& a) {
+        std::string s;
+        for (const AttributeInfo& at : describe_attributes(a.data))
+          s += (s.empty() ? "" : ", ") + at.name;
+        return "<meshdenoise.Attributes: " + (s.empty() ? std::string("none") : s) + ">";
+      });
 }
 
 // Generated test shapes (shapes.h), for tests and examples.
@@ -855,6 +1051,7 @@ py::tuple py_shape(const std::string& name, int n) {
 PYBIND11_MODULE(_meshdenoise, m) {
   m.doc() = "Compiled core of the meshdenoise package; use `import meshdenoise`.";
   register_exceptions(m);
+  bind_attributes(m);
   m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
   m.def("vertex_update_parameters", &vertex_update_parameters,
         "The vertex stage's parameter table (update_vertices keywords).");
@@ -875,7 +1072,10 @@ PYBIND11_MODULE(_meshdenoise, m) {
   m.def("evaluate", &py_evaluate, py::arg("V"), py::arg("F"), py::arg("V_ref"), py::arg("F_ref"));
   m.def("info", &py_info, py::arg("V"), py::arg("F"));
   m.def("read", &py_read, py::arg("path"));
-  m.def("write", &py_write, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("binary"));
+  m.def("write", &py_write, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("attributes"),
+        py::arg("binary"), py::arg("keep_normals"));
+  m.def("_input_copies", [] { return g_input_copies.load(); },
+        "How many V/F arguments were copied instead of viewed in place, since import (tests).");
   m.def("shape", &py_shape, py::arg("name"), py::arg("n"));
   m.attr("__version__") = MESHDENOISE_VERSION;
 }

@@ -1,9 +1,16 @@
 """numpy in, numpy out: accepted layouts and dtypes, TypeErrors for the rest, and what is copied.
 
-What is true (module.cpp's header): the library's functions take its own column-major owning
-Vertices/Faces, so V and F are copied exactly once into them (a memcpy for F-ordered float64 V);
-results are handed to numpy without a copy: the arrays wrap the library's result matrices and
-own them (through a capsule), so they are F-ordered and writeable."""
+What is true (module.cpp, docs/python.md): the library's functions take read-only views
+(VerticesRef / FacesRef in include/meshdenoise/mesh.h) with free strides, so a float64 V and an
+int32 F are read where they lie in C order, F order and positively strided views; reversed or
+broadcast strides, misaligned buffers and int64 F (the library's indices are int) are copied once.
+Results are handed to numpy without a copy: the arrays wrap the library's result matrices and own
+them (through a capsule), so they are F-ordered and writeable."""
+import os
+import subprocess
+import sys
+import textwrap
+
 import numpy as np
 import pytest
 
@@ -28,6 +35,20 @@ def test_layouts_and_index_dtypes_give_identical_results(noisy):
     assert np.array_equal(md.denoise(view, F, iterations=5).V, ref)
 
 
+@pytest.mark.parametrize("method", [m["name"] for m in md.methods()])
+def test_every_method_gives_the_same_bits_for_every_layout(noisy, method):
+    # The library reads the numpy buffer in place with its strides; no result may depend on them
+    # (a reduction over a strided column rounds differently from one over a contiguous column).
+    V, F = noisy
+    wide = np.zeros((len(V), 6))
+    wide[:, 1::2] = V
+    results = [md.denoise(Vx, Fx, method=method).V for Vx, Fx in [
+        (np.asfortranarray(V), np.asfortranarray(F, dtype=np.int32)),
+        (np.ascontiguousarray(V), np.ascontiguousarray(F, dtype=np.int32)),
+        (wide[:, 1::2], F.astype(np.int64)), (V[::-1][::-1], F)]]
+    assert all(np.array_equal(r, results[0]) for r in results[1:])
+
+
 def test_outputs_are_owned_by_python_without_a_copy(noisy):
     V, F = noisy
     r = md.denoise(V, F, iterations=3)
@@ -43,22 +64,78 @@ def test_outputs_are_owned_by_python_without_a_copy(noisy):
     a += 0.0  # still valid after the Result is gone: the capsule keeps the matrix alive
 
 
-def test_input_is_copied_once_and_never_modified(noisy):
+def copies(call):
+    """How many V/F arguments `call` made the extension copy instead of view in place."""
+    before = md._meshdenoise._input_copies()
+    call()
+    return md._meshdenoise._input_copies() - before
+
+
+def test_contiguous_and_strided_inputs_are_viewed_not_copied(noisy):
+    V, F = noisy
+    F32 = F.astype(np.int32)
+    wide = np.zeros((len(V), 6))
+    wide[:, ::2] = V
+    layouts_V = [np.ascontiguousarray(V), np.asfortranarray(V), wide[:, ::2]]
+    layouts_F = [np.ascontiguousarray(F32), np.asfortranarray(F32)]
+    for Vx in layouts_V:
+        for Fx in layouts_F:
+            assert copies(lambda: md.denoise(Vx, Fx, iterations=2)) == 0
+            assert copies(lambda: md.filter_normals(Vx, Fx, iterations=2)) == 0
+            assert copies(lambda: md.msae(Vx, Fx, Vx)) == 0
+            assert copies(lambda: md.ev2(Vx, Fx, Vx, Fx)) == 0
+            assert copies(lambda: md.evaluate(Vx, Fx, Vx, Fx)) == 0
+            assert copies(lambda: md.info(Vx, Fx)) == 0
+            assert copies(lambda: md.add_noise(Vx, Fx)) == 0
+    # what cannot be viewed is copied, once per argument
+    assert copies(lambda: md.msae(V[::-1], F32, V)) == 1            # reversed rows
+    assert copies(lambda: md.msae(V, F32[:, ::-1], V)) == 1         # reversed columns
+    assert copies(lambda: md.msae(V, F.astype(np.int64), V)) == 1   # int64 indices: narrowed
+    raw = np.zeros(V.size * 8 + 1, dtype=np.uint8)
+    misaligned = np.frombuffer(raw.data, dtype=np.float64, count=V.size, offset=1).reshape(V.shape)
+    misaligned[:] = V
+    assert copies(lambda: md.msae(misaligned, F32, V)) == 1
+    # and every path gives the same numbers
+    assert md.msae(V[::-1][::-1], F32, misaligned) == 0.0
+
+
+def test_a_huge_input_does_not_raise_peak_memory_by_its_size(tmp_path):
+    """Measured, not introspected: in a fresh interpreter, the peak RSS that md.msae adds on a
+    192 MB V (two arguments: 384 MB if they were copied), with one triangle. The same call on a
+    reversed view of V, which must be copied, shows that the measurement sees copies."""
+    script = textwrap.dedent("""
+        import resource, sys
+        import numpy as np
+        import meshdenoise as md
+        def peak_mib():
+            return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        n = 8_000_000
+        V = np.random.default_rng(1).random((n, 3))     # 183 MiB, C order
+        if sys.argv[1] == "fortran":
+            V = np.asfortranarray(V)
+        elif sys.argv[1] == "reversed":
+            V = V[::-1]
+        F = np.array([[0, 1, 2]], dtype=np.int32)
+        before = peak_mib()
+        md.msae(V, F, V)
+        print(peak_mib() - before, V.nbytes / 2**20)
+    """)
+    env = {**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(md.__file__))}
+    grown = {}
+    for layout in ("c", "fortran", "reversed"):
+        p = subprocess.run([sys.executable, "-c", script, layout], capture_output=True, text=True,
+                           env=env, timeout=120)
+        assert p.returncode == 0, p.stderr
+        grown[layout], size = map(float, p.stdout.split())
+    assert grown["c"] < 0.1 * size and grown["fortran"] < 0.1 * size, (grown, size)
+    assert grown["reversed"] > 1.5 * size, (grown, size)  # two copies, one per argument
+
+
+def test_inputs_are_never_modified(noisy):
     V, F = noisy
     V0, F0 = V.copy(), F.copy()
-    seen = []
-
-    def progress(stage, it, n, res):
-        # The library works on its own copy of V: changing the caller's array mid-run changes
-        # nothing (and this is the only way to observe the copy from Python).
-        if not seen:
-            V_live[:] = 0.0
-        seen.append(stage)
-
-    V_live = V.copy()
-    r1 = md.denoise(V_live, F, iterations=5, progress=progress)
-    r2 = md.denoise(V, F, iterations=5)
-    assert np.array_equal(r1.V, r2.V)
+    md.denoise(V, F, iterations=5)
+    md.update_vertices(V, F, md.filter_normals(V, F, iterations=2).normals)
     assert np.array_equal(V, V0) and np.array_equal(F, F0)
 
 

@@ -113,6 +113,21 @@ def test_io_error_is_an_os_error(tmp_path):
         md.read(tmp_path / "broken.off")
 
 
+@pytest.mark.parametrize("name, text", [
+    ("broken.off", "OFF\n3 1 0\n0 0 0\n"), ("nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+    ("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), ("empty.ply", ""), ("m.xyz", "1 2 3\n"),
+])
+def test_io_error_message_is_the_clis(tmp_path, monkeypatch, name, text):
+    monkeypatch.setattr(md, "_meshio", lambda: None)  # .xyz: the library's own message
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(md.IoError) as e:
+        md.read(path)
+    p = run_cli("info", path, check=False)
+    assert p.returncode == 1 and str(e.value) in p.stderr, (str(e.value), p.stderr)
+    assert str(path) in str(e.value)
+
+
 def test_mismatch_and_noise_errors(noisy):
     V, F = noisy
     with pytest.raises(md.MismatchError, match="do not share connectivity: 236 vs 237 vertices"
