@@ -72,7 +72,7 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
   return c;
 }
 
-AutoChoice choose_options(const Vertices& V, const Faces& F, std::string_view method) {
+AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method) {
   method_info(method);  // an unknown method fails before the estimate's cost
   return choose_options(estimate(V, F), method);
 }

@@ -22,7 +22,8 @@ struct AutoChoice {
 /// estimate(V, F), then the method's rule. Deterministic; the cost is that of estimate() (linear
 /// in the mesh size). Methods without a fitted rule keep their defaults, and `reason` says so.
 /// Throws InvalidParameterError for an unknown method, and what estimate() throws.
-AutoChoice choose_options(const Vertices& V, const Faces& F, std::string_view method = "aso");
+AutoChoice choose_options(const VerticesRef& V, const FacesRef& F,
+                          std::string_view method = "aso");
 
 /// The rule alone, for an estimate already at hand (choose_options is estimate() then this).
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method = "aso");
