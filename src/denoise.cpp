@@ -4,6 +4,7 @@
 
 #include "meshdenoise/errors.h"
 #include "meshdenoise/topology.h"
+#include "reorder.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -45,23 +46,37 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
   detail::Timer clock;
   DenoiseResult result;
 
-  // Filters need consistent winding; the result keeps the caller's F.
-  Faces F = mesh.F;
+  // Every method runs on the mesh renumbered for locality (reorder.h); results come back in
+  // the caller's order.
   const int nv = static_cast<int>(mesh.V.rows());
+  const detail::MeshOrder order = detail::locality_order(mesh.V, mesh.F);
+  const Vertices V = detail::reorder_vertices(mesh.V, order);
+  Faces F = detail::reorder_faces(mesh.F, order);
+  result.profile.add_seconds("reorder", clock.lap());
+
+  // Filters need consistent winding; the result keeps the caller's F.
   Topology topo = build_topology(F, nv);
   result.profile.add_seconds("topology", clock.lap());
+  Faces oriented;  // the caller's faces, consistently wound, when that needed flips
   if (topo.num_inconsistent_edges > 0) {
-    const OrientationReport report = orient_consistently(mesh.V, F, topo);
+    // Oriented in the caller's face order, so that what is flipped does not depend on the
+    // renumbering.
+    oriented = mesh.F;
+    const OrientationReport report =
+        orient_consistently(mesh.V, oriented, build_topology(oriented, nv));
     result.reoriented_faces = report.flipped_faces;
     result.non_orientable_components = report.non_orientable_components;
-    if (report.flipped_faces > 0) topo = build_topology(F, nv);
+    if (report.flipped_faces > 0) {
+      F = detail::reorder_faces(oriented, order);
+      topo = build_topology(F, nv);
+    }
     result.profile.add_seconds("orient", clock.lap());
   }
 
   std::visit(
       [&](const auto& o) {
         const detail::Timer stage;
-        auto r = run_stage(mesh.V, F, topo, o, progress);
+        auto r = run_stage(V, F, topo, o, progress);
         result.iterations = r.iterations;
         result.residual = r.residual;
         if constexpr (std::is_base_of_v<PositionResult, decltype(r)>) {
@@ -73,7 +88,7 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
           result.seconds_normals = stage.seconds();
           result.profile.merge(r.profile, "normals");
           const detail::Timer vertices;
-          PositionResult p = update_vertices(mesh.V, F, topo, result.normals, o.vertex, progress);
+          PositionResult p = update_vertices(V, F, topo, result.normals, o.vertex, progress);
           result.V = std::move(p.V);
           result.seconds_vertices = vertices.seconds();
           result.profile.merge(p.profile, "vertices");
@@ -81,10 +96,16 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
       },
       options);
 
-  // Express the filtered normals in the caller's winding.
-  if (result.reoriented_faces > 0 && result.normals.rows() == F.rows())
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      if (F(f, 1) != mesh.F(f, 1)) result.normals.row(f) *= -1.0;
+  clock.lap();
+  result.V = detail::vertices_to_input_order(result.V, order);
+  if (result.normals.rows() == F.rows()) {
+    result.normals = detail::faces_to_input_order(result.normals, order);
+    // Express the filtered normals in the caller's winding.
+    if (result.reoriented_faces > 0)
+      for (Eigen::Index f = 0; f < F.rows(); ++f)
+        if (oriented(f, 1) != mesh.F(f, 1)) result.normals.row(f) *= -1.0;
+  }
+  result.profile.add_seconds("reorder", clock.lap());
   result.seconds = total.seconds();
   return result;
 }

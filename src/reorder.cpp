@@ -1,0 +1,120 @@
+#include "reorder.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+namespace meshdenoise::detail {
+namespace {
+
+// Spreads the low 21 bits of x to every third bit.
+std::uint64_t spread3(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+// Stable LSD radix sort of (key, index) pairs by the 63-bit key, 16 bits a pass.
+void radix_sort(std::vector<std::uint64_t>& key, std::vector<int>& index) {
+  const size_t n = key.size();
+  std::vector<std::uint64_t> key2(n);
+  std::vector<int> index2(n);
+  std::vector<size_t> count(1 << 16);
+  for (int shift = 0; shift < 64; shift += 16) {
+    std::fill(count.begin(), count.end(), 0);
+    for (size_t i = 0; i < n; ++i) ++count[key[i] >> shift & 0xffff];
+    bool trivial = false;
+    for (size_t c : count) trivial = trivial || c == n;
+    if (trivial) continue;  // every key has this digit
+    size_t sum = 0;
+    for (size_t& c : count) {
+      const size_t k = c;
+      c = sum;
+      sum += k;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const size_t d = count[key[i] >> shift & 0xffff]++;
+      key2[d] = key[i];
+      index2[d] = index[i];
+    }
+    key.swap(key2);
+    index.swap(index2);
+  }
+}
+
+}  // namespace
+
+MeshOrder locality_order(const Vertices& V, const Faces& F) {
+  const Eigen::Index nf = F.rows(), nv = V.rows();
+  MeshOrder order;
+  // Bounding box of the centroids.
+  Vectors C(nf, 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+    C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+  Eigen::RowVector3d lo = nf ? Eigen::RowVector3d(C.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
+  Eigen::RowVector3d hi = nf ? Eigen::RowVector3d(C.colwise().maxCoeff()) : Eigen::RowVector3d::Zero();
+  const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
+  const double scale = ((1 << 21) - 1) / extent;  // one cube: the curve keeps its aspect
+  std::vector<std::uint64_t> key(static_cast<size_t>(nf));
+  order.face_order.resize(static_cast<size_t>(nf));
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    std::uint64_t k = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = (C(f, c) - lo(c)) * scale;
+      const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, double((1 << 21) - 1)));
+      k |= spread3(q) << c;
+    }
+    key[static_cast<size_t>(f)] = k;
+    order.face_order[static_cast<size_t>(f)] = static_cast<int>(f);
+  }
+  radix_sort(key, order.face_order);
+
+  order.vertex_rank.assign(static_cast<size_t>(nv), -1);
+  order.vertex_order.reserve(static_cast<size_t>(nv));
+  for (int f : order.face_order)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      if (order.vertex_rank[static_cast<size_t>(v)] >= 0) continue;
+      order.vertex_rank[static_cast<size_t>(v)] = static_cast<int>(order.vertex_order.size());
+      order.vertex_order.push_back(v);
+    }
+  for (int v = 0; v < static_cast<int>(nv); ++v)
+    if (order.vertex_rank[static_cast<size_t>(v)] < 0) {
+      order.vertex_rank[static_cast<size_t>(v)] = static_cast<int>(order.vertex_order.size());
+      order.vertex_order.push_back(v);
+    }
+  return order;
+}
+
+Vertices reorder_vertices(const Vertices& V, const MeshOrder& order) {
+  Vertices out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(i) = V.row(order.vertex_order[static_cast<size_t>(i)]);
+  return out;
+}
+
+Faces reorder_faces(const Faces& F, const MeshOrder& order) {
+  Faces out(F.rows(), 3);
+  for (Eigen::Index i = 0; i < F.rows(); ++i)
+    for (int k = 0; k < 3; ++k)
+      out(i, k) = order.vertex_rank[static_cast<size_t>(F(order.face_order[static_cast<size_t>(i)], k))];
+  return out;
+}
+
+Vertices vertices_to_input_order(const Vertices& V, const MeshOrder& order) {
+  Vertices out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order.vertex_order[static_cast<size_t>(i)]) = V.row(i);
+  return out;
+}
+
+Vectors faces_to_input_order(const Vectors& N, const MeshOrder& order) {
+  Vectors out(N.rows(), 3);
+  for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(order.face_order[static_cast<size_t>(i)]) = N.row(i);
+  return out;
+}
+
+}  // namespace meshdenoise::detail
