@@ -94,7 +94,10 @@ std::string serialise(const CaseResult& r) {
   s.precision(17);
   s << r.faces << ' ' << r.vertices << ' ' << r.iterations << ' ' << r.seconds << ' ' << r.user
     << ' ' << r.peak_mib << ' ' << r.phases.size();
-  for (const auto& [name, sec] : r.phases) s << ' ' << name << ' ' << sec;
+  for (auto [name, sec] : r.phases) {
+    for (char& c : name) c = c == ' ' ? '_' : c;  // the format is space-separated
+    s << ' ' << name << ' ' << sec;
+  }
   return s.str();
 }
 
@@ -125,6 +128,8 @@ CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
   r.seconds = d.seconds;
 #ifndef BENCH_SCALING_NO_PROFILE
   for (const auto& [name, sec] : d.profile.seconds) r.phases.emplace_back(name, sec);
+  for (const auto& [name, n] : d.profile.counts)
+    r.phases.emplace_back("count:" + name, static_cast<double>(n));
 #else
   r.phases = {{"normals", d.seconds_normals}, {"vertices", d.seconds_vertices}};
 #endif
@@ -158,7 +163,7 @@ CaseResult in_child(const TriMesh& mesh, const AsoOptions& o, int threads) {
 double phase(const CaseResult& r, const std::string& name) {
   double s = 0;
   for (const auto& [n, sec] : r.phases)
-    if (n == name || n.rfind(name + "/", 0) == 0) s += sec;
+    if (n.rfind("count:", 0) != 0 && (n == name || n.rfind(name + "/", 0) == 0)) s += sec;
   return s;
 }
 

@@ -1,21 +1,35 @@
 #include "normal_system.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace meshdenoise::detail {
 
+// Touching rows of face i, in a fixed order: its own rows, then for each side j with a
+// neighbour s the rows of s that have s's side facing i, in row order.
 template <class Fn>
-void NormalSystem::for_each_touching_row(int i, Fn&& f) const {
+[[gnu::always_inline]] inline void NormalSystem::for_each_touching_row(int i, Fn&& f) const {
   for (int r = row_start_[static_cast<size_t>(i)]; r < row_start_[static_cast<size_t>(i) + 1]; ++r)
-    if (row_sides_[static_cast<size_t>(r)] != 0) f(r, i, -1);
+    f(r, i, -1);
   const unsigned across = across_[static_cast<size_t>(i)];
   for (int j = 0; j < 3; ++j) {
     const int s = neighbor_(i, j);
-    if (s < 0) continue;
-    const int js = static_cast<int>(across >> (2 * j) & 3u);
-    for (int r = row_start_[static_cast<size_t>(s)]; r < row_start_[static_cast<size_t>(s) + 1]; ++r)
-      if (row_sides_[static_cast<size_t>(r)] >> js & 1u) f(r, s, js);
+    if (s == i) continue;  // no neighbour across side j
+    const unsigned js = across >> (2 * j) & 3u;
+    if (second_order_) {
+      // Rows 3s+k with k != js have side js: k = js+1 lists (js+2, js) sorted, k = js+2 lists
+      // (js, js+1) sorted; js's position in each, without data-dependent branches.
+      const int k1 = static_cast<int>((js + 1) % 3), k2 = static_cast<int>((js + 2) % 3);
+      f(3 * s + k1, s, js == 2 ? 1 : (js + 2) % 3 < js ? 1 : 0);
+      f(3 * s + k2, s, js == 2 ? 1 : 0);
+      continue;
+    }
+    for (int r = row_start_[static_cast<size_t>(s)]; r < row_start_[static_cast<size_t>(s) + 1]; ++r) {
+      const unsigned list = row_sides_[static_cast<size_t>(r)];
+      for (int q = 0; q < sides_per_row_; ++q)
+        if ((list >> (2 * q) & 3u) == js) f(r, s, q);
+    }
   }
 }
 
@@ -23,64 +37,65 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const Vertices& V, const Fa
                            const Topology& topo)
     : topo_(topo), neighbor_(topo.face_neighbors), side_weight_(Block3::Zero(F.rows(), 3)) {
   const int nf = static_cast<int>(F.rows());
-  const auto& nb = neighbor_;
+  for (int t = 0; t < nf; ++t)
+    for (int j = 0; j < 3; ++j)
+      if (neighbor_(t, j) < 0) neighbor_(t, j) = t;
   auto edge_length = [&](int e) {
     return (V.row(topo.edges(e, 0)) - V.row(topo.edges(e, 1))).norm();
   };
-  auto bit = [&](int t, int j) { return nb(t, j) >= 0 ? 1u << j : 0u; };
 
-  // Rows, in FaceOperator's order, with their measures.
+  // Rows, in FaceOperator's order, with their measures; sides listed in increasing order.
   std::vector<double> measure;
   row_start_.resize(static_cast<size_t>(nf) + 1);
   switch (kind) {
     case RegularizerOperator::SecondOrder:
+      sides_per_row_ = 2;
+      second_order_ = true;
       row_sides_.resize(static_cast<size_t>(nf) * 3);
       measure.resize(static_cast<size_t>(nf) * 3);
-#pragma omp parallel for schedule(static)
       for (int t = 0; t < nf; ++t) {
         row_start_[static_cast<size_t>(t)] = 3 * t;
         for (int k = 0; k < 3; ++k) {
-          row_sides_[static_cast<size_t>(3 * t + k)] =
-              static_cast<std::uint8_t>(bit(t, (k + 1) % 3) | bit(t, (k + 2) % 3));
+          const unsigned a = static_cast<unsigned>(std::min((k + 1) % 3, (k + 2) % 3));
+          const unsigned b = static_cast<unsigned>(std::max((k + 1) % 3, (k + 2) % 3));
+          row_sides_[static_cast<size_t>(3 * t + k)] = static_cast<std::uint8_t>(a | b << 2);
           measure[static_cast<size_t>(3 * t + k)] = 0.5 * edge_length(topo.face_edges(t, k));
         }
       }
       row_start_[static_cast<size_t>(nf)] = 3 * nf;
       break;
     case RegularizerOperator::Gradient:
+      sides_per_row_ = 1;
       for (int t = 0; t < nf; ++t) {
         row_start_[static_cast<size_t>(t)] = static_cast<int>(row_sides_.size());
         for (int k = 0; k < 3; ++k) {
-          if (nb(t, k) <= t) continue;  // each interior edge once, at its smaller face
-          row_sides_.push_back(static_cast<std::uint8_t>(1u << k));
+          if (topo.face_neighbors(t, k) <= t) continue;  // each interior edge once
+          row_sides_.push_back(static_cast<std::uint8_t>(k));
           measure.push_back(edge_length(topo.face_edges(t, k)));
         }
       }
       row_start_[static_cast<size_t>(nf)] = static_cast<int>(row_sides_.size());
       break;
     case RegularizerOperator::Laplace: {
+      sides_per_row_ = 3;
       const Eigen::VectorXd area = face_areas(V, F);
       measure.assign(area.data(), area.data() + nf);
-      row_sides_.resize(static_cast<size_t>(nf));
-      for (int t = 0; t < nf; ++t) {
-        row_start_[static_cast<size_t>(t)] = t;
-        row_sides_[static_cast<size_t>(t)] = static_cast<std::uint8_t>(bit(t, 0) | bit(t, 1) | bit(t, 2));
-      }
-      row_start_[static_cast<size_t>(nf)] = nf;
+      row_sides_.assign(static_cast<size_t>(nf), static_cast<std::uint8_t>(0u | 1u << 2 | 2u << 4));
+      for (int t = 0; t <= nf; ++t) row_start_[static_cast<size_t>(t)] = t;
       break;
     }
   }
   measure_ = Eigen::Map<const Eigen::VectorXd>(measure.data(), static_cast<Eigen::Index>(measure.size()));
 
-  // The side of each neighbour across which it sees the face (matched by edge, so two faces
-  // sharing two edges are told apart).
+  // The side of each neighbour that faces the face (matched by edge, so two faces sharing two
+  // edges are told apart).
   across_.assign(static_cast<size_t>(nf), 0);
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < nf; ++t) {
     unsigned packed = 0;
     for (int j = 0; j < 3; ++j) {
-      const int s = nb(t, j);
-      if (s < 0) continue;
+      const int s = neighbor_(t, j);
+      if (s == t) continue;
       int js = 0;
       while (js < 2 && topo.face_edges(s, js) != topo.face_edges(t, j)) ++js;
       packed |= static_cast<unsigned>(js) << (2 * j);
@@ -88,42 +103,43 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const Vertices& V, const Fa
     across_[static_cast<size_t>(t)] = static_cast<std::uint8_t>(packed);
   }
 
-  // Pattern of M: row i holds every face of every row of D touching i, and i itself. The value
-  // slots of each touching row's entries (anchor, then its sides) are recorded in visit order.
-  // Two passes (count, then fill) so that no per-row container outlives its row.
-  auto row_pattern = [&](int i, std::vector<int>& cols) {
-    cols.assign(1, i);
-    int slots = 0;
+  // Pattern of M: row i holds every face of every row of D touching i (a missing neighbour
+  // stands for the row's own face, whose weight is 0). Each touching row records the slots of
+  // its anchor and its sides. At most 9 touching rows of 3 entries (second order; Laplace 4 x 4,
+  // gradient 3 x 2), so a row of M has at most 27 distinct entries and slots fit a byte.
+  using Cols = std::array<int, 32>;
+  auto row_pattern = [&](int i, Cols& cols) {
+    int n = 0;
+    auto add = [&](int col) {  // distinct entries only: rows of M are short, a scan is enough
+      for (int k = 0; k < n; ++k)
+        if (cols[static_cast<size_t>(k)] == col) return;
+      cols[static_cast<size_t>(n++)] = col;
+    };
+    add(i);
     for_each_touching_row(i, [&](int r, int s, int) {
-      cols.push_back(s);
-      ++slots;
-      const unsigned sides = row_sides_[static_cast<size_t>(r)];
-      for (int j = 0; j < 3; ++j)
-        if (sides >> j & 1u) {
-          cols.push_back(nb(s, j));
-          ++slots;
-        }
+      add(s);
+      const unsigned list = row_sides_[static_cast<size_t>(r)];
+      for (int q = 0; q < sides_per_row_; ++q) add(neighbor_(s, static_cast<int>(list >> (2 * q) & 3u)));
     });
-    std::sort(cols.begin(), cols.end());
-    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-    return slots;
+    for (int a = 1; a < n; ++a)  // insertion sort
+      for (int b = a; b > 0 && cols[static_cast<size_t>(b - 1)] > cols[static_cast<size_t>(b)]; --b)
+        std::swap(cols[static_cast<size_t>(b - 1)], cols[static_cast<size_t>(b)]);
+    return n;
   };
   std::vector<int> outer(static_cast<size_t>(nf) + 1, 0);
   slot_start_.assign(static_cast<size_t>(nf) + 1, 0);
-#pragma omp parallel
-  {
-    std::vector<int> cols;
-#pragma omp for schedule(static)
-    for (int i = 0; i < nf; ++i) {
-      slot_start_[static_cast<size_t>(i) + 1] = row_pattern(i, cols);
-      outer[static_cast<size_t>(i) + 1] = static_cast<int>(cols.size());
-    }
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < nf; ++i) {
+    Cols cols;
+    outer[static_cast<size_t>(i) + 1] = row_pattern(i, cols);
+    int touching = 0;
+    for_each_touching_row(i, [&](int, int, int) { ++touching; });
+    slot_start_[static_cast<size_t>(i) + 1] = touching * (1 + sides_per_row_);
   }
   for (int i = 0; i < nf; ++i) {
     outer[static_cast<size_t>(i) + 1] += outer[static_cast<size_t>(i)];
     slot_start_[static_cast<size_t>(i) + 1] += slot_start_[static_cast<size_t>(i)];
   }
-  // Rows have at most 13 entries (Laplace; second order 10, gradient 4): slots fit a byte.
   const Eigen::Index nnz = outer.back();
   M_.resize(nf, nf);
   M_.resizeNonZeros(nnz);
@@ -132,26 +148,23 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const Vertices& V, const Fa
   diag_.resize(static_cast<size_t>(nf));
   int* inner = M_.innerIndexPtr();
   std::fill(M_.valuePtr(), M_.valuePtr() + nnz, 0.0);
-#pragma omp parallel
-  {
-    std::vector<int> cols;
-#pragma omp for schedule(static)
-    for (int i = 0; i < nf; ++i) {
-      row_pattern(i, cols);
-      std::copy(cols.begin(), cols.end(), inner + outer[static_cast<size_t>(i)]);
-      auto local = [&](int col) {
-        return static_cast<std::uint8_t>(std::lower_bound(cols.begin(), cols.end(), col) -
-                                         cols.begin());
-      };
-      diag_[static_cast<size_t>(i)] = local(i);
-      std::uint8_t* out = slots_.data() + slot_start_[static_cast<size_t>(i)];
-      for_each_touching_row(i, [&](int r, int s, int) {
-        *out++ = local(s);
-        const unsigned sides = row_sides_[static_cast<size_t>(r)];
-        for (int j = 0; j < 3; ++j)
-          if (sides >> j & 1u) *out++ = local(nb(s, j));
-      });
-    }
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < nf; ++i) {
+    Cols cols;
+    const int n = row_pattern(i, cols);
+    std::copy(cols.begin(), cols.begin() + n, inner + outer[static_cast<size_t>(i)]);
+    auto local = [&](int col) {
+      int k = 0;
+      while (cols[static_cast<size_t>(k)] != col) ++k;
+      return static_cast<std::uint8_t>(k);
+    };
+    diag_[static_cast<size_t>(i)] = local(i);
+    std::uint8_t* out = slots_.data() + slot_start_[static_cast<size_t>(i)];
+    for_each_touching_row(i, [&](int r, int s, int) {
+      *out++ = local(s);
+      const unsigned list = row_sides_[static_cast<size_t>(r)];
+      for (int q = 0; q < sides_per_row_; ++q) *out++ = local(neighbor_(s, static_cast<int>(list >> (2 * q) & 3u)));
+    });
   }
 }
 
@@ -166,7 +179,7 @@ void NormalSystem::set_weights(const Block3& N, double sigma) {
     const unsigned across = across_[static_cast<size_t>(t)];
     for (int j = 0; j < 3; ++j) {
       const int s = neighbor_(t, j);
-      if (s < 0) {
+      if (s == t) {
         side_weight_(t, j) = 0;
         continue;
       }
@@ -183,39 +196,56 @@ void NormalSystem::set_weights(const Eigen::VectorXd& w) {
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < nf; ++t)
     for (int j = 0; j < 3; ++j)
-      side_weight_(t, j) = neighbor_(t, j) >= 0 ? w(topo_.face_edges(t, j)) : 0.0;
+      side_weight_(t, j) = neighbor_(t, j) != t ? w(topo_.face_edges(t, j)) : 0.0;
 }
 
-void NormalSystem::assemble(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
-                            const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
-                            const Block3& Y, Block3& rhs) {
+template <int NS>
+void NormalSystem::assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+                                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                                 const Block3& Y, Block3& rhs) {
   const int nf = static_cast<int>(c.size());
   const int* outer = M_.outerIndexPtr();
   double* values = M_.valuePtr();
-  rhs.resize(nf, 3);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
     double* v = values + outer[i];
     std::fill(v, values + outer[i + 1], 0.0);
     v[diag_[static_cast<size_t>(i)]] = c(i);
-    Eigen::RowVector3d b = c_rhs_scale(i) * c_rhs_dir.row(i);
+    double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
+           b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
     const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
     for_each_touching_row(i, [&](int r, int s, int role) {
-      const unsigned sides = row_sides_[static_cast<size_t>(r)];
-      double ws[3] = {0, 0, 0}, sum = 0;
-      for (int j = 0; j < 3; ++j)
-        if (sides >> j & 1u) {
-          ws[j] = side_weight_(s, j);
-          sum += ws[j];
-        }
-      const double di = role < 0 ? -sum : ws[role];  // D(r, i)
-      b += di * Y.row(r);
+      // e: the row's entries, anchor first (D(r, s) = -sum of the side weights).
+      const unsigned list = row_sides_[static_cast<size_t>(r)];
+      double e[NS + 1];
+      e[0] = 0;
+      for (int q = 0; q < NS; ++q) {
+        e[1 + q] = side_weight_(s, static_cast<int>(list >> (2 * q) & 3u));
+        e[0] += e[1 + q];
+      }
+      e[0] = -e[0];
+      const double di = e[role + 1];  // D(r, i)
+      b0 += di * Y(r, 0);
+      b1 += di * Y(r, 1);
+      b2 += di * Y(r, 2);
       const double a = rm(r) * di;
-      v[*slot++] -= a * sum;
-      for (int j = 0; j < 3; ++j)
-        if (sides >> j & 1u) v[*slot++] += a * ws[j];
+      for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
+      slot += 1 + NS;
     });
-    rhs.row(i) = b;
+    rhs(i, 0) = b0;
+    rhs(i, 1) = b1;
+    rhs(i, 2) = b2;
+  }
+}
+
+void NormalSystem::assemble(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+                            const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                            const Block3& Y, Block3& rhs) {
+  rhs.resize(c.size(), 3);
+  switch (sides_per_row_) {
+    case 1: assemble_rows<1>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    case 2: assemble_rows<2>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    default: assemble_rows<3>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
   }
 }
 

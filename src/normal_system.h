@@ -53,11 +53,13 @@ class NormalSystem {
 
   /// (D u)|r for row r of face t, with the weights set last.
   Eigen::RowVector3d apply_row(int r, int t, const Block3& u) const {
-    const unsigned sides = row_sides_[static_cast<size_t>(r)];
+    const unsigned list = row_sides_[static_cast<size_t>(r)];
     const Eigen::RowVector3d ut = u.row(t);
     Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
-    for (int j = 0; j < 3; ++j)
-      if (sides >> j & 1u) s += side_weight_(t, j) * (u.row(neighbor_(t, j)) - ut);
+    for (int q = 0; q < sides_per_row_; ++q) {
+      const int j = static_cast<int>(list >> (2 * q) & 3u);
+      s += side_weight_(t, j) * (u.row(neighbor_(t, j)) - ut);  // 0 without a neighbour
+    }
     return s;
   }
   /// D u for every row (#M x 3).
@@ -65,15 +67,24 @@ class NormalSystem {
 
  private:
   // Calls f(r, s, role) for every row r of D touching face i: r belongs to face s, and role is
-  // -1 when s == i is its anchor, else the side of s across which r reaches face i.
+  // -1 when s == i is its anchor, else the position in r's side list of the side of s that
+  // faces i.
   template <class Fn>
   void for_each_touching_row(int i, Fn&& f) const;
+  template <int NS>
+  void assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+                     const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
+                     Block3& rhs);
 
   const Topology& topo_;
-  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> neighbor_;  // topo.face_neighbors
+  // topo.face_neighbors with the face itself where there is none: a missing term is then
+  // w (u(t) - u(t)) with w = 0, so every row has the same number of sides, present or not.
+  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> neighbor_;
   Block3 side_weight_;  // #F x 3: w of side j's edge, 0 where there is no neighbour
+  int sides_per_row_ = 2;  // second order 2, Laplace 3, gradient 1
+  bool second_order_ = false;
   std::vector<int> row_start_;             // #F + 1
-  std::vector<std::uint8_t> row_sides_;    // #M: bit j = side j of the row's face is a term
+  std::vector<std::uint8_t> row_sides_;    // #M: the row's sides, 2 bits each, increasing
   std::vector<std::uint8_t> across_;       // #F: bits 2j..2j+1 = side of the neighbour across j
   std::vector<int> slot_start_;            // #F + 1 into slots_
   std::vector<std::uint8_t> slots_;        // per touching row: anchor, then its sides; in M row

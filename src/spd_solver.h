@@ -2,13 +2,14 @@
 // A X = B with a sparse symmetric positive definite A and a few right-hand-side columns goes
 // through SpdSolver, so CG, CHOLMOD and the fallback between them exist once.
 //
-// CG: Jacobi-preconditioned and warm-started, the (at most three) columns advanced together so
-// that each iteration reads A once for all of them. Per column it is exactly Eigen's
+// CG: Jacobi-preconditioned and warm-started. Per column it is exactly Eigen's
 // ConjugateGradient: the same start, recurrences, stopping test |r|^2 < max(tol^2 |b|^2, DBL_MIN)
-// and iteration count; a converged column stops moving while the others go on. Rows are
-// processed in fixed blocks, in parallel, and every sum is taken block by block in a fixed
-// order, so the result does not depend on the number of threads. The threads meet three times
-// per iteration, at passes that each stream the whole of A or of the vectors.
+// and iteration count; a converged column stops moving while others go on. Columns solved by
+// one thread advance together, so each iteration reads A once for all of them (three columns on
+// one thread, {0, 1} and {2} on two). Threads meet once per solve, never per iteration: on this
+// shared 2-core machine, row-parallel CG (three barriers an iteration) ran 7x slower than one
+// thread whenever another process held a core. Per-column arithmetic does not depend on the
+// grouping, so results do not depend on the number of threads.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
 // Cholesky: CHOLMOD's simplicial LDL^T; the symbolic analysis is done once per solver object,
@@ -18,11 +19,13 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
+#include <omp.h>
 #include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "meshdenoise/errors.h"
@@ -81,208 +84,192 @@ class SpdSolver {
   Eigen::MatrixXd solve_factored(const Eigen::MatrixXd& B) const { return ldlt_.solve(B); }
 
  private:
-  static constexpr Eigen::Index kBlock = 2048;  // rows per block of the fixed-order sums
-  using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  // One group of columns solved together by one thread: its own n x NC row-major arrays.
+  struct Group {
+    int first = 0, count = 0;  // columns first .. first + count of B
+    std::vector<double> b, x, r, p, q;
+    int iterations[3] = {0, 0, 0};
+    bool converged[3] = {true, true, true};
+  };
 
   template <class Mat, class Rhs, class Sol>
   int solve_cg(const Mat& A, const Rhs& B, Sol& X, bool& all_converged) {
+    if (!A.isCompressed()) throw std::logic_error("SpdSolver: CG needs a compressed matrix");
     const Eigen::Index n = A.rows();
     const int cols = static_cast<int>(B.cols());
-    b_.setZero(n, 3);
-    x_.setZero(n, 3);
-    b_.leftCols(cols) = B;
-    x_.leftCols(cols) = X;
-    const int total = cg3(A, cols, all_converged);
-    X = x_.leftCols(cols);
+    // Inverse diagonal, 1 where it is zero (as Eigen's DiagonalPreconditioner).
+    inv_diag_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double d = 0;
+      for (auto k = A.outerIndexPtr()[i]; k < A.outerIndexPtr()[i + 1]; ++k)
+        if (A.innerIndexPtr()[k] == i) d = A.valuePtr()[k];
+      inv_diag_(i) = d != 0 ? 1.0 / d : 1.0;
+    }
+    // Columns split over the threads: one group on one thread, else {0, 1} and {2}.
+    const int threads = omp_in_parallel() ? 1 : std::max(1, omp_get_max_threads());
+    std::vector<std::pair<int, int>> split;  // (first column, count) per group
+    if (threads == 1 || cols <= 1) split = {{0, cols}};
+    else if (cols == 2) split = {{0, 1}, {1, 1}};
+    else if (threads == 2) split = {{0, 2}, {2, 1}};
+    else split = {{0, 1}, {1, 1}, {2, 1}};
+    const int groups = static_cast<int>(split.size());
+    groups_.resize(split.size());
+    for (int g = 0; g < groups; ++g) {
+      groups_[static_cast<size_t>(g)].first = split[static_cast<size_t>(g)].first;
+      groups_[static_cast<size_t>(g)].count = split[static_cast<size_t>(g)].second;
+    }
+    all_converged = true;
+    int total = 0;
+#pragma omp parallel for schedule(static, 1) num_threads(groups) reduction(+ : total)
+    for (int g = 0; g < groups; ++g) {
+      Group& G = groups_[static_cast<size_t>(g)];
+      const size_t size = static_cast<size_t>(n) * static_cast<size_t>(G.count);
+      G.b.resize(size);
+      G.x.resize(size);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (int c = 0; c < G.count; ++c) {
+          G.b[static_cast<size_t>(i * G.count + c)] = B(i, G.first + c);
+          G.x[static_cast<size_t>(i * G.count + c)] = X(i, G.first + c);
+        }
+      if (G.count == 1) cg_group<1>(A, G);
+      else if (G.count == 2) cg_group<2>(A, G);
+      else cg_group<3>(A, G);
+      for (int c = 0; c < G.count; ++c) total += G.iterations[c];
+    }
+    for (const Group& G : groups_)
+      for (int c = 0; c < G.count; ++c) {
+        all_converged = all_converged && G.converged[c];
+        for (Eigen::Index i = 0; i < n; ++i)
+          X(i, G.first + c) = G.x[static_cast<size_t>(i * G.count + c)];
+      }
     return total;
   }
 
-  // Runs f(begin, end, sums) on fixed blocks of rows in parallel, each block adding into its own
-  // six zeroed sums, then adds the blocks in order.
-  template <class Fn>
-  std::array<double, 6> blocked_sums(Eigen::Index n, Fn&& f) {
-    const Eigen::Index blocks = (n + kBlock - 1) / kBlock;
-    partial_.assign(static_cast<size_t>(blocks) * 6, 0.0);
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index k = 0; k < blocks; ++k)
-      f(k * kBlock, std::min(n, (k + 1) * kBlock), partial_.data() + 6 * k);
-    std::array<double, 6> sum{};
-    for (Eigen::Index k = 0; k < blocks; ++k)
-      for (int c = 0; c < 6; ++c) sum[static_cast<size_t>(c)] += partial_[static_cast<size_t>(6 * k + c)];
-    return sum;
-  }
-
-  // Jacobi-preconditioned CG on the first `cols` columns of b_, x_ (n x 3, row-major); the
-  // other columns are zero and stay inactive.
-  template <class Mat>
-  int cg3(const Mat& A, int cols, bool& all_converged) {
-    if (!A.isCompressed()) throw std::logic_error("SpdSolver: CG needs a compressed matrix");
+  // Jacobi-preconditioned CG on the NC columns of one group, serial; per column exactly the
+  // operations (and their order) of a single-column solve, so grouping never changes a result.
+  template <int NC, class Mat>
+  void cg_group(const Mat& A, Group& G) const {
     using StorageIndex = typename Mat::StorageIndex;
     const Eigen::Index n = A.rows();
     const StorageIndex* __restrict outer = A.outerIndexPtr();
     const StorageIndex* __restrict inner = A.innerIndexPtr();
     const double* __restrict val = A.valuePtr();
-    r_.resize(n, 3);
-    p_.resize(n, 3);
-    q_.resize(n, 3);
-    inv_diag_.resize(n);
-    double* __restrict x = x_.data();
-    double* __restrict r = r_.data();
-    double* __restrict p = p_.data();
-    double* __restrict q = q_.data();
-    const double* __restrict b = b_.data();
-    double* __restrict dinv = inv_diag_.data();
+    const size_t size = static_cast<size_t>(n) * NC;
+    G.r.resize(size);
+    G.p.resize(size);
+    G.q.resize(size);
+    double* __restrict x = G.x.data();
+    double* __restrict r = G.r.data();
+    double* __restrict p = G.p.data();
+    double* __restrict q = G.q.data();
+    const double* __restrict b = G.b.data();
+    const double* __restrict dinv = inv_diag_.data();
 
-    // r = b - A x; |b|^2, |r|^2; the inverse diagonal, 1 where it is zero (as Eigen's
-    // DiagonalPreconditioner).
-    auto sums = blocked_sums(n, [&](Eigen::Index begin, Eigen::Index end, double* out) {
-      double bb[3] = {0, 0, 0}, rr[3] = {0, 0, 0};
-      for (Eigen::Index i = begin; i < end; ++i) {
-        double a[3] = {0, 0, 0}, d = 0;
-        for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
-          const Eigen::Index j = inner[k];
-          const double v = val[k];
-          if (j == i) d = v;
-          for (int c = 0; c < 3; ++c) a[c] += v * x[3 * j + c];
-        }
-        dinv[i] = d != 0 ? 1.0 / d : 1.0;
-        for (int c = 0; c < 3; ++c) {
-          const double bi = b[3 * i + c], ri = bi - a[c];
-          r[3 * i + c] = ri;
-          bb[c] += bi * bi;
-          rr[c] += ri * ri;
-        }
+    // r = b - A x; |b|^2, |r|^2.
+    double bb[NC] = {}, rr[NC] = {};
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double a[NC] = {};
+      for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
+        const double* xj = x + NC * static_cast<Eigen::Index>(inner[k]);
+        const double v = val[k];
+        for (int c = 0; c < NC; ++c) a[c] += v * xj[c];
       }
-      for (int c = 0; c < 3; ++c) {
-        out[c] = bb[c];
-        out[3 + c] = rr[c];
+      for (int c = 0; c < NC; ++c) {
+        const double bi = b[NC * i + c], ri = bi - a[c];
+        r[NC * i + c] = ri;
+        bb[c] += bi * bi;
+        rr[c] += ri * ri;
       }
-    });
-    double threshold[3] = {0, 0, 0}, abs_new[3] = {0, 0, 0};
-    double alpha[3] = {0, 0, 0}, beta[3] = {0, 0, 0}, z_on[3] = {0, 0, 0};
-    bool active[3] = {false, false, false};
-    int iterations[3] = {0, 0, 0};
-    for (int c = 0; c < cols; ++c) {
-      const double rhs_norm2 = sums[static_cast<size_t>(c)];
-      if (rhs_norm2 == 0) {
-        for (Eigen::Index i = 0; i < n; ++i) x[3 * i + c] = 0;
+    }
+    double threshold[NC] = {}, abs_new[NC] = {}, alpha[NC] = {}, beta[NC] = {}, on[NC] = {};
+    bool active[NC] = {};
+    for (int c = 0; c < NC; ++c) {
+      G.iterations[c] = 0;
+      G.converged[c] = true;
+      if (bb[c] == 0) {
+        for (Eigen::Index i = 0; i < n; ++i) x[NC * i + c] = 0;
         continue;
       }
-      threshold[c] = std::max(options_.cg_tolerance * options_.cg_tolerance * rhs_norm2,
+      threshold[c] = std::max(options_.cg_tolerance * options_.cg_tolerance * bb[c],
                               std::numeric_limits<double>::min());
-      active[c] = !(sums[static_cast<size_t>(3 + c)] < threshold[c]);
-      z_on[c] = active[c] ? 1.0 : 0.0;
+      active[c] = !(rr[c] < threshold[c]);
+      on[c] = active[c] ? 1.0 : 0.0;
     }
-    // p = M^-1 r, abs_new = r . p; inactive columns keep p = 0 and alpha = 0 throughout.
-    sums = blocked_sums(n, [&](Eigen::Index begin, Eigen::Index end, double* out) {
-      double rz[3] = {0, 0, 0};
-      for (Eigen::Index i = begin; i < end; ++i)
-        for (int c = 0; c < 3; ++c) {
-          const double z = z_on[c] * (dinv[i] * r[3 * i + c]);
-          p[3 * i + c] = z;
-          rz[c] += r[3 * i + c] * z;
-        }
-      for (int c = 0; c < 3; ++c) out[c] = rz[c];
-    });
-    for (int c = 0; c < 3; ++c) abs_new[c] = sums[static_cast<size_t>(c)];
-
+    // p = M^-1 r, abs_new = r . p; a column not active keeps p = 0 and alpha = 0.
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < NC; ++c) {
+        const double z = on[c] * (dinv[i] * r[NC * i + c]);
+        p[NC * i + c] = z;
+        abs_new[c] += r[NC * i + c] * z;
+      }
+    auto any_active = [&] {
+      bool any = false;
+      for (int c = 0; c < NC; ++c) any = any || active[c];
+      return any;
+    };
     int count = 0;
-    while (count < options_.cg_max_iterations && (active[0] || active[1] || active[2])) {
+    while (count < options_.cg_max_iterations && any_active()) {
       // q = A p; p . q
-      sums = blocked_sums(n, [&](Eigen::Index begin, Eigen::Index end, double* out) {
-        double pq[3] = {0, 0, 0};
-        for (Eigen::Index i = begin; i < end; ++i) {
-          double a0 = 0, a1 = 0, a2 = 0;
-          for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
-            const double* pj = p + 3 * static_cast<Eigen::Index>(inner[k]);
-            const double v = val[k];
-            a0 += v * pj[0];
-            a1 += v * pj[1];
-            a2 += v * pj[2];
-          }
-          q[3 * i] = a0;
-          q[3 * i + 1] = a1;
-          q[3 * i + 2] = a2;
-          pq[0] += p[3 * i] * a0;
-          pq[1] += p[3 * i + 1] * a1;
-          pq[2] += p[3 * i + 2] * a2;
+      double pq[NC] = {};
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double a[NC] = {};
+        for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
+          const double* pj = p + NC * static_cast<Eigen::Index>(inner[k]);
+          const double v = val[k];
+          for (int c = 0; c < NC; ++c) a[c] += v * pj[c];
         }
-        for (int c = 0; c < 3; ++c) out[c] = pq[c];
-      });
-      for (int c = 0; c < 3; ++c) alpha[c] = active[c] ? abs_new[c] / sums[static_cast<size_t>(c)] : 0.0;
-      // r -= alpha q; |r|^2, r . M^-1 r (an inactive column has alpha = 0 and is not read)
-      sums = blocked_sums(n, [&](Eigen::Index begin, Eigen::Index end, double* out) {
-        const double al0 = alpha[0], al1 = alpha[1], al2 = alpha[2];
-        double rr0 = 0, rr1 = 0, rr2 = 0, rz0 = 0, rz1 = 0, rz2 = 0;
-        for (Eigen::Index i = begin; i < end; ++i) {
-          const double d = dinv[i];
-          const double r0 = r[3 * i] - al0 * q[3 * i];
-          const double r1 = r[3 * i + 1] - al1 * q[3 * i + 1];
-          const double r2 = r[3 * i + 2] - al2 * q[3 * i + 2];
-          r[3 * i] = r0;
-          r[3 * i + 1] = r1;
-          r[3 * i + 2] = r2;
-          rr0 += r0 * r0;
-          rr1 += r1 * r1;
-          rr2 += r2 * r2;
-          rz0 += r0 * (d * r0);
-          rz1 += r1 * (d * r1);
-          rz2 += r2 * (d * r2);
+        for (int c = 0; c < NC; ++c) {
+          q[NC * i + c] = a[c];
+          pq[c] += p[NC * i + c] * a[c];
         }
-        out[0] = rr0;
-        out[1] = rr1;
-        out[2] = rr2;
-        out[3] = rz0;
-        out[4] = rz1;
-        out[5] = rz2;
-      });
-      for (int c = 0; c < 3; ++c) {
+      }
+      for (int c = 0; c < NC; ++c) alpha[c] = active[c] ? abs_new[c] / pq[c] : 0.0;
+      // r -= alpha q; |r|^2, r . M^-1 r
+      double rz[NC] = {};
+      for (int c = 0; c < NC; ++c) rr[c] = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double d = dinv[i];
+        for (int c = 0; c < NC; ++c) {
+          const double ri = r[NC * i + c] - alpha[c] * q[NC * i + c];
+          r[NC * i + c] = ri;
+          rr[c] += ri * ri;
+          rz[c] += ri * (d * ri);
+        }
+      }
+      for (int c = 0; c < NC; ++c) {
         if (!active[c]) continue;
-        if (sums[static_cast<size_t>(c)] < threshold[c]) {
-          active[c] = false;  // converged: x takes this last step, p stops
-          z_on[c] = 0;
+        if (rr[c] < threshold[c]) {  // converged: x takes this last step, p stops
+          active[c] = false;
+          on[c] = 0;
           beta[c] = 0;
-          iterations[c] = count;
+          G.iterations[c] = count;
           continue;
         }
-        beta[c] = sums[static_cast<size_t>(3 + c)] / abs_new[c];
-        abs_new[c] = sums[static_cast<size_t>(3 + c)];
+        beta[c] = rz[c] / abs_new[c];
+        abs_new[c] = rz[c];
       }
-      // x += alpha p; p = M^-1 r + beta p (a finished column: p = 0, so its x stops).
-      {
-        const double al0 = alpha[0], al1 = alpha[1], al2 = alpha[2];
-        const double be0 = beta[0], be1 = beta[1], be2 = beta[2];
-        const double on0 = z_on[0], on1 = z_on[1], on2 = z_on[2];
-#pragma omp parallel for schedule(static)
-        for (Eigen::Index i = 0; i < n; ++i) {
-          const double d = dinv[i];
-          const double p0 = p[3 * i], p1 = p[3 * i + 1], p2 = p[3 * i + 2];
-          x[3 * i] += al0 * p0;
-          x[3 * i + 1] += al1 * p1;
-          x[3 * i + 2] += al2 * p2;
-          p[3 * i] = on0 * (d * r[3 * i]) + be0 * p0;
-          p[3 * i + 1] = on1 * (d * r[3 * i + 1]) + be1 * p1;
-          p[3 * i + 2] = on2 * (d * r[3 * i + 2]) + be2 * p2;
+      // x += alpha p; p = M^-1 r + beta p
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double d = dinv[i];
+        for (int c = 0; c < NC; ++c) {
+          const double pi = p[NC * i + c];
+          x[NC * i + c] += alpha[c] * pi;
+          p[NC * i + c] = on[c] * (d * r[NC * i + c]) + beta[c] * pi;
         }
       }
       ++count;
     }
-    all_converged = true;
-    int total = 0;
-    for (int c = 0; c < cols; ++c) {
+    for (int c = 0; c < NC; ++c)
       if (active[c]) {  // hit the cap
-        iterations[c] = count;
-        all_converged = false;
+        G.iterations[c] = count;
+        G.converged[c] = false;
       }
-      total += iterations[c];
-    }
-    return total;
   }
 
   SpdSolverOptions options_;
-  Rows3 b_, x_, r_, p_, q_;  // CG work arrays, kept across solves
+  std::vector<Group> groups_;  // CG work arrays, kept across solves
   Eigen::VectorXd inv_diag_;
-  std::vector<double> partial_;
   Eigen::SparseMatrix<double> colmajor_;
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   bool analysed_ = false;

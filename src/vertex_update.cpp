@@ -22,15 +22,92 @@ void validate(const VertexUpdateOptions& o, const Faces& F, const Vectors& targe
     throw InvalidParameterError("target normals must have one row per face");
 }
 
-Eigen::RowVector3d corner(const Vertices& X, const Faces& F, Eigen::Index f, int k) {
-  return X.row(F(f, k));
-}
+using RowVertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 double normal_deviation(const Vertices& X, const Faces& F, const Vectors& targets) {
   const Vectors n = face_normals(X, F);
   double sum = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) sum += (n.row(f) - targets.row(f)).squaredNorm();
   return std::sqrt(sum / static_cast<double>(std::max<Eigen::Index>(1, F.rows())));
+}
+
+// The same from row-major positions, in parallel over fixed blocks (the same value for any
+// number of threads; it may differ from normal_deviation in the last bits).
+double normal_deviation_rows(const RowVertices& X, const Faces& F, const Vectors& targets) {
+  const Eigen::Index nf = F.rows(), block = 4096, blocks = (nf + block - 1) / block;
+  std::vector<double> partial(static_cast<size_t>(blocks), 0.0);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index k = 0; k < blocks; ++k) {
+    double sum = 0;
+    for (Eigen::Index f = k * block; f < std::min(nf, (k + 1) * block); ++f) {
+      const Eigen::RowVector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+      const Eigen::RowVector3d n = (b - a).cross(c - a);
+      const double len = n.norm();
+      const Eigen::RowVector3d u = len > 0 ? Eigen::RowVector3d(n / len) : Eigen::RowVector3d::Zero();
+      sum += (u - targets.row(f)).squaredNorm();
+    }
+    partial[static_cast<size_t>(k)] = sum;
+  }
+  double sum = 0;
+  for (double p : partial) sum += p;
+  return std::sqrt(sum / static_cast<double>(std::max<Eigen::Index>(1, nf)));
+}
+
+// A^T A = sum_f S_f^T (I - 11^T/3) S_f + w I, built row by row from the vertex-face incidence
+// (symmetric: the rows are also the columns). Each entry sums equal terms (2/3 or -1/3, then w
+// on the diagonal), so it equals the triplet assembly bit for bit.
+Eigen::SparseMatrix<double> vertex_system(const Faces& F, const Topology& topo, Eigen::Index nv,
+                                          double w) {
+  std::vector<int> outer(static_cast<size_t>(nv) + 1, 0);
+  auto row = [&](Eigen::Index v, std::vector<std::pair<int, double>>& entries) {
+    entries.clear();
+    auto add = [&](int u, double x) {
+      for (auto& [col, value] : entries)
+        if (col == u) {
+          value += x;
+          return;
+        }
+      entries.emplace_back(u, x);
+    };
+    const int begin = topo.vertex_face_offsets[static_cast<size_t>(v)];
+    for (int i = begin; i < topo.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
+      const int f = topo.vertex_faces[static_cast<size_t>(i)];
+      if (i > begin && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) continue;  // listed per corner
+      for (int a = 0; a < 3; ++a) {
+        if (F(f, a) != v) continue;
+        for (int b = 0; b < 3; ++b) add(F(f, b), a == b ? 2.0 / 3.0 : -1.0 / 3.0);
+      }
+    }
+    add(static_cast<int>(v), w);
+    std::sort(entries.begin(), entries.end());
+  };
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, double>> entries;
+#pragma omp for schedule(static)
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      row(v, entries);
+      outer[static_cast<size_t>(v) + 1] = static_cast<int>(entries.size());
+    }
+  }
+  for (Eigen::Index v = 0; v < nv; ++v) outer[static_cast<size_t>(v) + 1] += outer[static_cast<size_t>(v)];
+  Eigen::SparseMatrix<double> M(nv, nv);
+  M.resizeNonZeros(outer.back());
+  std::copy(outer.begin(), outer.end(), M.outerIndexPtr());
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, double>> entries;
+#pragma omp for schedule(static)
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      row(v, entries);
+      int k = outer[static_cast<size_t>(v)];
+      for (const auto& [col, value] : entries) {
+        M.innerIndexPtr()[k] = col;
+        M.valuePtr()[k++] = value;
+      }
+    }
+  }
+  return M;
 }
 
 // Zhang et al. 2018: per face, the mean-centred corners P are projected onto the target plane; a
@@ -43,28 +120,19 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
                    static_cast<double>(std::max<Eigen::Index>(1, nv));
-  // A^T A = sum_f S_f^T (I - 11^T/3) S_f, plus w I. Fixed for all iterations.
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<size_t>(nf) * 9 + static_cast<size_t>(nv));
-  for (Eigen::Index f = 0; f < nf; ++f)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        trip.emplace_back(F(f, a), F(f, b), a == b ? 2.0 / 3.0 : -1.0 / 3.0);
-  for (Eigen::Index v = 0; v < nv; ++v) trip.emplace_back(v, v, w);
-  Eigen::SparseMatrix<double> M(nv, nv);
-  M.setFromTriplets(trip.begin(), trip.end());
+  // Fixed for all iterations: one factorisation.
   detail::SpdSolver solver({LinearSolver::Cholesky, 0, 0, "vertex update"});
-  solver.factorize(M);
+  solver.factorize(vertex_system(F, topo, nv, w));
   profile.add_seconds("factor", clock.lap());
 
-  Vertices X = V0;
+  RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
   Eigen::MatrixXd rhs(nv, 3);
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index f = 0; f < nf; ++f) {
       RowMat3 P;
-      for (int k = 0; k < 3; ++k) P.row(k) = corner(X, F, f, k);
+      for (int k = 0; k < 3; ++k) P.row(k) = X.row(F(f, k));
       const Eigen::RowVector3d mean = P.colwise().mean();
       P.rowwise() -= mean;
       const Eigen::RowVector3d m = targets.row(f);
@@ -94,7 +162,7 @@ Vertices zhang2018(const Vertices& V0, const Faces& F, const Topology& topo,
     profile.add_seconds("iterations/rhs", clock.lap());
     X = solver.solve_factored(rhs);
     profile.add_seconds("iterations/solve", clock.lap());
-    if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
+    if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation_rows(X, F, targets)});
     profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
