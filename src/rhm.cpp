@@ -80,6 +80,7 @@ PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& t
   const int threads = std::max(1, omp_get_max_threads());
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);
+  std::vector<std::vector<double>> distances(threads);
 
   Vertices V = V0, faired(V0.rows(), 3);
   PositionResult result;
@@ -88,14 +89,16 @@ PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& t
   Vectors targets(nf, 3);
   double factor = o.fairing;
   for (int it = 0; it < o.iterations; ++it) {
-    {
-      const Vectors c = face_centroids(V, F), n = face_normals(V, F);
-      const Eigen::VectorXd a = face_areas(V, F);
-      for (int f = 0; f < nf; ++f) {
-        C[f] = c.row(f).transpose();
-        N[f] = n.row(f).transpose();
-        A[f] = a(f);
-      }
+    // Centroids, unit normals and areas: the expressions of face_centroids, face_normals and
+    // face_areas, in one parallel pass.
+#pragma omp parallel for schedule(static)
+    for (int f = 0; f < nf; ++f) {
+      const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      C[f] = ((a + b + c) / 3.0).transpose();
+      const Eigen::RowVector3d n = (b - a).cross(c - a);
+      const double len = n.norm();
+      N[f] = len > 0 ? Vec3((n / len).transpose()) : Vec3::Zero();
+      A[f] = 0.5 * len;
     }
     // The radius follows the current mesh (its unit is scale-free), and neighbourhoods are grown
     // afresh on the current centroids: early vertex steps move them by up to the noise level,
@@ -108,35 +111,51 @@ PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& t
       std::vector<char>& mark = marks[t];
       std::vector<int>& queue = queues[t];
       std::vector<int>& seen = touched[t];
+      std::vector<double>& d2 = distances[t];  // squared centroid distance of queue[q] to f
+      queue.resize(static_cast<size_t>(nf));
+      seen.resize(static_cast<size_t>(nf));
+      d2.resize(static_cast<size_t>(nf));
 #pragma omp for schedule(dynamic, 256)
       for (int f = 0; f < nf; ++f) {
         // Grow from f over edge or vertex neighbours while centroids stay within R: a discrete
         // geodesic disc that cannot jump across a gap or a non-manifold edge.
-        queue.assign(1, f);
-        seen.assign(1, f);
+        // queue, d2 and seen are sized #F once: the growth writes through raw pointers.
+        const Vec3 cf = C[f];
+        int* que = queue.data();
+        double* dist2 = d2.data();
+        int* was = seen.data();
+        size_t nq = 1, ns = 1;
+        que[0] = f;
+        dist2[0] = 0.0;
+        was[0] = f;
         mark[f] = 1;
-        for (size_t q = 0; q < queue.size(); ++q) {
-          const int g = queue[q];
+        for (size_t q = 0; q < nq; ++q) {
+          const int g = que[q];
           for (int p = rings.offsets[g]; p < rings.offsets[g + 1]; ++p) {
             const int h = rings.faces[p];
             if (mark[h]) continue;
             mark[h] = 1;
-            seen.push_back(h);
-            if ((C[h] - C[f]).squaredNorm() <= R2) queue.push_back(h);
+            was[ns++] = h;
+            const double dh = (C[h] - cf).squaredNorm();
+            if (dh <= R2) {
+              que[nq] = h;
+              dist2[nq++] = dh;
+            }
           }
         }
-        for (int h : seen) mark[h] = 0;
+        for (size_t k = 0; k < ns; ++k) mark[was[k]] = 0;
         // Spatial sigma: the mean centroid distance within this neighbourhood (centre excluded).
         double mean_dist = 0;
-        for (size_t q = 1; q < queue.size(); ++q) mean_dist += (C[queue[q]] - C[f]).norm();
+        for (size_t q = 1; q < nq; ++q) mean_dist += std::sqrt(dist2[q]);
         Vec3 s = Vec3::Zero();
-        if (queue.size() > 1 && mean_dist > 0) {
-          mean_dist /= static_cast<double>(queue.size() - 1);
+        if (nq > 1 && mean_dist > 0) {
+          mean_dist /= static_cast<double>(nq - 1);
           const double inv = 1.0 / (2.0 * mean_dist * mean_dist);
-          for (size_t q = 1; q < queue.size(); ++q) {
-            const int h = queue[q];
-            const double w = tukey((N[f] - N[h]).squaredNorm(), s2);
-            if (w > 0) s += (A[h] * std::exp(-(C[h] - C[f]).squaredNorm() * inv) * w) * N[h];
+          const Vec3 nf_ = N[f];
+          for (size_t q = 1; q < nq; ++q) {
+            const int h = que[q];
+            const double w = tukey((nf_ - N[h]).squaredNorm(), s2);
+            if (w > 0) s += (A[h] * std::exp(-dist2[q] * inv) * w) * N[h];
           }
         }
         const double len = s.norm();
