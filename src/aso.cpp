@@ -99,7 +99,6 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
   const Eigen::VectorXd alpha_area = o.alpha * area;
   const Eigen::VectorXd fidelity =
       alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
-  const Eigen::VectorXd rm = o.penalty * m;
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
@@ -109,7 +108,7 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
   for (int k = 1; k <= o.iterations; ++k) {
-    system.assemble(rm, fidelity, alpha_area, Nin, Y, rhs);
+    system.assemble(o.penalty, fidelity, alpha_area, Nin, Y, rhs);
     profile.add_seconds("assembly", clock.lap());
     const detail::SpdSolveReport report = solver.solve(system.matrix(), rhs, X);
     profile.add_count("cg iterations", report.cg_iterations);

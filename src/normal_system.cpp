@@ -200,7 +200,7 @@ void NormalSystem::set_weights(const Eigen::VectorXd& w) {
 }
 
 template <int NS>
-void NormalSystem::assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+void NormalSystem::assemble_rows(double penalty, const Eigen::VectorXd& c,
                                  const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
                                  const Block3& Y, Block3& rhs) {
   const int nf = static_cast<int>(c.size());
@@ -228,7 +228,7 @@ void NormalSystem::assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorX
       b0 += di * Y(r, 0);
       b1 += di * Y(r, 1);
       b2 += di * Y(r, 2);
-      const double a = rm(r) * di;
+      const double a = (penalty * measure_(r)) * di;
       for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
       slot += 1 + NS;
     });
@@ -238,14 +238,14 @@ void NormalSystem::assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorX
   }
 }
 
-void NormalSystem::assemble(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+void NormalSystem::assemble(double penalty, const Eigen::VectorXd& c,
                             const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
                             const Block3& Y, Block3& rhs) {
   rhs.resize(c.size(), 3);
   switch (sides_per_row_) {
-    case 1: assemble_rows<1>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    case 2: assemble_rows<2>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    default: assemble_rows<3>(rm, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    case 1: assemble_rows<1>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    case 2: assemble_rows<2>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    default: assemble_rows<3>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
   }
 }
 

@@ -1,6 +1,6 @@
 // The N-step system of ASO's ALM loop (aso.cpp), assembled from the edge weights without
 // materialising D (private header):
-//   M = diag(c) + D^T diag(rm) D,   rhs = c_rhs + D^T Y,
+//   M = diag(c) + r D^T diag(m) D,   rhs = c_rhs + D^T Y,
 // with D the FaceOperator of the same kind. Rows of D are anchored at faces: row r of face t is
 //   D(u)|r = sum over the sides j of r of w(face_edges(t, j)) (u(face_neighbors(t, j)) - u(t)),
 // sides without a neighbour left out. Second order: rows 3t+k with sides k+1, k+2 (eq. 2);
@@ -44,8 +44,8 @@ class NormalSystem {
   void set_weights(const Eigen::VectorXd& w);
 
   /// Writes M's values for the weights set last, and rhs = c_rhs + D^T Y, where c_rhs row t is
-  /// c_rhs_scale(t) * c_rhs_dir(t) (#F x 3) and Y is #M x 3. rm, c: #M, #F.
-  void assemble(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+  /// c_rhs_scale(t) * c_rhs_dir(t) (#F x 3) and Y is #M x 3; m = measure(), c: #F.
+  void assemble(double r, const Eigen::VectorXd& c,
                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
                 Block3& rhs);
   /// M for the last assemble(): both triangles, compressed, the same pattern every time.
@@ -72,7 +72,7 @@ class NormalSystem {
   template <class Fn>
   void for_each_touching_row(int i, Fn&& f) const;
   template <int NS>
-  void assemble_rows(const Eigen::VectorXd& rm, const Eigen::VectorXd& c,
+  void assemble_rows(double r, const Eigen::VectorXd& c,
                      const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
                      Block3& rhs);
 

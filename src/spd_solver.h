@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -87,7 +88,9 @@ class SpdSolver {
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B
-    std::vector<double> b, x, r, p, q;
+    const double* b = nullptr;  // n x count row-major: B and X themselves when they have that
+    double* x = nullptr;        // layout, else b_copy and x_copy
+    std::vector<double> b_copy, x_copy, r, p, q;
     int iterations[3] = {0, 0, 0};
     bool converged[3] = {true, true, true};
   };
@@ -119,19 +122,35 @@ class SpdSolver {
       groups_[static_cast<size_t>(g)].first = split[static_cast<size_t>(g)].first;
       groups_[static_cast<size_t>(g)].count = split[static_cast<size_t>(g)].second;
     }
+    // One group over all three columns of row-major B and X works on them in place.
+    constexpr bool rows3 = Rhs::ColsAtCompileTime == 3 && Sol::ColsAtCompileTime == 3 &&
+                           (Rhs::Flags & Eigen::RowMajorBit) && (Sol::Flags & Eigen::RowMajorBit) &&
+                           std::is_same_v<typename Rhs::Scalar, double> &&
+                           std::is_same_v<typename Sol::Scalar, double>;
+    bool in_place = false;
+    if constexpr (rows3) in_place = groups == 1;
     all_converged = true;
     int total = 0;
 #pragma omp parallel for schedule(static, 1) num_threads(groups) reduction(+ : total)
     for (int g = 0; g < groups; ++g) {
       Group& G = groups_[static_cast<size_t>(g)];
-      const size_t size = static_cast<size_t>(n) * static_cast<size_t>(G.count);
-      G.b.resize(size);
-      G.x.resize(size);
-      for (Eigen::Index i = 0; i < n; ++i)
-        for (int c = 0; c < G.count; ++c) {
-          G.b[static_cast<size_t>(i * G.count + c)] = B(i, G.first + c);
-          G.x[static_cast<size_t>(i * G.count + c)] = X(i, G.first + c);
+      if (in_place) {
+        if constexpr (rows3) {
+          G.b = B.data();
+          G.x = X.data();
         }
+      } else {
+        const size_t size = static_cast<size_t>(n) * static_cast<size_t>(G.count);
+        G.b_copy.resize(size);
+        G.x_copy.resize(size);
+        for (Eigen::Index i = 0; i < n; ++i)
+          for (int c = 0; c < G.count; ++c) {
+            G.b_copy[static_cast<size_t>(i * G.count + c)] = B(i, G.first + c);
+            G.x_copy[static_cast<size_t>(i * G.count + c)] = X(i, G.first + c);
+          }
+        G.b = G.b_copy.data();
+        G.x = G.x_copy.data();
+      }
       if (G.count == 1) cg_group<1>(A, G);
       else if (G.count == 2) cg_group<2>(A, G);
       else cg_group<3>(A, G);
@@ -140,8 +159,9 @@ class SpdSolver {
     for (const Group& G : groups_)
       for (int c = 0; c < G.count; ++c) {
         all_converged = all_converged && G.converged[c];
-        for (Eigen::Index i = 0; i < n; ++i)
-          X(i, G.first + c) = G.x[static_cast<size_t>(i * G.count + c)];
+        if (!in_place)
+          for (Eigen::Index i = 0; i < n; ++i)
+            X(i, G.first + c) = G.x[static_cast<size_t>(i * G.count + c)];
       }
     return total;
   }
@@ -159,11 +179,11 @@ class SpdSolver {
     G.r.resize(size);
     G.p.resize(size);
     G.q.resize(size);
-    double* __restrict x = G.x.data();
+    double* __restrict x = G.x;
     double* __restrict r = G.r.data();
     double* __restrict p = G.p.data();
     double* __restrict q = G.q.data();
-    const double* __restrict b = G.b.data();
+    const double* __restrict b = G.b;
     const double* __restrict dinv = inv_diag_.data();
 
     // r = b - A x; |b|^2, |r|^2.

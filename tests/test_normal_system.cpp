@@ -57,7 +57,7 @@ void compare(const TriMesh& m, RegularizerOperator kind, double sigma) {
     if (mode == 0) sys.set_weights(Nr, sigma);
     else sys.set_weights(edge_weights(topo, N, sigma));
     Block3 rhs, DN;
-    sys.assemble(rm, c, scale, Nr, Y, rhs);
+    sys.assemble(0.7, c, scale, Nr, Y, rhs);
     const Eigen::MatrixXd M = Eigen::MatrixXd(sys.matrix());
     EXPECT_LT((M - M_ref).cwiseAbs().maxCoeff(), 1e-12 * M_ref.cwiseAbs().maxCoeff()) << mode;
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14) << mode;
