@@ -1,6 +1,10 @@
 // ASO pipeline benchmark without I/O: bunny-0.2 (69K faces) and a ~1.1M-face mesh made by
 // midpoint-subdividing it twice. Prints per-stage seconds and peak resident memory.
 //   bench_aso [--data DIR] [google-benchmark flags]
+// The 1.1M case is the easy one: it subdivides the *noisy* bunny, so the noise sits at the
+// coarse scale and every group of four child faces is coplanar; ASO converges in about 18 ALM
+// iterations there. A scan has its noise at the finest scale and runs all 70: bench_scaling
+// measures that case (clean bunny subdivided, then noise), per stage and size.
 #include <benchmark/benchmark.h>
 
 #include <cstring>
