@@ -4,12 +4,15 @@
 //
 // CG: Jacobi-preconditioned and warm-started. Per column it is exactly Eigen's
 // ConjugateGradient: the same start, recurrences, stopping test |r|^2 < max(tol^2 |b|^2, DBL_MIN)
-// and iteration count; a converged column stops moving while others go on. Columns solved by
-// one thread advance together, so each iteration reads A once for all of them (three columns on
-// one thread, {0, 1} and {2} on two). Threads meet once per solve, never per iteration: on this
-// shared 2-core machine, row-parallel CG (three barriers an iteration) ran 7x slower than one
-// thread whenever another process held a core. Per-column arithmetic does not depend on the
-// grouping, so results do not depend on the number of threads.
+// and iteration count; a converged column stops moving while others go on. The columns of a
+// group advance together, so each iteration reads A once for all of them. Small systems: the
+// columns are split over the threads ({0, 1} and {2} on two), which meet once per solve: on this
+// shared 2-core machine row-parallel CG on bunny (three barriers per iteration, each pass a
+// fraction of a millisecond) ran 7x slower than one thread whenever another process held a core.
+// Systems of kRowParallelRows rows or more: one group whose passes are split over the threads,
+// which then share each read of A from memory (twice the bandwidth of one core here). Sums are
+// taken over fixed blocks of rows in order, so results depend neither on the number of threads
+// nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
 // Cholesky: CHOLMOD's simplicial LDL^T; the symbolic analysis is done once per solver object,
@@ -85,12 +88,14 @@ class SpdSolver {
   Eigen::MatrixXd solve_factored(const Eigen::MatrixXd& B) const { return ldlt_.solve(B); }
 
  private:
+  static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
+  static constexpr Eigen::Index kRowParallelRows = 150000;  // see solve_cg
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B
     const double* b = nullptr;  // n x count row-major: B and X themselves when they have that
     double* x = nullptr;        // layout, else b_copy and x_copy
-    std::vector<double> b_copy, x_copy, r, p, q;
+    std::vector<double> b_copy, x_copy, r, p, q, partial;
     int iterations[3] = {0, 0, 0};
     bool converged[3] = {true, true, true};
   };
@@ -109,10 +114,14 @@ class SpdSolver {
         if (A.innerIndexPtr()[k] == i) d = A.valuePtr()[k];
       inv_diag_(i) = d != 0 ? 1.0 / d : 1.0;
     }
-    // Columns split over the threads: one group on one thread, else {0, 1} and {2}.
+    // Large systems: one group, its passes over the rows in parallel (the threads then share
+    // each read of A, which at this size comes from memory, and a pass is long enough that a
+    // preempted thread costs little). Small ones: the columns split over the threads, one group
+    // each, which meet once per solve. Results are the same either way (cg_group).
     const int threads = omp_in_parallel() ? 1 : std::max(1, omp_get_max_threads());
+    const bool row_parallel = threads > 1 && n >= kRowParallelRows;
     std::vector<std::pair<int, int>> split;  // (first column, count) per group
-    if (threads == 1 || cols <= 1) split = {{0, cols}};
+    if (threads == 1 || cols <= 1 || row_parallel) split = {{0, cols}};
     else if (cols == 2) split = {{0, 1}, {1, 1}};
     else if (threads == 2) split = {{0, 2}, {2, 1}};
     else split = {{0, 1}, {1, 1}, {2, 1}};
@@ -131,8 +140,7 @@ class SpdSolver {
     if constexpr (rows3) in_place = groups == 1;
     all_converged = true;
     int total = 0;
-#pragma omp parallel for schedule(static, 1) num_threads(groups) reduction(+ : total)
-    for (int g = 0; g < groups; ++g) {
+    auto run_group = [&](int g) {
       Group& G = groups_[static_cast<size_t>(g)];
       if (in_place) {
         if constexpr (rows3) {
@@ -151,11 +159,18 @@ class SpdSolver {
         G.b = G.b_copy.data();
         G.x = G.x_copy.data();
       }
-      if (G.count == 1) cg_group<1>(A, G);
-      else if (G.count == 2) cg_group<2>(A, G);
-      else cg_group<3>(A, G);
-      for (int c = 0; c < G.count; ++c) total += G.iterations[c];
+      if (G.count == 1) cg_group<1>(A, G, row_parallel);
+      else if (G.count == 2) cg_group<2>(A, G, row_parallel);
+      else cg_group<3>(A, G, row_parallel);
+    };
+    if (groups == 1) {
+      run_group(0);
+    } else {
+#pragma omp parallel for schedule(static, 1) num_threads(groups)
+      for (int g = 0; g < groups; ++g) run_group(g);
     }
+    for (const Group& G : groups_)
+      for (int c = 0; c < G.count; ++c) total += G.iterations[c];
     for (const Group& G : groups_)
       for (int c = 0; c < G.count; ++c) {
         all_converged = all_converged && G.converged[c];
@@ -166,10 +181,30 @@ class SpdSolver {
     return total;
   }
 
-  // Jacobi-preconditioned CG on the NC columns of one group, serial; per column exactly the
-  // operations (and their order) of a single-column solve, so grouping never changes a result.
+  // Runs f(begin, end, out) on the fixed blocks of kBlock rows, in parallel when `parallel`, each
+  // block writing its 2 NC partial sums to out; returns the sums of the blocks taken in order.
+  // The result depends on neither the threads nor `parallel`.
+  template <int NC, class Fn>
+  static std::array<double, 2 * NC> blocked(Eigen::Index n, bool parallel,
+                                            std::vector<double>& partial, Fn&& f) {
+    const Eigen::Index blocks = (n + kBlock - 1) / kBlock;
+    partial.assign(static_cast<size_t>(blocks) * 2 * NC, 0.0);
+    double* out = partial.data();
+#pragma omp parallel for schedule(static) if (parallel)
+    for (Eigen::Index k = 0; k < blocks; ++k)
+      f(k * kBlock, std::min(n, (k + 1) * kBlock), out + 2 * NC * k);
+    std::array<double, 2 * NC> sum{};
+    for (Eigen::Index k = 0; k < blocks; ++k)
+      for (int c = 0; c < 2 * NC; ++c) sum[static_cast<size_t>(c)] += out[2 * NC * k + c];
+    return sum;
+  }
+
+  // Jacobi-preconditioned CG on the NC columns of one group, its passes over the rows in
+  // parallel when `parallel`. Per column the operations and their order are those of a
+  // single-column solve, and sums go block by block, so neither the grouping nor the threads
+  // change a result.
   template <int NC, class Mat>
-  void cg_group(const Mat& A, Group& G) const {
+  void cg_group(const Mat& A, Group& G, bool parallel) const {
     using StorageIndex = typename Mat::StorageIndex;
     const Eigen::Index n = A.rows();
     const StorageIndex* __restrict outer = A.outerIndexPtr();
@@ -185,44 +220,57 @@ class SpdSolver {
     double* __restrict q = G.q.data();
     const double* __restrict b = G.b;
     const double* __restrict dinv = inv_diag_.data();
+    std::vector<double>& partial = G.partial;
 
     // r = b - A x; |b|^2, |r|^2.
-    double bb[NC] = {}, rr[NC] = {};
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double a[NC] = {};
-      for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
-        const double* xj = x + NC * static_cast<Eigen::Index>(inner[k]);
-        const double v = val[k];
-        for (int c = 0; c < NC; ++c) a[c] += v * xj[c];
+    auto sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
+      double bb[NC] = {}, rr[NC] = {};
+      for (Eigen::Index i = begin; i < end; ++i) {
+        double a[NC] = {};
+        for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
+          const double* xj = x + NC * static_cast<Eigen::Index>(inner[k]);
+          const double v = val[k];
+          for (int c = 0; c < NC; ++c) a[c] += v * xj[c];
+        }
+        for (int c = 0; c < NC; ++c) {
+          const double bi = b[NC * i + c], ri = bi - a[c];
+          r[NC * i + c] = ri;
+          bb[c] += bi * bi;
+          rr[c] += ri * ri;
+        }
       }
       for (int c = 0; c < NC; ++c) {
-        const double bi = b[NC * i + c], ri = bi - a[c];
-        r[NC * i + c] = ri;
-        bb[c] += bi * bi;
-        rr[c] += ri * ri;
+        out[c] = bb[c];
+        out[NC + c] = rr[c];
       }
-    }
+    });
     double threshold[NC] = {}, abs_new[NC] = {}, alpha[NC] = {}, beta[NC] = {}, on[NC] = {};
     bool active[NC] = {};
     for (int c = 0; c < NC; ++c) {
       G.iterations[c] = 0;
       G.converged[c] = true;
-      if (bb[c] == 0) {
+      const double bb = sums[static_cast<size_t>(c)], rr = sums[static_cast<size_t>(NC + c)];
+      if (bb == 0) {
         for (Eigen::Index i = 0; i < n; ++i) x[NC * i + c] = 0;
         continue;
       }
-      threshold[c] = std::max(options_.cg_tolerance * options_.cg_tolerance * bb[c],
+      threshold[c] = std::max(options_.cg_tolerance * options_.cg_tolerance * bb,
                               std::numeric_limits<double>::min());
-      active[c] = !(rr[c] < threshold[c]);
+      active[c] = !(rr < threshold[c]);
       on[c] = active[c] ? 1.0 : 0.0;
     }
     // p = M^-1 r, abs_new = r . p; a column not active keeps p = 0 and alpha = 0.
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (int c = 0; c < NC; ++c) {
-        const double z = on[c] * (dinv[i] * r[NC * i + c]);
-        p[NC * i + c] = z;
-        abs_new[c] += r[NC * i + c] * z;
-      }
+    sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
+      double rz[NC] = {};
+      for (Eigen::Index i = begin; i < end; ++i)
+        for (int c = 0; c < NC; ++c) {
+          const double z = on[c] * (dinv[i] * r[NC * i + c]);
+          p[NC * i + c] = z;
+          rz[c] += r[NC * i + c] * z;
+        }
+      for (int c = 0; c < NC; ++c) out[c] = rz[c];
+    });
+    for (int c = 0; c < NC; ++c) abs_new[c] = sums[static_cast<size_t>(c)];
     auto any_active = [&] {
       bool any = false;
       for (int c = 0; c < NC; ++c) any = any || active[c];
@@ -231,45 +279,55 @@ class SpdSolver {
     int count = 0;
     while (count < options_.cg_max_iterations && any_active()) {
       // q = A p; p . q
-      double pq[NC] = {};
-      for (Eigen::Index i = 0; i < n; ++i) {
-        double a[NC] = {};
-        for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
-          const double* pj = p + NC * static_cast<Eigen::Index>(inner[k]);
-          const double v = val[k];
-          for (int c = 0; c < NC; ++c) a[c] += v * pj[c];
+      sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
+        double pq[NC] = {};
+        for (Eigen::Index i = begin; i < end; ++i) {
+          double a[NC] = {};
+          for (StorageIndex k = outer[i]; k < outer[i + 1]; ++k) {
+            const double* pj = p + NC * static_cast<Eigen::Index>(inner[k]);
+            const double v = val[k];
+            for (int c = 0; c < NC; ++c) a[c] += v * pj[c];
+          }
+          for (int c = 0; c < NC; ++c) {
+            q[NC * i + c] = a[c];
+            pq[c] += p[NC * i + c] * a[c];
+          }
         }
-        for (int c = 0; c < NC; ++c) {
-          q[NC * i + c] = a[c];
-          pq[c] += p[NC * i + c] * a[c];
-        }
-      }
-      for (int c = 0; c < NC; ++c) alpha[c] = active[c] ? abs_new[c] / pq[c] : 0.0;
+        for (int c = 0; c < NC; ++c) out[c] = pq[c];
+      });
+      for (int c = 0; c < NC; ++c)
+        alpha[c] = active[c] ? abs_new[c] / sums[static_cast<size_t>(c)] : 0.0;
       // r -= alpha q; |r|^2, r . M^-1 r
-      double rz[NC] = {};
-      for (int c = 0; c < NC; ++c) rr[c] = 0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double d = dinv[i];
-        for (int c = 0; c < NC; ++c) {
-          const double ri = r[NC * i + c] - alpha[c] * q[NC * i + c];
-          r[NC * i + c] = ri;
-          rr[c] += ri * ri;
-          rz[c] += ri * (d * ri);
+      sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
+        double rr[NC] = {}, rz[NC] = {};
+        for (Eigen::Index i = begin; i < end; ++i) {
+          const double d = dinv[i];
+          for (int c = 0; c < NC; ++c) {
+            const double ri = r[NC * i + c] - alpha[c] * q[NC * i + c];
+            r[NC * i + c] = ri;
+            rr[c] += ri * ri;
+            rz[c] += ri * (d * ri);
+          }
         }
-      }
+        for (int c = 0; c < NC; ++c) {
+          out[c] = rr[c];
+          out[NC + c] = rz[c];
+        }
+      });
       for (int c = 0; c < NC; ++c) {
         if (!active[c]) continue;
-        if (rr[c] < threshold[c]) {  // converged: x takes this last step, p stops
+        if (sums[static_cast<size_t>(c)] < threshold[c]) {  // converged: x takes this last step
           active[c] = false;
           on[c] = 0;
           beta[c] = 0;
           G.iterations[c] = count;
           continue;
         }
-        beta[c] = rz[c] / abs_new[c];
-        abs_new[c] = rz[c];
+        beta[c] = sums[static_cast<size_t>(NC + c)] / abs_new[c];
+        abs_new[c] = sums[static_cast<size_t>(NC + c)];
       }
       // x += alpha p; p = M^-1 r + beta p
+#pragma omp parallel for schedule(static) if (parallel)
       for (Eigen::Index i = 0; i < n; ++i) {
         const double d = dinv[i];
         for (int c = 0; c < NC; ++c) {
