@@ -26,6 +26,9 @@ struct DenoiseResult {
 };
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.
+/// Internally the mesh is renumbered for memory locality (faces along a space-filling curve);
+/// V and normals come back in the caller's order. The stage functions (aso_filter_normals, ...)
+/// run on the order they are given.
 /// Throws InvalidMeshError, InvalidParameterError.
 DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
                       const ProgressCallback& progress = {});
