@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/progress.h"
@@ -18,6 +19,8 @@
 namespace meshdenoise::cli {
 
 using tools::fmt;
+using tools::json_escape;
+using tools::seconds_since;
 using tools::JsonObject;
 using tools::method_parameters_json;
 /// An option that does not apply to the chosen method, an output path with an unknown
@@ -42,6 +45,7 @@ Command register_eval(CLI::App& parent);
 Command register_info(CLI::App& parent);
 Command register_demo(CLI::App& parent);
 Command register_methods(CLI::App& parent);
+Command register_batch(CLI::App& parent);
 Command register_render(CLI::App& parent);
 Command register_bench(CLI::App& parent);
 
@@ -87,6 +91,12 @@ MainParameters main_parameters(const MethodOptions& options, const Vertices& V, 
 /// Throws UsageError naming the path unless its extension is one write_mesh knows (obj, off, ply,
 /// stl), so that a long run does not end in an unwritable output.
 void check_output_extension(const std::string& path, std::string_view option = "-o");
+
+/// "meshdenoise: warning: IN: <note>" on stderr for each thing the reader did not keep.
+void print_warnings(const std::string& input, const std::vector<std::string>& notes);
+/// "meshdenoise: warning: OUT: dropped: <what>" on stderr for each thing the output format
+/// could not hold (a lossy conversion is a warning, never silent, never an error).
+void print_dropped(const std::string& output, const std::vector<std::string>& dropped);
 
 /// Runs check() (a validate() of options built from the command line), turning its
 /// InvalidParameterError into a UsageError: "invalid option value: <what the library says>".

@@ -3,6 +3,8 @@
 // (parsed by the minimal parser below), files written and error messages.
 #include <gtest/gtest.h>
 
+#include "meshdenoise/methods.h"
+
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -454,9 +456,28 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_NEAR(num(j, "mean_edge_length"), mean, 1e-12);
   EXPECT_NEAR(num(j, "bbox_diagonal"), std::sqrt(30.0), 1e-12);  // vertex 10 not counted
 
+  // Too small for the noise estimate: null, not a failure.
+  EXPECT_EQ(j["noise_level"].type, Json::Null);
+  EXPECT_EQ(j["feature_score"].type, Json::Null);
+
   const CliRun r = run("info " + qpath("defects.obj"));
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("non-manifold"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("noise level             n/a"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoEstimatesNoise) {
+  make_cube_pair(12);  // noise 0.3 along the normals
+  const Json noisy = run_json("info " + qpath("noisy.obj") + " --json");
+  EXPECT_NEAR(num(noisy, "noise_level"), 0.3, 0.06);
+  EXPECT_GT(num(noisy, "feature_score"), 0.02);
+  const Json clean = run_json("info " + qpath("cube.obj") + " --json");
+  EXPECT_LT(num(clean, "noise_level"), 1e-6);
+  EXPECT_GT(num(clean, "feature_score"), 0.02);
+  const CliRun r = run("info " + qpath("noisy.obj"));
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("noise level"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("feature score"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, EvalRejectsMismatchedConnectivity) {
@@ -551,3 +572,68 @@ TEST_F(Cli, DemoRunsAndImproves) {
 }
 
 }  // namespace
+
+// docs/methods/*.md embed `meshdenoise methods M --markdown`; scripts/update-parameter-docs.sh
+// rewrites them, this test fails when a table in a header changed and the docs did not.
+TEST_F(Cli, MethodDocsShowTheLibraryTables) {
+  for (const meshdenoise::MethodInfo& m : meshdenoise::methods()) {
+    const std::string name(m.name);
+    const CliRun r = run("methods " + name + " --markdown");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string table = r.out.substr(r.out.find("\n\n") + 2);
+    std::vector<std::string> pages{"docs/methods/" + name + ".md"};
+    if (name == "aso") pages.push_back("README.md");
+    for (const auto& file : pages) {
+      const std::string page = read_text(std::string(MESHDENOISE_SOURCE_DIR) + "/" + file);
+      const auto begin = page.find("<!-- parameters: " + name + " ");
+      ASSERT_NE(begin, std::string::npos) << file;
+      const auto body = page.find('\n', begin) + 1;
+      const auto end = page.find("<!-- end parameters -->", body);
+      EXPECT_EQ(page.substr(body, end - body) + "\n", table)
+          << file << ": run scripts/update-parameter-docs.sh";
+    }
+  }
+  const Json j = run_json("methods aso --json");
+  EXPECT_EQ(j["method"].string, "aso");
+  EXPECT_EQ(j["alpha"]["default"].string, "4 / 8");
+  EXPECT_EQ(j["alpha"]["range"].string, "(0, 1e8]");
+}
+
+// batch: per-file status, a bad file does not stop the rest, resume skips finished outputs, and
+// every output equals what `denoise` writes for the same file and options.
+TEST_F(Cli, BatchDenoisesManyFilesAndResumes) {
+  make_cube_pair(4);
+  fs::create_directories(path("in"));
+  fs::copy_file(path("noisy.obj"), path("in/a.obj"));
+  write_text(path("in/b.obj"), cube_obj(3));
+  write_text(path("in/broken.obj"), "v 0 0 0\nf 1 2 3\n");
+  write_text(path("in/notes.txt"), "not a mesh, not listed");
+  const std::string args = " --method bnf-local --iterations 3";
+  CliRun r = run("batch " + qpath("in") + " -o " + qpath("out") + args + " --json");
+  EXPECT_EQ(r.code, 1) << r.err;  // one file failed
+  auto parsed = JsonParser(r.out).parse_document();
+  ASSERT_TRUE(parsed) << r.out;
+  Json s = *parsed;
+  EXPECT_EQ(num(s, "done"), 2);
+  EXPECT_EQ(num(s, "failed"), 1);
+  EXPECT_EQ(num(s, "skipped"), 0);
+  EXPECT_EQ(num(s["parameters"], "iterations"), 3);
+  ASSERT_TRUE(fs::exists(path("out/batch-summary.json")));
+  EXPECT_FALSE(fs::exists(path("out/broken.obj")));
+  ASSERT_EQ(run("denoise " + qpath("in/a.obj") + " -o " + qpath("single.obj") + args).code, 0);
+  EXPECT_EQ(read_text(path("out/a.obj")), read_text(path("single.obj")));
+  // Re-run: the finished files are skipped, the broken one fails again.
+  r = run("batch " + qpath("in") + " -o " + qpath("out") + args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("skipped  " + path("in/a.obj")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED   " + path("in/broken.obj")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 done, 2 skipped, 1 failed"), std::string::npos) << r.out;
+  // Other parameters are not up to date; a list file names inputs relative to itself.
+  write_text(path("in/list.txt"), "# two files\na.obj\nb.obj\n");
+  s = run_json("batch " + qpath("in/list.txt") + " -o " + qpath("out") +
+               " --method bnf-local --iterations 4 --json");
+  EXPECT_EQ(num(s, "done"), 2);
+  // Method options are checked before any file is touched.
+  expect_error("batch " + qpath("in") + " -o " + qpath("out2") + " --method tv --sigma 1", "--sigma", 2);
+  EXPECT_FALSE(fs::exists(path("out2")));
+}
