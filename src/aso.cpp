@@ -11,6 +11,7 @@
 #include "spd_solver.h"
 #include "timer.h"
 #include "meshdenoise/errors.h"
+#include "reorder.h"
 
 namespace meshdenoise {
 namespace {
@@ -70,6 +71,10 @@ NormalFilterResult aso_filter_normals(const Vertices& V, const Faces& F, const T
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "aso_filter_normals");
+  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
+    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+      return aso_filter_normals(V2, F2, t2, o, progress);
+    });
   detail::Timer clock;
   NormalFilterResult result;
   StageProfile& profile = result.profile;

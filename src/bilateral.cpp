@@ -9,6 +9,7 @@
 
 #include "meshdenoise/errors.h"
 #include "meshdenoise/neighborhoods.h"
+#include "reorder.h"
 
 namespace meshdenoise {
 namespace {
@@ -56,6 +57,10 @@ NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
                                             const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_local_filter_normals");
+  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
+    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+      return bnf_local_filter_normals(V2, F2, t2, o, progress);
+    });
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
   const std::vector<double> spatial = spatial_weights(V, F, topo, rings, o.sigma_c);
@@ -169,6 +174,10 @@ NormalFilterResult bnf_global_filter_normals(const Vertices& V, const Faces& F,
                                              const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_global_filter_normals");
+  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
+    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+      return bnf_global_filter_normals(V2, F2, t2, o, progress);
+    });
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
   const std::vector<Vec3> N0 = rows_of(face_normals(V, F));

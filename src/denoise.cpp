@@ -46,11 +46,11 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
   detail::Timer clock;
   DenoiseResult result;
 
-  // Every method runs on the mesh renumbered for locality (reorder.h); results come back in
-  // the caller's order.
+  // The stages run on the mesh renumbered for locality (reorder.h); calling them on it (already
+  // in order) is what calling them on the caller's mesh does after its own renumbering.
   const int nv = static_cast<int>(mesh.V.rows());
-  const detail::MeshOrder order = detail::locality_order(mesh.V, mesh.F);
-  const Vertices V = detail::reorder_vertices(mesh.V, order);
+  detail::MeshOrder order = detail::locality_order(mesh.V, mesh.F);
+  Vertices V = detail::reorder_vertices(mesh.V, order);
   Faces F = detail::reorder_faces(mesh.F, order);
   result.profile.add_seconds("reorder", clock.lap());
 
@@ -60,13 +60,15 @@ DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
   Faces oriented;  // the caller's faces, consistently wound, when that needed flips
   if (topo.num_inconsistent_edges > 0) {
     // Oriented in the caller's face order, so that what is flipped does not depend on the
-    // renumbering.
+    // renumbering; the order is then that of the reoriented faces (it follows the corners).
     oriented = mesh.F;
     const OrientationReport report =
         orient_consistently(mesh.V, oriented, build_topology(oriented, nv));
     result.reoriented_faces = report.flipped_faces;
     result.non_orientable_components = report.non_orientable_components;
     if (report.flipped_faces > 0) {
+      order = detail::locality_order(mesh.V, oriented);
+      V = detail::reorder_vertices(mesh.V, order);
       F = detail::reorder_faces(oriented, order);
       topo = build_topology(F, nv);
     }

@@ -8,6 +8,7 @@
 
 #include "spd_solver.h"
 #include "meshdenoise/errors.h"
+#include "reorder.h"
 
 namespace meshdenoise {
 
@@ -200,6 +201,10 @@ L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
                     const L0Options& options, const ProgressCallback& progress) {
   options.validate();
   check_topology(topo, V, F, "l0_denoise");
+  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
+    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+      return l0_denoise(V2, F2, t2, options, progress);
+    });
   L0Result result;
   result.V = V;
   L0Report* report = &result.report;

@@ -61,6 +61,7 @@ MeshOrder locality_order(const Vertices& V, const Faces& F) {
   const double scale = ((1 << 21) - 1) / extent;  // one cube: the curve keeps its aspect
   std::vector<std::uint64_t> key(static_cast<size_t>(nf));
   order.face_order.resize(static_cast<size_t>(nf));
+  bool sorted = true;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index f = 0; f < nf; ++f) {
     std::uint64_t k = 0;
@@ -72,7 +73,9 @@ MeshOrder locality_order(const Vertices& V, const Faces& F) {
     key[static_cast<size_t>(f)] = k;
     order.face_order[static_cast<size_t>(f)] = static_cast<int>(f);
   }
-  radix_sort(key, order.face_order);
+#pragma omp parallel for schedule(static) reduction(&& : sorted)
+  for (size_t f = 1; f < key.size(); ++f) sorted = sorted && key[f - 1] <= key[f];
+  if (!sorted) radix_sort(key, order.face_order);  // stable: a sorted input stays as it is
 
   order.vertex_rank.assign(static_cast<size_t>(nv), -1);
   order.vertex_order.reserve(static_cast<size_t>(nv));
@@ -88,6 +91,9 @@ MeshOrder locality_order(const Vertices& V, const Faces& F) {
       order.vertex_rank[static_cast<size_t>(v)] = static_cast<int>(order.vertex_order.size());
       order.vertex_order.push_back(v);
     }
+  order.identity = sorted;
+  for (int v = 0; v < static_cast<int>(nv) && order.identity; ++v)
+    order.identity = order.vertex_order[static_cast<size_t>(v)] == v;
   return order;
 }
 
@@ -114,6 +120,12 @@ Vertices vertices_to_input_order(const Vertices& V, const MeshOrder& order) {
 Vectors faces_to_input_order(const Vectors& N, const MeshOrder& order) {
   Vectors out(N.rows(), 3);
   for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(order.face_order[static_cast<size_t>(i)]) = N.row(i);
+  return out;
+}
+
+Vectors faces_from_input_order(const Vectors& N, const MeshOrder& order) {
+  Vectors out(N.rows(), 3);
+  for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(i) = N.row(order.face_order[static_cast<size_t>(i)]);
   return out;
 }
 

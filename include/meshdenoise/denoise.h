@@ -27,8 +27,10 @@ struct DenoiseResult {
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.
 /// Internally the mesh is renumbered for memory locality (faces along a space-filling curve);
-/// V and normals come back in the caller's order. The stage functions (aso_filter_normals, ...)
-/// run on the order they are given.
+/// V and normals come back in the caller's order. The stage functions (aso_filter_normals, ...,
+/// update_vertices, l0_denoise, rhm_denoise) renumber the same way from the same (V, F) and
+/// return in the caller's order too, so the stages called one after the other on the
+/// consistently wound faces give denoise()'s normals and V bit for bit.
 /// Throws InvalidMeshError, InvalidParameterError.
 DenoiseResult denoise(const TriMesh& mesh, const MethodOptions& options,
                       const ProgressCallback& progress = {});

@@ -1,7 +1,11 @@
 // What every stage function returns. Each stage has the shape
 //   XResult x(V, F, topo, options, progress)
 // with V #V x 3, F #F x 3 consistently oriented, topo = build_topology(F, #V) (checked), options
-// validated on entry (InvalidParameterError) and progress called once per iteration.
+// validated on entry (InvalidParameterError) and progress called once per iteration. Each
+// renumbers the mesh internally for memory locality (faces along a space-filling curve, computed
+// from V and F) and returns per-face and per-vertex results in the caller's order; a mesh already
+// in that order is used as given, which is how denoise() (meshdenoise/denoise.h) and the stages
+// called one by one compute on the same arrays and agree bit for bit.
 #pragma once
 
 #include <string>
