@@ -1,11 +1,13 @@
 #include "cli_common.h"
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise_tools/progress_line.h"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +29,7 @@ constexpr int kLogMaxLines = 5;
 
 ProgressDisplay::ProgressDisplay(bool enabled)
     : enabled_(enabled), tty_(enabled && ::isatty(STDERR_FILENO) == 1), start_(Clock::now()),
-      last_draw_(start_) {}
+      last_draw_(start_), stage_start_(start_), last_report_(start_) {}
 
 ProgressDisplay::~ProgressDisplay() { finish(); }
 
@@ -48,21 +50,24 @@ void ProgressDisplay::update(const Progress& p) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double since_draw = std::chrono::duration<double>(now - last_draw_).count();
   const bool new_stage = p.stage != last_stage_;
-
-  char text[160];
-  std::snprintf(text, sizeof text, "meshdenoise: %.*s %d/%d, residual %.3g, %.1f s",
-                static_cast<int>(p.stage.size()), p.stage.data(), p.iteration, p.max_iterations,
-                p.residual, elapsed);
+  // A stage starts when the previous one reported last (or when the run started).
+  if (p.stage != current_stage_) {
+    current_stage_ = std::string(p.stage);
+    stage_start_ = last_report_;
+  }
+  last_report_ = now;
+  const double stage_seconds = std::chrono::duration<double>(now - stage_start_).count();
+  const std::string text = "meshdenoise: " + tools::progress_line(p, elapsed, stage_seconds);
   if (tty_) {
     if (elapsed < kTtyDelay) return;
     if (!new_stage && since_draw < kTtyInterval && p.iteration != p.max_iterations) return;
-    std::fprintf(stderr, "\r\033[K%s", text);
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
     std::fflush(stderr);
     line_open_ = true;
   } else {
     if (elapsed < kLogDelay || lines_printed_ >= kLogMaxLines) return;
     if (!new_stage && since_draw < kLogInterval) return;
-    std::fprintf(stderr, "%s\n", text);
+    std::fprintf(stderr, "%s\n", text.c_str());
     std::fflush(stderr);
     ++lines_printed_;
   }
@@ -80,6 +85,26 @@ void ProgressDisplay::finish() {
 }
 
 // ------------------------------------------------------------------------------------- helpers
+
+namespace {
+constexpr int kDeferred[3] = {SIGINT, SIGTERM, SIGHUP};
+volatile std::sig_atomic_t deferred_signal = 0;
+extern "C" void note_signal(int signal) { deferred_signal = signal; }
+}  // namespace
+
+SignalsHeld::SignalsHeld() {
+  deferred_signal = 0;
+  struct sigaction note {};
+  note.sa_handler = note_signal;
+  note.sa_flags = SA_RESTART;  // the writer's system calls go on
+  sigemptyset(&note.sa_mask);
+  for (int i = 0; i < 3; ++i) sigaction(kDeferred[i], &note, &previous_[i]);
+}
+
+SignalsHeld::~SignalsHeld() {
+  for (int i = 0; i < 3; ++i) sigaction(kDeferred[i], &previous_[i], nullptr);
+  if (deferred_signal != 0) std::raise(deferred_signal);
+}
 
 void check_output_extension(const std::string& path, std::string_view option) {
   std::string ext = std::filesystem::path(path).extension().string();

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <signal.h>
+
 #include <chrono>
 #include <functional>
 #include <optional>
@@ -52,7 +54,8 @@ Command register_bench(CLI::App& parent);
 /// Prints the object and a newline on stdout and flushes.
 void print_json(const JsonObject& object);
 
-/// Progress on stderr from the library's ProgressCallback. Disabled: prints nothing. On a TTY: one
+/// Progress on stderr from the library's ProgressCallback, as tools::progress_line (a bar, the
+/// iteration, the time left in the stage). Disabled: prints nothing. On a TTY: one
 /// self-overwriting line, drawn only once the run has lasted a moment and redrawn at most ten
 /// times a second, erased at the end. Otherwise (a log file, a pipe): at most a few lines, only
 /// for runs lasting more than a couple of seconds. Never throws into the library.
@@ -76,9 +79,29 @@ class ProgressDisplay {
   bool tty_ = false;
   bool line_open_ = false;  // a TTY line is on screen
   int lines_printed_ = 0;   // non-TTY lines so far
-  std::string last_stage_;
+  std::string last_stage_;     // stage of the last line drawn
+  std::string current_stage_;  // stage of the last callback
   Clock::time_point start_;
   Clock::time_point last_draw_;
+  Clock::time_point stage_start_;  // when current_stage_ began
+  Clock::time_point last_report_;  // the last callback
+};
+
+/// Defers SIGINT, SIGTERM and SIGHUP while it lives (around writing an output file): a handler
+/// (process-wide, so whichever thread receives it) notes the signal, and the guard's end raises
+/// it again with the handler that was there before (the default: terminate). The file is then
+/// complete and the writer's temporary file gone. During the computation the default action
+/// applies at once and nothing has been written yet, so an interrupted run never leaves a
+/// partial output.
+class SignalsHeld {
+ public:
+  SignalsHeld();
+  ~SignalsHeld();
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  struct sigaction previous_[3];
 };
 
 /// alpha, sigma, penalty where the method has them, and alpha_bbox = the paper-convention

@@ -89,9 +89,12 @@ Command register_demo(CLI::App& parent) {
     const TriMesh denoised{result.V, clean.F};
     const Errors before = errors(noisy, clean), after = errors(denoised, clean);
 
-    write_mesh(clean_path, clean);
-    write_mesh(noisy_path, noisy);
-    write_mesh(a->output, denoised);
+    {
+      const SignalsHeld held;  // Ctrl-C takes effect once the files are complete
+      write_mesh(clean_path, clean);
+      write_mesh(noisy_path, noisy);
+      write_mesh(a->output, denoised);
+    }
 
     const MainParameters p = main_parameters(options, noisy.V, noisy.F);
     if (a->json) {

@@ -71,6 +71,7 @@ Command register_denoise(CLI::App& parent) {
     }
     WriteOptions wo;
     wo.binary = a.binary;
+    const SignalsHeld held;  // Ctrl-C from here on takes effect once the file is complete
     if (a.strip) {
       write_mesh(a.output, TriMesh{result.V, mesh.F}, wo);
     } else {

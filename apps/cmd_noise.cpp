@@ -73,7 +73,10 @@ Command register_noise(CLI::App& parent) {
     WriteOptions wo;
     wo.binary = a->binary;
     std::vector<std::string> dropped;
-    write_mesh_data(a->output, data, wo, &dropped);
+    {
+      const SignalsHeld held;  // Ctrl-C takes effect once the file is complete
+      write_mesh_data(a->output, data, wo, &dropped);
+    }
     print_dropped(a->output, dropped);
 
     if (a->json) {

@@ -5,6 +5,10 @@
 
 #include "meshdenoise/methods.h"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -328,6 +332,39 @@ TEST_F(Cli, NoiseIsSeededAndReportsItsParameters) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_NE(read_text(path("a.obj")), read_text(path("c.obj")));
+}
+
+// Ctrl-C during a run: the process ends by SIGINT and leaves neither the output nor a temporary
+// file. A 173K-face cube on one thread runs ASO's cad preset (70 iterations) for seconds; the
+// signal comes after half a second, once the input has been read.
+TEST_F(Cli, InterruptLeavesNoPartialOutput) {
+  write_text(path("cube.obj"), cube_obj(120));
+  const CliRun noise = run("noise " + qpath("cube.obj") + " -o " + qpath("noisy.ply") + " --level 0.3");
+  ASSERT_EQ(noise.code, 0) << noise.err;
+  const std::string input = path("noisy.ply"), output = path("out.ply");
+  std::vector<std::string> args = {cli_, "denoise", input, "-o", output, "--preset", "cad", "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::setenv("OMP_NUM_THREADS", "1", 1);
+    ::signal(SIGINT, SIG_DFL);  // as an interactive shell leaves it
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::usleep(500000);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the signal (exit "
+                                   << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ")";
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "cube.obj" || name == "noisy.ply") << "left behind: " << name;
+  }
 }
 
 TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {

@@ -1,0 +1,22 @@
+// tools::progress_line, the text of the CLI's progress display: exact strings.
+#include <gtest/gtest.h>
+
+#include "meshdenoise_tools/progress_line.h"
+
+using meshdenoise::Progress;
+using meshdenoise::tools::progress_line;
+
+TEST(ProgressLine, BarIterationAndTimeLeft) {
+  // Half-way after 10 s in the stage: 35 iterations left at 10/35 s each.
+  EXPECT_EQ(progress_line(Progress{"normals", 35, 70, 0.00125}, 12.34, 10.0),
+            "normals [##########----------] 35/70, residual 0.00125, 12.3 s, ~10 s left");
+  EXPECT_EQ(progress_line(Progress{"vertices", 3, 30, 0.5}, 20.0, 1.5, 10),
+            "vertices [#---------] 3/30, residual 0.5, 20.0 s, ~14 s left");
+}
+
+TEST(ProgressLine, NoEstimateAtTheEnds) {
+  EXPECT_EQ(progress_line(Progress{"normals", 70, 70, 0.0}, 5.0, 4.0, 4),
+            "normals [####] 70/70, residual 0, 5.0 s");
+  EXPECT_EQ(progress_line(Progress{"positions", 0, 8, 1.0}, 0.0, 0.0, 4),
+            "positions [----] 0/8, residual 1, 0.0 s");
+}

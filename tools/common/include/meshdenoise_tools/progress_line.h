@@ -1,0 +1,19 @@
+// The text of the CLI's progress line: stage, a bar, iteration, residual, elapsed time and an
+// estimate of the time left in the stage.
+#pragma once
+
+#include <string>
+
+#include "meshdenoise/progress.h"
+
+namespace meshdenoise::tools {
+
+/// "STAGE [#####-----] I/N, residual R, E s, ~L s left" with a bar of bar_width cells filled
+/// in proportion to I/N. L = (N - I) x stage_seconds / I, the stage's mean time per iteration so
+/// far times the iterations left (an upper bound for stages that may stop early on their
+/// tolerance); left out before the first iteration and after the last. elapsed: seconds since
+/// the run started; stage_seconds: since the stage started.
+std::string progress_line(const Progress& progress, double elapsed, double stage_seconds,
+                          int bar_width = 20);
+
+}  // namespace meshdenoise::tools
