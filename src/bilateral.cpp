@@ -57,8 +57,9 @@ NormalFilterResult bnf_local_filter_normals(const Vertices& V, const Faces& F,
                                             const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_local_filter_normals");
-  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
-    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+  if (!detail::in_locality_order(V, F))
+    return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
       return bnf_local_filter_normals(V2, F2, t2, o, progress);
     });
   const int nf = static_cast<int>(F.rows());
@@ -174,8 +175,9 @@ NormalFilterResult bnf_global_filter_normals(const Vertices& V, const Faces& F,
                                              const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_global_filter_normals");
-  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
-    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+  if (!detail::in_locality_order(V, F))
+    return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
       return bnf_global_filter_normals(V2, F2, t2, o, progress);
     });
   const int nf = static_cast<int>(F.rows());

@@ -201,8 +201,9 @@ L0Result l0_denoise(const Vertices& V, const Faces& F, const Topology& topo,
                     const L0Options& options, const ProgressCallback& progress) {
   options.validate();
   check_topology(topo, V, F, "l0_denoise");
-  if (const detail::MeshOrder order = detail::locality_order(V, F); !order.identity)
-    return detail::run_reordered(V, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+  if (!detail::in_locality_order(V, F))
+    return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
       return l0_denoise(V2, F2, t2, options, progress);
     });
   L0Result result;

@@ -46,31 +46,89 @@ void radix_sort(std::vector<std::uint64_t>& key, std::vector<int>& index) {
   }
 }
 
+// Coordinate c of face f's centroid; the one expression both locality_order and
+// in_locality_order use, so that they agree to the bit.
+double centroid(const Vertices& V, const Faces& F, Eigen::Index f, int c) {
+  return (V(F(f, 0), c) + V(F(f, 1), c) + V(F(f, 2), c)) / 3.0;
+}
+
+// The Morton key of a centroid in the cube of side extent at lo, 21 bits per axis.
+struct MortonFrame {
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Zero();
+  double scale = 1;
+
+  MortonFrame(const Vertices& V, const Faces& F) {
+    const Eigen::Index nf = F.rows();
+    if (nf == 0) return;
+    double mn[3], mx[3];
+    for (int c = 0; c < 3; ++c) mn[c] = mx[c] = centroid(V, F, 0, c);
+#pragma omp parallel for schedule(static) reduction(min : mn[:3]) reduction(max : mx[:3])
+    for (Eigen::Index f = 0; f < nf; ++f)
+      for (int c = 0; c < 3; ++c) {
+        const double x = centroid(V, F, f, c);
+        mn[c] = std::min(mn[c], x);
+        mx[c] = std::max(mx[c], x);
+      }
+    double extent = 0;
+    for (int c = 0; c < 3; ++c) {
+      lo(c) = mn[c];
+      extent = std::max(extent, mx[c] - mn[c]);
+    }
+    scale = ((1 << 21) - 1) / std::max(extent, 1e-300);  // one cube: the curve keeps its aspect
+  }
+
+  std::uint64_t key(const Vertices& V, const Faces& F, Eigen::Index f) const {
+    std::uint64_t k = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = (centroid(V, F, f, c) - lo(c)) * scale;
+      const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, double((1 << 21) - 1)));
+      k |= spread3(q) << c;
+    }
+    return k;
+  }
+};
+
 }  // namespace
+
+bool in_locality_order(const Vertices& V, const Faces& F) {
+  // Vertices by first use: each corner is a vertex seen before or the next new one.
+  int next = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      if (v > next) return false;
+      if (v == next) ++next;
+    }
+  // Faces by key (ties in any order: a stable sort keeps them).
+  const MortonFrame frame(V, F);
+  constexpr Eigen::Index kChunk = 1 << 14;  // faces per task; each key computed once
+  const Eigen::Index chunks = (F.rows() + kChunk - 1) / kChunk;
+  bool sorted = true;
+#pragma omp parallel for schedule(static) reduction(&& : sorted)
+  for (Eigen::Index t = 0; t < chunks; ++t) {
+    const Eigen::Index begin = std::max<Eigen::Index>(t * kChunk, 1);
+    const Eigen::Index end = std::min(F.rows(), (t + 1) * kChunk);
+    if (begin >= end) continue;
+    std::uint64_t previous = frame.key(V, F, begin - 1);
+    for (Eigen::Index f = begin; f < end && sorted; ++f) {
+      const std::uint64_t k = frame.key(V, F, f);
+      sorted = previous <= k;
+      previous = k;
+    }
+  }
+  return sorted;
+}
 
 MeshOrder locality_order(const Vertices& V, const Faces& F) {
   const Eigen::Index nf = F.rows(), nv = V.rows();
   MeshOrder order;
-  // Bounding box of the centroids.
-  Vectors C(nf, 3);
-  for (Eigen::Index f = 0; f < nf; ++f)
-    C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
-  Eigen::RowVector3d lo = nf ? Eigen::RowVector3d(C.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
-  Eigen::RowVector3d hi = nf ? Eigen::RowVector3d(C.colwise().maxCoeff()) : Eigen::RowVector3d::Zero();
-  const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
-  const double scale = ((1 << 21) - 1) / extent;  // one cube: the curve keeps its aspect
+  const MortonFrame frame(V, F);
   std::vector<std::uint64_t> key(static_cast<size_t>(nf));
   order.face_order.resize(static_cast<size_t>(nf));
   bool sorted = true;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index f = 0; f < nf; ++f) {
-    std::uint64_t k = 0;
-    for (int c = 0; c < 3; ++c) {
-      const double u = (C(f, c) - lo(c)) * scale;
-      const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, double((1 << 21) - 1)));
-      k |= spread3(q) << c;
-    }
-    key[static_cast<size_t>(f)] = k;
+    key[static_cast<size_t>(f)] = frame.key(V, F, f);
     order.face_order[static_cast<size_t>(f)] = static_cast<int>(f);
   }
 #pragma omp parallel for schedule(static) reduction(&& : sorted)
@@ -91,9 +149,6 @@ MeshOrder locality_order(const Vertices& V, const Faces& F) {
       order.vertex_rank[static_cast<size_t>(v)] = static_cast<int>(order.vertex_order.size());
       order.vertex_order.push_back(v);
     }
-  order.identity = sorted;
-  for (int v = 0; v < static_cast<int>(nv) && order.identity; ++v)
-    order.identity = order.vertex_order[static_cast<size_t>(v)] == v;
   return order;
 }
 

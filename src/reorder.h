@@ -5,8 +5,8 @@
 // (meshes from subdivision or scanners often interleave distant parts). Only the order of
 // floating-point sums changes, so results agree with a run in the input order to round-off.
 //
-// The order is idempotent: a mesh already in it gets the identity (MeshOrder::identity), so a
-// stage called on it runs as given. denoise() renumbers once, builds the topology once, and
+// The order is idempotent: a mesh already in it gets the identity (in_locality_order, a cheap
+// test), so a stage called on it runs as given. denoise() renumbers once, builds the topology once, and
 // calls the stages on the renumbered mesh; a stage called directly on the caller's mesh
 // renumbers the same way from the same (V, F). Both paths therefore compute on the same arrays
 // and agree bit for bit.
@@ -24,7 +24,6 @@ struct MeshOrder {
   std::vector<int> face_order;    ///< new face i is old face face_order[i]
   std::vector<int> vertex_order;  ///< new vertex i is old vertex vertex_order[i]
   std::vector<int> vertex_rank;   ///< old vertex v is new vertex vertex_rank[v]
-  bool identity = false;          ///< the mesh is in this order already
 };
 
 /// Faces along a Morton (Z-order) curve through their centroids in the bounding box, ties in
@@ -32,6 +31,9 @@ struct MeshOrder {
 /// unreferenced ones last in input order. Depends on the winding of F (the corner order), so a
 /// caller that reorients faces computes the order after reorienting.
 MeshOrder locality_order(const Vertices& V, const Faces& F);
+
+/// Whether locality_order(V, F) is the identity, in two passes without sorting.
+bool in_locality_order(const Vertices& V, const Faces& F);
 
 /// (V, F) renumbered by order.
 Vertices reorder_vertices(const Vertices& V, const MeshOrder& order);
@@ -42,17 +44,18 @@ Vectors faces_to_input_order(const Vectors& N, const MeshOrder& order);
 /// Rows of per-face values in the old order to the new order.
 Vectors faces_from_input_order(const Vectors& N, const MeshOrder& order);
 
-/// A stage function's entry when !order.identity: stage(V', F', topo') on the renumbered mesh
-/// (topology rebuilt), its normals (when #F rows) and V (when #V rows) returned in the caller's
-/// order; the renumbering's seconds are added to the profile as "reorder".
+/// A stage function's entry when !in_locality_order(V, F): stage(V', F', topo', order) on the
+/// renumbered mesh (topology rebuilt), its normals (when #F rows) and V (when #V rows) returned
+/// in the caller's order; the renumbering's seconds are added to the profile as "reorder".
 template <class Stage>
-auto run_reordered(const Vertices& V, const Faces& F, const MeshOrder& order, Stage&& stage) {
+auto run_reordered(const Vertices& V, const Faces& F, Stage&& stage) {
   Timer clock;
+  const MeshOrder order = locality_order(V, F);
   const Vertices V2 = reorder_vertices(V, order);
   const Faces F2 = reorder_faces(F, order);
   const Topology topo2 = build_topology(F2, static_cast<int>(V.rows()));
   double seconds = clock.lap();
-  auto result = stage(V2, F2, topo2);
+  auto result = stage(V2, F2, topo2, order);
   clock.lap();
   if constexpr (requires { result.normals; })
     if (result.normals.rows() == F.rows()) result.normals = faces_to_input_order(result.normals, order);

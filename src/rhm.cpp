@@ -69,8 +69,9 @@ PositionResult rhm_denoise(const Vertices& V0, const Faces& F, const Topology& t
                            const RhmOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V0, F, "rhm_denoise");
-  if (const detail::MeshOrder order = detail::locality_order(V0, F); !order.identity)
-    return detail::run_reordered(V0, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+  if (!detail::in_locality_order(V0, F))
+    return detail::run_reordered(V0, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
   const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V0.rows());

@@ -208,8 +208,9 @@ PositionResult update_vertices(const Vertices& V0, const Faces& F, const Topolog
                                const ProgressCallback& progress) {
   validate(options, F, target_normals);
   check_topology(topo, V0, F, "update_vertices");
-  if (const detail::MeshOrder order = detail::locality_order(V0, F); !order.identity)
-    return detail::run_reordered(V0, F, order, [&](const Vertices& V2, const Faces& F2, const Topology& t2) {
+  if (!detail::in_locality_order(V0, F))
+    return detail::run_reordered(V0, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder& order) {
       return update_vertices(V2, F2, t2, detail::faces_from_input_order(target_normals, order), options, progress);
     });
   PositionResult result;
