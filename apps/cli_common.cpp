@@ -29,7 +29,7 @@ constexpr int kLogMaxLines = 5;
 
 ProgressDisplay::ProgressDisplay(bool enabled)
     : enabled_(enabled), tty_(enabled && ::isatty(STDERR_FILENO) == 1), start_(Clock::now()),
-      last_draw_(start_), stage_start_(start_), last_report_(start_) {}
+      last_draw_(start_), first_report_(start_) {}
 
 ProgressDisplay::~ProgressDisplay() { finish(); }
 
@@ -50,14 +50,19 @@ void ProgressDisplay::update(const Progress& p) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double since_draw = std::chrono::duration<double>(now - last_draw_).count();
   const bool new_stage = p.stage != last_stage_;
-  // A stage starts when the previous one reported last (or when the run started).
+  // The rate of a stage is taken from its first report on: the first iteration also carries
+  // the stage's set-up (operator, factorisation), which the later ones do not repeat.
   if (p.stage != current_stage_) {
     current_stage_ = std::string(p.stage);
-    stage_start_ = last_report_;
+    first_report_ = now;
+    first_iteration_ = p.iteration;
   }
-  last_report_ = now;
-  const double stage_seconds = std::chrono::duration<double>(now - stage_start_).count();
-  const std::string text = "meshdenoise: " + tools::progress_line(p, elapsed, stage_seconds);
+  const double per_iteration =
+      p.iteration > first_iteration_
+          ? std::chrono::duration<double>(now - first_report_).count() /
+                (p.iteration - first_iteration_)
+          : -1.0;
+  const std::string text = "meshdenoise: " + tools::progress_line(p, elapsed, per_iteration);
   if (tty_) {
     if (elapsed < kTtyDelay) return;
     if (!new_stage && since_draw < kTtyInterval && p.iteration != p.max_iterations) return;

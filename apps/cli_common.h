@@ -55,7 +55,7 @@ Command register_bench(CLI::App& parent);
 void print_json(const JsonObject& object);
 
 /// Progress on stderr from the library's ProgressCallback, as tools::progress_line (a bar, the
-/// iteration, the time left in the stage). Disabled: prints nothing. On a TTY: one
+/// iteration, the time left in the stage at its rate since its first report). Disabled: prints nothing. On a TTY: one
 /// self-overwriting line, drawn only once the run has lasted a moment and redrawn at most ten
 /// times a second, erased at the end. Otherwise (a log file, a pipe): at most a few lines, only
 /// for runs lasting more than a couple of seconds. Never throws into the library.
@@ -83,8 +83,8 @@ class ProgressDisplay {
   std::string current_stage_;  // stage of the last callback
   Clock::time_point start_;
   Clock::time_point last_draw_;
-  Clock::time_point stage_start_;  // when current_stage_ began
-  Clock::time_point last_report_;  // the last callback
+  Clock::time_point first_report_;  // current_stage_'s first callback
+  int first_iteration_ = 0;          // and its iteration
 };
 
 /// Defers SIGINT, SIGTERM and SIGHUP while it lives (around writing an output file): a handler

@@ -5,7 +5,8 @@
 
 namespace meshdenoise::tools {
 
-std::string progress_line(const Progress& p, double elapsed, double stage_seconds, int bar_width) {
+std::string progress_line(const Progress& p, double elapsed, double seconds_per_iteration,
+                          int bar_width) {
   const int n = std::max(p.max_iterations, 1);
   const int i = std::clamp(p.iteration, 0, n);
   const int filled = static_cast<int>(static_cast<long long>(bar_width) * i / n);
@@ -17,8 +18,8 @@ std::string progress_line(const Progress& p, double elapsed, double stage_second
   std::snprintf(text, sizeof text, "] %d/%d, residual %.3g, %.1f s", p.iteration,
                 p.max_iterations, p.residual, elapsed);
   line += text;
-  if (i > 0 && i < n) {
-    std::snprintf(text, sizeof text, ", ~%.0f s left", stage_seconds / i * (n - i));
+  if (i > 0 && i < n && seconds_per_iteration >= 0) {
+    std::snprintf(text, sizeof text, ", ~%.0f s left", seconds_per_iteration * (n - i));
     line += text;
   }
   return line;

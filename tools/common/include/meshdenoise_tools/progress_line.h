@@ -9,11 +9,11 @@
 namespace meshdenoise::tools {
 
 /// "STAGE [#####-----] I/N, residual R, E s, ~L s left" with a bar of bar_width cells filled
-/// in proportion to I/N. L = (N - I) x stage_seconds / I, the stage's mean time per iteration so
-/// far times the iterations left (an upper bound for stages that may stop early on their
-/// tolerance); left out before the first iteration and after the last. elapsed: seconds since
-/// the run started; stage_seconds: since the stage started.
-std::string progress_line(const Progress& progress, double elapsed, double stage_seconds,
+/// in proportion to I/N; L = (N - I) x seconds_per_iteration (an upper bound for stages that
+/// may stop early on their tolerance), left out before the first iteration, after the last and
+/// while seconds_per_iteration is negative (not known yet). elapsed: seconds since the run
+/// started.
+std::string progress_line(const Progress& progress, double elapsed, double seconds_per_iteration,
                           int bar_width = 20);
 
 }  // namespace meshdenoise::tools
