@@ -11,6 +11,7 @@
 #include "spd_solver.h"
 #include "timer.h"
 #include "meshdenoise/errors.h"
+#include "reorder.h"
 
 namespace meshdenoise {
 namespace {
@@ -70,6 +71,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "aso_filter_normals");
+  if (!detail::in_locality_order(V, F))
+    return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
+      return aso_filter_normals(V2, F2, t2, o, progress);
+    });
   detail::Timer clock;
   NormalFilterResult result;
   StageProfile& profile = result.profile;
@@ -99,7 +105,6 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd alpha_area = o.alpha * area;
   const Eigen::VectorXd fidelity =
       alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
-  const Eigen::VectorXd rm = o.penalty * m;
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
@@ -109,7 +114,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
   for (int k = 1; k <= o.iterations; ++k) {
-    system.assemble(rm, fidelity, alpha_area, Nin, Y, rhs);
+    system.assemble(o.penalty, fidelity, alpha_area, Nin, Y, rhs);
     profile.add_seconds("assembly", clock.lap());
     const detail::SpdSolveReport report = solver.solve(system.matrix(), rhs, X);
     profile.add_count("cg iterations", report.cg_iterations);

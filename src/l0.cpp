@@ -8,6 +8,7 @@
 
 #include "spd_solver.h"
 #include "meshdenoise/errors.h"
+#include "reorder.h"
 
 namespace meshdenoise {
 
@@ -200,6 +201,11 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
                     const L0Options& options, const ProgressCallback& progress) {
   options.validate();
   check_topology(topo, V, F, "l0_denoise");
+  if (!detail::in_locality_order(V, F))
+    return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
+                                         const detail::MeshOrder&) {
+      return l0_denoise(V2, F2, t2, options, progress);
+    });
   L0Result result;
   result.V = V;
   L0Report* report = &result.report;
