@@ -6,6 +6,7 @@ set(MESHDENOISE_DATA_DIR ${MESHDENOISE_DEFAULT_DATA} CACHE PATH "Shared benchmar
 
 # Libraries beyond the core that a test links (the harness tests call it directly).
 set(MESHDENOISE_TEST_LIBS_test_bench_manifest meshdenoise_bench)
+set(MESHDENOISE_TEST_LIBS_test_bench_peers meshdenoise_bench)
 
 # One executable per test file: test_foo.cpp -> test_foo.
 file(GLOB MESHDENOISE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

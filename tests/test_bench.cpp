@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -191,7 +192,7 @@ TEST_F(Bench, ManifestErrorsNameTheLine) {
 }
 
 TEST_F(Bench, RepositoryManifestsParse) {
-  for (const char* name : {"table1.txt", "studies.txt", "tune.txt"}) {
+  for (const char* name : {"table1.txt", "studies.txt", "tune.txt", "peers.txt"}) {
     const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / name;
     const CliRun r = run("bench " + quote(manifest.string()) + " --dry-run");
     EXPECT_EQ(r.code, 0) << name << "\n" << r.err;
@@ -201,6 +202,26 @@ TEST_F(Bench, RepositoryManifestsParse) {
                        quote((fs::path(MESHDENOISE_SOURCE_DIR) / "tools/bench/manifests/table1.txt").string()) +
                        " --dry-run --quick");
   EXPECT_NE(r.out.find("table1: 2 meshes, 6 methods, 12 runs"), std::string::npos) << r.out;
+  const CliRun p = run("bench " +
+                       quote((fs::path(MESHDENOISE_SOURCE_DIR) / "tools/bench/manifests/peers.txt").string()) +
+                       " --dry-run --quick");
+  EXPECT_EQ(p.out, "quick: 1 meshes, 2 methods, 2 runs\n") << p.out << p.err;
+}
+
+// The CI subset of the peers manifest: CGAL bilateral (always built) and ASO on fandisk, checked
+// against tools/bench/manifests/peers-expected.tsv, so the peer runner stays alive in CI.
+TEST_F(Bench, QuickPeersWithinRecordedTolerances) {
+  const fs::path data = MESHDENOISE_DATA_DIR;
+  if (!fs::is_directory(data / "clean")) GTEST_SKIP() << "shared data not found at " << data;
+  const fs::path manifest = fs::path(MESHDENOISE_SOURCE_DIR) / "tools" / "bench" / "manifests" / "peers.txt";
+  const CliRun r = run("bench " + quote(manifest.string()) + " --quick -q -o quick-peers --data " +
+                       quote(data.string()));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("2 runs (0 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": 4 values, 0 outside their tolerance"), std::string::npos) << r.out;
+  std::ifstream expected(fs::path(MESHDENOISE_SOURCE_DIR) / "tools/bench/manifests/peers-expected.tsv");
+  const std::string tsv((std::istreambuf_iterator<char>(expected)), std::istreambuf_iterator<char>());
+  EXPECT_NE(tsv.find("\tCGAL-Bilateral\tmsae\t"), std::string::npos) << "the quick subset lost its peer";
 }
 
 // The CI subset of Table 1 on the shared data (fandisk + cube + the fandisk pair, one seed, all

@@ -11,6 +11,7 @@
 #include "meshdenoise/methods.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise_bench/bench.h"
+#include "meshdenoise_bench/peers.h"
 #include "meshdenoise_render/view.h"
 #include "meshdenoise_tools/common.h"
 
@@ -72,11 +73,12 @@ Dim to_dim(const std::string& s, const std::string& what) {
 
 // Expands "key=a,b,c" values into the cartesian product, first key varying slowest.
 std::vector<MethodSpec> expand(const std::string& label, const std::string& method,
-                               const Params& params) {
+                               const std::string& peer, const Params& params) {
   std::vector<MethodSpec> out(1);
   out[0].label = label;
   out[0].group = label;
   out[0].method = method;
+  out[0].peer = peer;
   for (const auto& [key, value] : params) {
     const auto values = split(value, ',');
     std::vector<MethodSpec> next;
@@ -94,6 +96,7 @@ std::vector<MethodSpec> expand(const std::string& label, const std::string& meth
   MethodSpec base;
   base.label = base.group = label;
   base.method = method;
+  base.peer = peer;
   base.implicit_base = true;
   for (const auto& [key, value] : params)
     if (value.find(',') == std::string::npos) base.params.emplace_back(key, value);
@@ -106,6 +109,7 @@ std::vector<MethodSpec> expand(const std::string& label, const std::string& meth
 std::string mesh_base_name(const std::string& mesh) {
   if (mesh.rfind("shape:", 0) == 0) return split(mesh.substr(6), ':').front();
   std::string name = mesh;
+  if (name.rfind("scans/", 0) == 0) return name.substr(6);
   if (name.rfind("pairs/", 0) == 0) {
     name = name.substr(6);
     const auto dash = name.rfind('-');
@@ -219,8 +223,22 @@ Manifest read_manifest(const std::string& path) {
           throw UsageError(where + ": parameter '" + w[i] + "' is not key=value");
         params.emplace_back(w[i].substr(0, eq), w[i].substr(eq + 1));
       }
-      auto specs = expand(w[first], w[first + 1], params);
-      for (const auto& s : specs) build_method(s, "cad", where);  // validates keys and ranges
+      // METHOD is a library method, or peer=NAME with the peer's own parameters.
+      const std::string& method = w[first + 1];
+      const std::string peer = method.rfind("peer=", 0) == 0 ? method.substr(5) : "";
+      if (peer.empty() && method == "peer") throw UsageError(where + ": expected peer=NAME");
+      if (!peer.empty()) {
+        try {
+          peer_info(peer);
+        } catch (const UsageError& err) {
+          throw UsageError(where + ": " + err.what());
+        }
+      }
+      auto specs = expand(w[first], peer.empty() ? method : peer, peer, params);
+      for (const auto& s : specs) {  // validates keys and ranges
+        if (peer.empty()) build_method(s, "cad", where);
+        else peer_parameters(peer_info(peer), s.params, where);
+      }
       return specs;
     };
 
@@ -304,6 +322,10 @@ Manifest read_manifest(const std::string& path) {
         if (s < 0) throw UsageError(where + ": seeds must be >= 0");
         e->seeds.push_back(static_cast<std::uint64_t>(s));
       }
+    } else if (d == "fraction") {
+      need(2, "fraction F");
+      e->fraction = to_double(w[1], where + ": fraction");
+      if (!(e->fraction > 0 && e->fraction <= 1)) throw UsageError(where + ": fraction must be in (0, 1]");
     } else if (d == "methods") {
       for (std::size_t i = 1; i < w.size(); ++i) {
         const auto it = global_methods.find(w[i]);
@@ -338,7 +360,7 @@ Manifest read_manifest(const std::string& path) {
     } else {
       throw UsageError(where + ": unknown directive '" + d +
                        "' in an experiment (title, note, kind, meshes, levels, directions, seeds, "
-                       "methods, method, rows, columns, sheets, paper, quick)");
+                       "fraction, methods, method, rows, columns, sheets, paper, quick)");
     }
   }
   if (manifest.experiments.empty()) throw UsageError("manifest '" + path + "': no experiment");

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "meshdenoise/errors.h"
 #include "meshdenoise_bench/bench.h"
+#include "meshdenoise_bench/peers.h"
 #include "meshdenoise_tools/common.h"
 #include "meshdenoise_tools/json.h"
 
@@ -118,8 +120,10 @@ std::string noise_text(const Experiment& e, bool any_synthetic, bool any_publish
     for (const auto& d : e.directions)
       dirs.push_back(d == "normal" ? "along the vertex normals" : "along uniformly random directions");
     s = "Gaussian noise of standard deviation " + join(lv, ", ") +
-        " x mean edge length, " + join(dirs, " / ") + ", on every vertex (add_noise), seeds " +
-        seeds_text(e.seeds) + ".";
+        " x mean edge length, " + join(dirs, " / ") + ", " +
+        (e.fraction < 1 ? "on " + fmt(e.fraction * 100, 3) + "% of the vertices chosen at random (impulsive)"
+                        : std::string("on every vertex")) +
+        " (add_noise), seeds " + seeds_text(e.seeds) + ".";
   }
   if (any_published)
     s += std::string(s.empty() ? "" : " ") +
@@ -241,10 +245,37 @@ void details_markdown(std::ostream& md, const Experiment& e, int ei,
   md << "\n</details>\n\n";
 }
 
+// The grid keys whose value in `m` is the smallest or largest of its group's grid: a best point
+// there may not be the optimum.
+std::vector<std::string> grid_edges(const Experiment& e, const MethodSpec& m) {
+  std::vector<std::string> out;
+  if (m.grid.empty()) return out;
+  for (const auto& [key, value] : m.params) {
+    double lo = INFINITY, hi = -INFINITY;
+    std::set<std::string> values;
+    for (const MethodSpec& o : e.methods) {
+      if (o.group != m.group || o.grid.empty()) continue;
+      for (const auto& [k, v] : o.params)
+        if (k == key) {
+          values.insert(v);
+          char* end = nullptr;
+          const double x = std::strtod(v.c_str(), &end);
+          if (end && *end == '\0') lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+    }
+    if (values.size() < 2) continue;
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (end && *end == '\0' && (x == lo || x == hi)) out.push_back(key + "=" + value);
+  }
+  return out;
+}
+
 void tune_markdown(std::ostream& md, const Experiment& e, int ei,
                    const std::vector<Aggregate>& aggs) {
-  md << "| mesh (V, F) | method | preset: MSAE x 1e-3, E_v,2/bbox x 1e-3 | best: MSAE x 1e-3, "
-        "E_v,2/bbox x 1e-3 | best parameters | grid points | seconds (best) |\n"
+  md << "| mesh (V, F) | method | defaults: MSAE x 1e-3, mean angle, E_v,2/bbox x 1e-3; s | "
+        "tuned: MSAE x 1e-3, mean angle, E_v,2/bbox x 1e-3; s | best parameters | grid points | "
+        "ASO s / s (defaults, tuned) |\n"
      << "|---|---|---|---|---|---|---|\n";
   // Group by case (mesh, level, direction) and method group, in manifest order.
   std::vector<std::string> groups;
@@ -259,6 +290,22 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
     by_case[k].push_back(&a);
   }
   for (const auto& k : cases) {
+    // ASO's defaults and tuned runs of this case: the time ratio's numerator.
+    const Aggregate *aso_base = nullptr, *aso_best = nullptr;
+    for (const auto& g : groups) {
+      const Aggregate *base = nullptr, *best = nullptr;
+      for (const Aggregate* a : by_case[k]) {
+        const MethodSpec& m = e.methods[a->method];
+        if (m.group != g) continue;
+        if (m.grid.empty()) base = a;
+        if (a->msae.n > 0 && (!best || a->msae.mean < best->msae.mean)) best = a;
+      }
+      if (base && e.methods[base->method].method == "aso" && e.methods[base->method].peer.empty()) {
+        aso_base = base;
+        aso_best = best;
+        break;
+      }
+    }
     for (const auto& g : groups) {
       const Aggregate *base = nullptr, *best = nullptr;
       int points = 0;
@@ -272,18 +319,58 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
       if (points == 0) continue;
       const Aggregate* any = base ? base : best;
       if (!any) continue;
-      auto pair = [](const Aggregate* a) {
+      auto numbers = [](const Aggregate* a) {
         if (!a || a->msae.n == 0) return std::string("failed");
-        return sig(a->msae.mean * 1e3) + ", " + sig(a->ev2_bbox.mean * 1e3);
+        return sig(a->msae.mean * 1e3) + ", " + sig(a->mean_angle.mean) + "°, " +
+               sig(a->ev2_bbox.mean * 1e3) + "; " + sig(a->seconds.mean) + " s";
       };
       std::string params = best ? e.methods[best->method].grid : "";
-      if (best && params.empty()) params = "(preset)";
+      if (best && params.empty()) params = "(defaults)";
+      if (best) {
+        const auto edges = grid_edges(e, e.methods[best->method]);
+        if (!edges.empty()) params += " (on the grid's edge: " + join(edges, ", ") + ")";
+      }
+      auto ratio = [](const Aggregate* num, const Aggregate* den) {
+        if (!num || !den || num->seconds.n == 0 || den->seconds.n == 0 || den->seconds.mean <= 0)
+          return std::string("-");
+        return sig(num->seconds.mean / den->seconds.mean);
+      };
       md << "| " << mesh_label(*any) << (any->published ? "" : ", k = " + fmt(any->level, 3) + " " + any->direction)
-         << " | " << g << " | " << pair(base) << " | " << (best ? "**" + pair(best) + "**" : "-")
-         << " | " << params << " | " << points << " | " << (best ? sig(best->seconds.mean) : "-")
-         << " |\n";
+         << " | " << g << " | " << numbers(base) << " | " << (best ? "**" + numbers(best) + "**" : "-")
+         << " | " << params << " | " << points << " | " << ratio(aso_base, base) << ", "
+         << ratio(aso_best, best) << " |\n";
     }
   }
+}
+
+// The peers of the selected experiments: what runs, from which package, defaults and timing.
+void peers_markdown(std::ostream& md, const Results& res) {
+  std::vector<std::string> used;
+  for (const int ei : res.experiments)
+    for (const auto& m : res.effective[ei].methods)
+      if (!m.peer.empty() && std::find(used.begin(), used.end(), m.peer) == used.end())
+        used.push_back(m.peer);
+  if (used.empty()) return;
+  md << "## Peers\n\n"
+     << "Other projects' filters on the same noisy inputs (tools/bench/include/meshdenoise_bench/"
+        "peers.h). Every peer must return the input's vertex count and face list unchanged "
+        "(checked on every run), so the metrics compare vertex i with vertex i. Seconds cover the "
+        "filter call only: CGAL in-process, steady_clock around the CGAL calls (one thread); "
+        "Open3D and VTK in a long-lived Python driver (imports once), time.perf_counter around "
+        "the filter call; MeshLab: wall time of `xvfb-run meshlabserver` with the filter minus "
+        "the fastest of three runs loading and saving the same mesh without it (meshlabserver "
+        "reports no per-filter time, so these are the least precise, about ±0.05 s).\n\n"
+     << "| peer | call | Debian package | defaults | where the defaults come from |\n"
+     << "|---|---|---|---|---|\n";
+  for (const auto& name : used) {
+    const PeerInfo& p = peer_info(name);
+    std::vector<std::string> d;
+    for (const auto& q : p.parameters)
+      d.push_back(std::string(q.name) + "=" + fmt(q.value, 6) + " (" + q.native + ")");
+    md << "| " << p.name << " | " << p.call << " | " << p.package << " | " << join(d, ", ")
+       << " | " << p.defaults << " |\n";
+  }
+  md << "\n";
 }
 
 }  // namespace
@@ -402,6 +489,10 @@ void write_reports(const Results& res, const std::vector<Aggregate>& aggs, const
         "result and ground-truth face normals, in rad^2; E_v,2 = area-weighted RMS distance of "
         "the result's vertices to the ground-truth surface (Zheng et al. 2011), reported divided by "
         "the ground truth's bounding-box diagonal. Both x 1e-3 as in the paper's Table 1.\n\n";
+  for (const SkippedPeer& sp : res.skipped)
+    md << "**Skipped: peer " << sp.peer << "** (" << sp.runs << " runs): " << sp.reason
+       << ". `scripts/install-deps.sh --with-peers` installs the peers' Debian packages.\n\n";
+  peers_markdown(md, res);
   for (const int ei : res.experiments) {
     const Experiment& e = res.effective[ei];
     bool syn = false, pub = false;
@@ -410,15 +501,29 @@ void write_reports(const Results& res, const std::vector<Aggregate>& aggs, const
     md << "## " << e.title << "\n\n";
     if (!e.note.empty()) md << e.note << "\n\n";
     md << noise_text(e, syn, pub) << "\n\n";
-    std::vector<std::string> ms;
+    // One entry per manifest line: grid values joined again ("k=10,20,40").
+    std::vector<std::string> ms, seen;
     for (const auto& m : e.methods) {
+      if (std::find(seen.begin(), seen.end(), m.group) != seen.end()) continue;
+      seen.push_back(m.group);
+      std::vector<std::pair<std::string, std::vector<std::string>>> values;
+      for (const auto& o : e.methods) {
+        if (o.group != m.group) continue;
+        for (const auto& [k, v] : o.params) {
+          auto it = std::find_if(values.begin(), values.end(), [&](const auto& x) { return x.first == k; });
+          if (it == values.end()) values.push_back({k, {v}});
+          else if (std::find(it->second.begin(), it->second.end(), v) == it->second.end())
+            it->second.push_back(v);
+        }
+      }
       std::vector<std::string> p;
-      for (const auto& [k, v] : m.params) p.push_back(k + "=" + v);
-      ms.push_back(m.label + " = `" + m.method + (p.empty() ? "" : " " + join(p, " ")) + "`");
+      for (const auto& [k, v] : values) p.push_back(k + "=" + join(v, ","));
+      ms.push_back(m.group + " = `" + (m.peer.empty() ? m.method : "peer=" + m.peer) +
+                   (p.empty() ? "" : " " + join(p, " ")) + "`");
     }
-    md << "Methods: " << join(ms, "; ") << ". Parameters not named are the library's defaults "
-       << "(aso preset=auto: cad for CAD meshes, smooth for organic ones); every run's full "
-          "parameter set is in results.json.\n\n";
+    md << "Methods: " << join(ms, "; ") << ". Parameters not named are the defaults: the "
+       << "library's (aso preset=auto: cad for CAD meshes, smooth for organic ones) or the peer's "
+          "own (see Peers); every run's full parameter set is in results.json.\n\n";
     if (e.tune) {
       md << "Tuning: every grid point of each method was run against the ground truth; 'best' is "
             "the point with the lowest mean MSAE over seeds " << seeds_text(e.seeds)

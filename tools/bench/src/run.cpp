@@ -2,6 +2,7 @@
 // experiments), then execute the runs in-process on `jobs` worker threads, largest first.
 #include <omp.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +20,7 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise_bench/bench.h"
+#include "meshdenoise_bench/peers.h"
 #include "meshdenoise_tools/common.h"
 #include "meshdenoise_tools/json.h"
 
@@ -27,8 +29,8 @@ namespace meshdenoise::tools::bench {
 namespace fs = std::filesystem;
 
 bool Case::operator<(const Case& o) const {
-  return std::tie(mesh, published, level, direction, seed) <
-         std::tie(o.mesh, o.published, o.level, o.direction, o.seed);
+  return std::tie(mesh, published, level, direction, fraction, seed) <
+         std::tie(o.mesh, o.published, o.level, o.direction, o.fraction, o.seed);
 }
 
 std::string level_text(const Case& c) { return c.published ? "published" : fmt(c.level, 3); }
@@ -68,13 +70,14 @@ TriMesh procedural(const std::string& token) {
   throw UsageError("mesh '" + token + "': unknown shape (cube, cad_part, icosphere, plane)");
 }
 
-std::string find_clean(const std::string& data, const std::string& name) {
+// data/folder/name.{obj,off,ply,stl}; folder "" for names that carry theirs ("scans/angel").
+std::string find_clean(const std::string& data, const std::string& name, const std::string& folder) {
+  const std::string rel = folder.empty() ? name : folder + "/" + name;
   for (const char* ext : {".obj", ".off", ".ply", ".stl"}) {
-    const fs::path p = fs::path(data) / "clean" / (name + ext);
+    const fs::path p = fs::path(data) / (rel + ext);
     if (fs::exists(p)) return p.string();
   }
-  throw IoError("mesh '" + name + "': no clean/" + name + ".{obj,off,ply,stl} in data folder '" +
-                data + "'");
+  throw IoError("mesh '" + name + "': no " + rel + ".{obj,off,ply,stl} in data folder '" + data + "'");
 }
 
 std::string kind_of(const Manifest& m, const std::string& mesh) {
@@ -88,8 +91,10 @@ std::string kind_of(const Manifest& m, const std::string& mesh) {
 
 // Relative cost of a run, for largest-first scheduling (measured roughly on fandisk).
 double cost(const Run& r, const Results& res) {
-  const std::string& m = res.effective[r.experiment].methods[r.method].method;
-  const double w = m == "aso" ? 1.0 : m == "rhm" ? 1.2 : m == "l0" ? 1.3 : m == "tv" ? 0.3 : 0.1;
+  const MethodSpec& spec = res.effective[r.experiment].methods[r.method];
+  const std::string& m = spec.method;
+  const double w = !spec.peer.empty() ? 0.2
+                   : m == "aso" ? 1.0 : m == "rhm" ? 1.2 : m == "l0" ? 1.3 : m == "tv" ? 0.3 : 0.1;
   return w * static_cast<double>(res.cases[r.case_index].clean->F.rows());
 }
 
@@ -130,6 +135,10 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
     std::shared_ptr<const TriMesh> clean, noisy;
     if (token.rfind("shape:", 0) == 0) {
       clean = std::make_shared<const TriMesh>(procedural(token));
+    } else if (token.rfind("scans/", 0) == 0) {
+      // A raw scan: no ground truth, so the run's metrics are left NaN (sheets only).
+      noisy = std::make_shared<const TriMesh>(read_mesh(find_clean(settings.data_dir, token, "")));
+      clean = noisy;
     } else if (token.rfind("pairs/", 0) == 0) {
       const fs::path dir = fs::path(settings.data_dir) / token;
       clean = std::make_shared<const TriMesh>(read_mesh((dir / "clean.obj").string()));
@@ -137,7 +146,7 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
       if (noisy->V.rows() != clean->V.rows() || noisy->F != clean->F)
         throw MismatchError("pair '" + dir.string() + "': noisy and clean do not share connectivity");
     } else {
-      clean = std::make_shared<const TriMesh>(read_mesh(find_clean(settings.data_dir, token)));
+      clean = std::make_shared<const TriMesh>(read_mesh(find_clean(settings.data_dir, token, "clean")));
     }
     return meshes[token] = {clean, noisy};
   };
@@ -149,13 +158,16 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
       const auto [clean, published] = load(token);
       const std::string kind = kind_of(manifest, token);
       for (const double level : published ? std::vector<double>{NAN} : e.levels)
-        for (const auto& dir : published ? std::vector<std::string>{"published"} : e.directions)
+        for (const auto& dir : published ? std::vector<std::string>{clean == published ? "scan" : "published"}
+                                         : e.directions)
           for (const auto seed : published ? std::vector<std::uint64_t>{0} : e.seeds) {
             Case c;
             c.mesh = token;
             c.published = static_cast<bool>(published);
+            c.truth = clean != published;
             c.level = published ? 0 : level;
             c.direction = dir;
+            c.fraction = published ? 1 : e.fraction;
             c.seed = seed;
             auto it = case_index.find(c);
             if (it == case_index.end()) {
@@ -167,7 +179,7 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
                 NoiseOptions o;
                 o.level = level;
                 o.direction = dir == "random" ? NoiseDirection::Random : NoiseDirection::Normal;
-                o.fraction = 1;
+                o.fraction = c.fraction;
                 o.seed = seed;
                 try {
                   o.validate();
@@ -192,14 +204,44 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
     }
   }
 
+  // Peers that cannot run here are left out, each with one line saying why.
+  auto peer_of = [&](const Run& r) -> const std::string& {
+    return res.effective[r.experiment].methods[r.method].peer;
+  };
+  std::map<std::string, int> skipped;  // peer -> index into res.skipped, -1 when it runs
+  std::erase_if(res.runs, [&](const Run& r) {
+    const std::string& peer = peer_of(r);
+    if (peer.empty()) return false;
+    auto it = skipped.find(peer);
+    if (it == skipped.end()) {
+      const std::string why = peer_missing(peer_info(peer));
+      it = skipped.emplace(peer, why.empty() ? -1 : static_cast<int>(res.skipped.size())).first;
+      if (!why.empty()) {
+        res.skipped.push_back({peer, why, 0});
+        std::fprintf(stderr, "meshdenoise bench: peer %s skipped: %s\n", peer.c_str(), why.c_str());
+      }
+    }
+    if (it->second < 0) return false;
+    ++res.skipped[it->second].runs;
+    return true;
+  });
+  if (res.runs.empty()) throw UsageError("manifest '" + manifest.path + "': every selected run was skipped");
+
   // Options are built up front so that a bad parameter stops the benchmark before it starts.
   std::vector<MethodOptions> options(res.runs.size());
+  std::vector<Params> peer_params(res.runs.size());
   for (std::size_t i = 0; i < res.runs.size(); ++i) {
     const Run& r = res.runs[i];
     const Experiment& e = res.effective[r.experiment];
-    options[i] = build_method(e.methods[r.method], res.cases[r.case_index].kind,
-                              "experiment " + e.name + " method " + e.methods[r.method].label);
+    const std::string context = "experiment " + e.name + " method " + e.methods[r.method].label;
+    if (!peer_of(r).empty())
+      peer_params[i] = peer_parameters(peer_info(peer_of(r)), e.methods[r.method].params, context);
+    else
+      options[i] = build_method(e.methods[r.method], res.cases[r.case_index].kind, context);
   }
+  // Exchange files of the peers in other processes: one folder per input, removed at the end.
+  const fs::path scratch = fs::temp_directory_path() /
+                           ("meshdenoise-bench-" + std::to_string(static_cast<long>(getpid())));
 
   std::vector<int> order(res.runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -218,22 +260,44 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
       const Case& c = res.cases[r.case_index];
       const Experiment& e = res.effective[r.experiment];
       try {
-        const double cpu0 = thread_cpu_seconds();
-        const DenoiseResult out = denoise(*c.noisy, options[order[k]]);
-        r.cpu_seconds = thread_cpu_seconds() - cpu0;
-        r.seconds = out.seconds;
-        r.seconds_normals = out.seconds_normals;
-        r.seconds_vertices = out.seconds_vertices;
-        r.iterations = out.iterations;
-        const NormalError ne = normal_error(out.V, c.clean->V, c.clean->F);
-        const VertexError ve = vertex_error(TriMesh{out.V, c.clean->F}, *c.clean);
-        r.msae = ne.msae;
-        r.mean_angle_deg = ne.mean_angle_deg;
-        r.flipped = ne.flipped;
-        r.ev2 = ve.ev2;
-        r.ev2_bbox = ve.ev2_bbox;
-        r.parameters_json = method_parameters_json(options[order[k]]).str();
-        if (r.keep_result) r.V = out.V;
+        const std::string& peer = e.methods[r.method].peer;
+        Vertices V;
+        if (!peer.empty()) {
+          const PeerInfo& info = peer_info(peer);
+          const double cpu0 = thread_cpu_seconds();
+          PeerRun out = run_peer(info, peer_params[order[k]], *c.noisy,
+                                 (scratch / ("case-" + std::to_string(r.case_index))).string());
+          // CPU time is this thread's, so only meaningful for the in-process (CGAL) peers.
+          r.cpu_seconds = std::string(info.tool) == "cgal" ? thread_cpu_seconds() - cpu0 : 0;
+          r.seconds = out.seconds;
+          JsonObject j;
+          j.add("peer", peer);
+          for (const auto& [key, value] : peer_params[order[k]]) j.add(key, std::stod(value));
+          r.parameters_json = j.str();
+          V = std::move(out.V);
+        } else {
+          const double cpu0 = thread_cpu_seconds();
+          DenoiseResult out = denoise(*c.noisy, options[order[k]]);
+          r.cpu_seconds = thread_cpu_seconds() - cpu0;
+          r.seconds = out.seconds;
+          r.seconds_normals = out.seconds_normals;
+          r.seconds_vertices = out.seconds_vertices;
+          r.iterations = out.iterations;
+          r.parameters_json = method_parameters_json(options[order[k]]).str();
+          V = std::move(out.V);
+        }
+        if (c.truth) {
+          const NormalError ne = normal_error(V, c.clean->V, c.clean->F);
+          const VertexError ve = vertex_error(TriMesh{V, c.clean->F}, *c.clean);
+          r.msae = ne.msae;
+          r.mean_angle_deg = ne.mean_angle_deg;
+          r.flipped = ne.flipped;
+          r.ev2 = ve.ev2;
+          r.ev2_bbox = ve.ev2_bbox;
+        } else {
+          r.msae = r.mean_angle_deg = r.ev2 = r.ev2_bbox = NAN;
+        }
+        if (r.keep_result) r.V = std::move(V);
       } catch (const std::exception& ex) {
         r.error = ex.what();
       }
@@ -255,6 +319,8 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, settings.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
   res.wall_seconds = seconds_since(start);
   return res;
 }

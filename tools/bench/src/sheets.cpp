@@ -75,25 +75,46 @@ std::vector<std::pair<int, std::string>> write_sheets(const Results& res, const 
         const VertexError ve = vertex_error(TriMesh{V, clean.F}, clean);
         return "MSAE " + fmt(ne.msae * 1e3, 3) + "  E_v,2 " + fmt(ve.ev2_bbox * 1e3, 3);
       };
-      cols.push_back({"Noisy input", numbers(c.noisy->V), &c.noisy->V, true});
+      if (c.truth) cols.push_back({"Noisy input", numbers(c.noisy->V), &c.noisy->V, true});
+      else cols.push_back({"Raw scan", "no ground truth", &c.noisy->V, false});
+      // A tune experiment shows each method group's best grid point (lowest MSAE).
+      std::map<int, const Run*> shown;
+      std::vector<std::string> groups;
+      std::map<std::string, int> best_of;
       for (const auto& [mi, r] : by_case[ci]) {
-        const std::string label = e.methods[mi].label;
+        if (!e.tune) {
+          shown[mi] = r;
+          continue;
+        }
+        const std::string& g = e.methods[mi].group;
+        if (!best_of.count(g)) groups.push_back(g), best_of[g] = mi;
+        const Run* b = by_case[ci][best_of[g]];
+        if (r->error.empty() && (!b->error.empty() || r->msae < b->msae)) best_of[g] = mi;
+      }
+      for (const auto& g : groups) shown[best_of[g]] = by_case[ci][best_of[g]];
+      for (const auto& [mi, r] : shown) {
+        const std::string label = e.tune ? e.methods[mi].group + " tuned" : e.methods[mi].label;
         if (!r->error.empty() || r->V.rows() == 0) {
           cols.push_back({label, "failed", nullptr, false});
+          continue;
+        }
+        if (!c.truth) {
+          cols.push_back({label, fmt(r->seconds, 3) + " s", &r->V, false});
           continue;
         }
         cols.push_back({label, "MSAE " + fmt(r->msae * 1e3, 3) + "  E_v,2 " + fmt(r->ev2_bbox * 1e3, 3),
                         &r->V, true});
       }
-      cols.push_back({"Ground truth", "clean mesh", &clean.V, false});
+      if (c.truth) cols.push_back({"Ground truth", "clean mesh", &clean.V, false});
 
       const FrameBox frame = frame_of(clean.V, clean.F);
       const int title_h = 64, header_h = 46;
       const int W = static_cast<int>(cols.size()) * (panel + kGap) + kGap;
-      const int H = title_h + header_h + 3 * (panel + kGap) + kGap;
+      const int H = title_h + header_h + (c.truth ? 3 : 2) * (panel + kGap) + kGap;
       Image sheet(W, H);
       const std::string where =
-          c.published ? "published noisy mesh"
+          !c.truth ? "raw scan, no ground truth"
+          : c.published ? "published noisy mesh"
                       : "Gaussian noise " + fmt(c.level, 3) + " x mean edge length along " +
                             (c.direction == "random" ? "random directions" : "vertex normals") +
                             ", seed " + std::to_string(c.seed);
@@ -102,9 +123,12 @@ std::vector<std::pair<int, std::string>> write_sheets(const Results& res, const 
                     std::to_string(clean.V.rows()) + " V, " + std::to_string(clean.F.rows()) +
                     " F), " + where, 20, true);
       fitted_text(sheet, kGap + 4, 52, W - 2 * kGap - 8,
-                  "Rows: full view (red box: detail region), zoomed detail, per-face normal "
-                  "error. Numbers: MSAE x 1e-3 rad\u00b2 and E_v,2 / bbox diagonal x 1e-3 of the "
-                  "run shown.", 15, false, kDarkGrey);
+                  c.truth ? "Rows: full view (red box: detail region), zoomed detail, per-face normal "
+                            "error. Numbers: MSAE x 1e-3 rad\u00b2 and E_v,2 / bbox diagonal x 1e-3 of the "
+                            "run shown."
+                          : "Rows: full view (red box: detail region), zoomed detail. No ground truth: "
+                            "look, do not score. Numbers: seconds of the run shown.",
+                  15, false, kDarkGrey);
 
       RenderOptions ro;
       ro.width = ro.height = panel;
@@ -141,7 +165,7 @@ std::vector<std::pair<int, std::string>> write_sheets(const Results& res, const 
         }
       }
       std::string name = e.name + "-" + mesh_base_name(c.mesh);
-      if (c.published) name += "-published";
+      if (c.published) name += c.truth ? "-published" : "-scan";
       if (!c.published && e.levels.size() > 1) name += "-k" + fmt(c.level, 3);
       if (!c.published && e.directions.size() > 1) name += "-" + c.direction;
       const std::string rel = "sheets/" + file_safe(name) + ".png";

@@ -28,7 +28,8 @@ using Params = std::vector<std::pair<std::string, std::string>>;  // key=value i
 struct MethodSpec {
   std::string label;  ///< column/row label: the manifest label, plus "key=value" of grid points
   std::string group;  ///< the manifest label (tuning groups grid points by it)
-  std::string method; ///< library name: aso, bnf-local, bnf-global, tv, l0, rhm
+  std::string method; ///< library name: aso, bnf-local, bnf-global, tv, l0, rhm; or the peer's
+  std::string peer;   ///< non-empty for `peer=NAME` (meshdenoise_bench/peers.h): method = peer name
   Params params;      ///< all parameters, grid values substituted
   std::string grid;   ///< "alpha=2 sigma=0.6" for grid points, empty for the base method
   /// The base of a grid line (its single-valued parameters only): run by tune experiments as
@@ -49,6 +50,7 @@ struct Experiment {
   std::vector<double> levels{0.2};
   std::vector<std::string> directions{"normal"};
   std::vector<std::uint64_t> seeds{1};
+  double fraction = 1;  ///< of the vertices displaced (NoiseOptions::fraction): < 1 is impulsive
   std::vector<MethodSpec> methods;
   std::vector<Dim> rows{Dim::Mesh}, columns{Dim::Method};
   std::map<std::pair<std::string, std::string>, PaperValue> paper;  ///< (row key, column key)
@@ -77,7 +79,7 @@ struct Manifest {
 /// Parses a manifest. Throws UsageError naming file, line and problem.
 Manifest read_manifest(const std::string& path);
 
-/// "block" for "block", "pairs/block-0.4" and "shape:cube:8" -> "cube".
+/// "block" for "block", "pairs/block-0.4" and "scans/block"; "shape:cube:8" -> "cube".
 std::string mesh_base_name(const std::string& mesh);
 /// Options of a method spec on a mesh of that kind ("cad" or "smooth": aso preset=auto).
 /// Throws UsageError for unknown keys or values (context names the manifest line).
@@ -86,12 +88,15 @@ MethodOptions build_method(const MethodSpec& spec, const std::string& kind,
 
 // ------------------------------------------------------------------------------------ running
 
-/// A noisy input: mesh x level x direction x seed, or a published pair (level NaN, seed 0).
+/// A noisy input: mesh x level x direction x seed, or a published pair (level NaN, seed 0), or a
+/// raw scan without ground truth (clean == noisy, truth false).
 struct Case {
   std::string mesh;  ///< manifest token
   bool published = false;
   double level = 0;
   std::string direction;  ///< "normal", "random" or "published"
+  double fraction = 1;    ///< of the vertices displaced (1: Gaussian noise on all)
+  bool truth = true;      ///< false for a raw scan ("scans/NAME", direction "scan"): no metrics
   std::uint64_t seed = 0;
   std::shared_ptr<const TriMesh> clean, noisy;
   std::string kind;  ///< cad / smooth
@@ -125,6 +130,12 @@ struct RunSettings {
   std::vector<std::string> only;  ///< experiment names; empty = all
 };
 
+/// A peer left out because it cannot run here (peer_missing), with the reason.
+struct SkippedPeer {
+  std::string peer, reason;
+  int runs = 0;  ///< runs not made
+};
+
 struct Results {
   const Manifest* manifest = nullptr;
   RunSettings settings;
@@ -132,6 +143,7 @@ struct Results {
   std::vector<Experiment> effective;  ///< experiments with --quick overrides applied (all)
   std::vector<Case> cases;
   std::vector<Run> runs;
+  std::vector<SkippedPeer> skipped;
   double wall_seconds = 0;
 };
 
