@@ -95,7 +95,10 @@ Command register_bench(CLI::App& parent) {
       "  meshdenoise bench tools/bench/manifests/table1.txt --quick -o /tmp/quick\n"
       "  meshdenoise bench tools/bench/manifests/studies.txt --only alpha -o /tmp/alpha\n"
       "Timings are the wall time of each denoise() call, by default one run at a time on one\n"
-      "thread (--jobs 1 --threads 1); with --jobs 2 two runs share the cores and the report says so.");
+      "thread (--jobs 1 --threads 1); with --jobs 2 two runs share the cores and the report says so.\n"
+      "Manifest lines 'method LABEL peer=NAME ...' run CGAL, Open3D, VTK or MeshLab filters beside\n"
+      "ours (tools/bench/manifests/peers.txt); a peer whose package is missing is skipped with a line\n"
+      "saying why (scripts/install-deps.sh --with-peers installs them).");
 
   auto run = [a]() -> int {
     const bench::Manifest manifest = bench::read_manifest(a->manifest);

@@ -188,8 +188,9 @@ TEST_F(Peers, CgalRunnersKeepConnectivityAndSmooth) {
                meshdenoise::InvalidParameterError);
 }
 
-// A driver that answers "ok" but writes the faces back in another order: the runner must refuse.
-TEST_F(Peers, ProcessRunnerRejectsChangedFaces) {
+// A fake driver: for open3d-simple it writes the faces back in another order (the runner must
+// refuse), for open3d-taubin the input unchanged with fixed times (the runner must pass them on).
+TEST_F(Peers, ProcessRunnerChecksFacesAndReadsTimes) {
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
   write("peer_driver.py",
         "import sys\n"
@@ -201,9 +202,9 @@ TEST_F(Peers, ProcessRunnerRejectsChangedFaces) {
         "    nv = int([l for l in head.split(b'\\n') if l.startswith(b'element vertex')][0].split()[2])\n"
         "    faces = body[nv * 24:]\n"
         "    rec = [faces[i:i + 13] for i in range(0, len(faces), 13)]\n"
-        "    rec[0], rec[1] = rec[1], rec[0]\n"
+        "    if peer == 'open3d-simple': rec[0], rec[1] = rec[1], rec[0]\n"
         "    open(dst, 'wb').write(head + b'end_header\\n' + body[:nv * 24] + b''.join(rec))\n"
-        "    print('ok 0.5', flush=True)\n");
+        "    print('ok 0.5 0.4', flush=True)\n");
   setenv("MESHDENOISE_PEERS_DIR", dir_.c_str(), 1);
   const bench::PeerInfo& p = bench::peer_info("open3d-simple");
   ASSERT_EQ(bench::peer_missing(p), "");
@@ -215,6 +216,12 @@ TEST_F(Peers, ProcessRunnerRejectsChangedFaces) {
     EXPECT_EQ(std::string(e.what()),
               "peer open3d-simple: face 0 differs from the input's (vertex order or connectivity changed)");
   }
+  const bench::PeerInfo& t = bench::peer_info("open3d-taubin");
+  const bench::PeerRun r = bench::run_peer(t, bench::peer_parameters(t, {}, "t"), noisy, (dir_ / "scratch").string());
+  EXPECT_EQ(r.V, noisy.V);  // binary PLY keeps doubles exactly
+  EXPECT_EQ(r.F, noisy.F);
+  EXPECT_EQ(r.seconds, 0.5);
+  EXPECT_EQ(r.cpu_seconds, 0.4);
 }
 
 TEST_F(Peers, MissingPeersAreSkippedWithAReason) {
@@ -246,6 +253,31 @@ TEST_F(Peers, MissingPeersAreSkippedWithAReason) {
                      "'/nonexistent/python3' does not exist"),
             std::string::npos)
       << err;
+}
+
+// A tune experiment with peers: the report puts defaults beside the best point, flags a best
+// point on the edge of its grid (a two-value grid always has its best there) but not one at the
+// end of the peer's own range, and lists the peer table.
+TEST_F(Peers, TuneReportFlagsGridEdges) {
+  const bench::Manifest m = bench::read_manifest(write("m.txt",
+      "experiment t\nkind tune\nmeshes shape:cube:4\n"
+      "method BF peer=cgal-bilateral k=4,8 iterations=1\n"
+      "method SS peer=cgal-smooth-shape time=1e-3 iterations=1,1000\n"
+      "method A aso\n"));
+  bench::RunSettings s;
+  s.progress = false;
+  s.sheets = false;
+  const bench::Results r = bench::run_benchmark(m, s);
+  ASSERT_EQ(r.runs.size(), 7u);
+  bench::write_reports(r, bench::aggregate(r), (dir_ / "out").string(), "test", {});
+  std::ifstream in(dir_ / "out" / "README.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("(on the grid's edge: k="), std::string::npos) << md;
+  // 1 and 1000 are the ends of smooth-shape's own iteration range: no edge, whichever wins.
+  EXPECT_EQ(md.find("(on the grid's edge: iterations="), std::string::npos) << md;
+  EXPECT_NE(md.find("| cgal-bilateral | CGAL::bilateral_smooth_point_set"), std::string::npos) << md;
+  EXPECT_NE(md.find("ASO CPU s / CPU s"), std::string::npos) << md;
+  EXPECT_NE(md.find("BF = `peer=cgal-bilateral k=4,8 iterations=1`"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -5,13 +5,17 @@
     peer_driver.py serve open3d|vtk     one request per stdin line, one answer per stdout line
 
 A request is tab-separated: PEER, input PLY, output PLY, then key=value parameters (the full list,
-from the harness's peer table: no defaults live here). The answer is "ok SECONDS" or
-"error MESSAGE". SECONDS is time.perf_counter() around the filter call alone; reading, writing,
-building the library's mesh object and the imports are outside it. The module is imported once
-per process, which serves every run of one bench worker thread.
+from the harness's peer table: no defaults live here). The answer is "ok SECONDS CPU_SECONDS" or
+"error MESSAGE": time.perf_counter() and time.process_time() around the filter call alone;
+reading, writing, building the library's mesh object and the imports are outside it. The module
+is imported once per process, which serves every run of one bench worker thread. One OpenMP
+thread, like the harness's own runs.
 """
+import os
 import sys
 import time
+
+os.environ["OMP_NUM_THREADS"] = "1"
 
 import numpy as np
 
@@ -89,7 +93,7 @@ def load(tool):
 def run_open3d(o3d, peer, V, F, p):
     mesh = o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(V), o3d.utility.Vector3iVector(F))
     iterations = int(p["iterations"])
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if peer == "open3d-taubin":
         out = mesh.filter_smooth_taubin(number_of_iterations=iterations,
                                         lambda_filter=p["lambda"], mu=p["mu"])
@@ -100,7 +104,7 @@ def run_open3d(o3d, peer, V, F, p):
         out = mesh.filter_smooth_simple(number_of_iterations=iterations)
     else:
         raise ValueError(f"unknown peer {peer}")
-    seconds = time.perf_counter() - t0
+    seconds = (time.perf_counter() - t0, time.process_time() - c0)
     return np.asarray(out.vertices), np.asarray(out.triangles), seconds
 
 
@@ -125,9 +129,9 @@ def run_vtk(mods, peer, V, F, p):
         f.SetEdgeAngle(p["edge-angle"])
     elif peer != "vtk-sinc":
         raise ValueError(f"unknown peer {peer}")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     f.Update()
-    seconds = time.perf_counter() - t0
+    seconds = (time.perf_counter() - t0, time.process_time() - c0)
     out = f.GetOutput()
     Vo = nps.vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64)
     polys = out.GetPolys()
@@ -152,7 +156,7 @@ def serve(tool):
             run = run_open3d if tool == "open3d" else run_vtk
             Vo, Fo, seconds = run(mod, peer, V, F, p)
             write_ply(dst, Vo, Fo)
-            answer = "ok %.9g" % seconds
+            answer = "ok %.9g %.9g" % seconds
         except Exception as e:  # the harness reports it as the run's error
             answer = "error " + (" ".join(str(e).split()) or type(e).__name__)
         sys.stdout.write(answer + "\n")

@@ -8,6 +8,8 @@
 #include <CGAL/bilateral_smooth_point_set.h>
 #include <CGAL/property_map.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <utility>
 #include <vector>
@@ -26,6 +28,12 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double thread_cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // Area-weighted vertex normals of the current positions: "face-based normals".
@@ -58,12 +66,14 @@ PeerRun bilateral(const Params& p, const TriMesh& noisy) {
   for (int it = 0; it < iterations; ++it) {
     face_based_normals(points, noisy.F);
     const auto t0 = Clock::now();
+    const double c0 = thread_cpu();
     CGAL::bilateral_smooth_point_set<CGAL::Sequential_tag>(
         points, k,
         CGAL::parameters::point_map(CGAL::First_of_pair_property_map<std::pair<Point, Vector>>())
             .normal_map(CGAL::Second_of_pair_property_map<std::pair<Point, Vector>>())
             .sharpness_angle(sharpness));
     out.seconds += since(t0);
+    out.cpu_seconds += thread_cpu() - c0;
   }
   out.V.resize(noisy.V.rows(), 3);
   for (Eigen::Index i = 0; i < noisy.V.rows(); ++i)
@@ -89,12 +99,14 @@ PeerRun smooth_shape(const Params& p, const TriMesh& noisy) {
   auto fixed = mesh.add_property_map<VI, bool>("v:fixed", false).first;
   for (VI v : mesh.vertices()) fixed[v] = mesh.is_border(v);
   const auto t0 = Clock::now();
+  const double c0 = thread_cpu();
   CGAL::Polygon_mesh_processing::smooth_shape(
       mesh, peer_value(p, "time"),
       CGAL::parameters::number_of_iterations(static_cast<unsigned>(peer_value(p, "iterations")))
           .vertex_is_constrained_map(fixed));
   PeerRun out;
   out.seconds = since(t0);
+  out.cpu_seconds = thread_cpu() - c0;
   out.V.resize(noisy.V.rows(), 3);
   for (Eigen::Index i = 0; i < noisy.V.rows(); ++i) {
     const Point& q = mesh.point(VI(static_cast<Mesh::size_type>(i)));

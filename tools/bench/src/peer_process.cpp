@@ -4,6 +4,7 @@
 // runs of the same input (cached in the input's scratch folder). Exchange files are binary PLY.
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,10 +52,16 @@ pid_t spawn(const std::vector<std::string>& argv, int in, int out, int err) {
   return pid;
 }
 
-int wait_for(pid_t pid) {
+// Waits for pid; cpu (optional) receives the user + system seconds of it and its waited-for
+// descendants.
+int wait_for(pid_t pid, double* cpu = nullptr) {
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  rusage ru{};
+  while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
   }
+  if (cpu)
+    *cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
@@ -138,25 +145,32 @@ PeerRun run_python(const PeerInfo& peer, const Params& parameters, const TriMesh
     throw Error("peer " + std::string(peer.name) + ": " +
                 (answer.rfind("error ", 0) == 0 ? answer.substr(6) : answer));
   PeerRun r = read_result(out);
-  r.seconds = std::stod(answer.substr(3));
+  std::istringstream times(answer.substr(3));
+  if (!(times >> r.seconds >> r.cpu_seconds))
+    throw Error("peer " + std::string(peer.name) + ": bad answer '" + answer + "'");
   return r;
 }
 
-// One meshlabserver run; returns its wall time. Throws Error naming the log on failure.
-double meshlabserver(const std::string& in, const std::string& out, const std::string& script,
-                     const std::string& log) {
+struct Times {
+  double wall = 0, cpu = 0;
+};
+
+// One meshlabserver run: its wall and CPU time. Throws Error naming the log on failure.
+Times meshlabserver(const std::string& in, const std::string& out, const std::string& script,
+                    const std::string& log) {
   std::vector<std::string> argv = {"xvfb-run", "-a", "meshlabserver", "-i", in, "-o", out};
   if (!script.empty()) argv.insert(argv.end(), {"-s", script});
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError("cannot write '" + log + "'");
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = spawn(argv, -1, fd, fd);
-  const int rc = wait_for(pid);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Times t;
+  const int rc = wait_for(pid, &t.cpu);
+  t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   close(fd);
   if (rc != 0 || !fs::exists(out))
     throw Error("meshlabserver failed (exit " + std::to_string(rc) + "), log '" + log + "'");
-  return seconds;
+  return t;
 }
 
 PeerRun run_meshlab(const PeerInfo& peer, const Params& parameters, const TriMesh& noisy,
@@ -171,16 +185,17 @@ PeerRun run_meshlab(const PeerInfo& peer, const Params& parameters, const TriMes
   const std::string log = (dir / ("meshlab-" + tag + ".log")).string();
 
   const fs::path baseline_file = dir / "meshlab-baseline.txt";
-  double baseline = -1;
-  if (std::ifstream b(baseline_file); b) b >> baseline;
-  if (!(baseline >= 0)) {
+  Times baseline{-1, -1};
+  if (std::ifstream b(baseline_file); b) b >> baseline.wall >> baseline.cpu;
+  if (!(baseline.wall >= 0 && baseline.cpu >= 0)) {
     for (int i = 0; i < 3; ++i) {
       const std::string copy = (dir / ("baseline-" + tag + ".ply")).string();
-      const double s = meshlabserver(in, copy, "", log);
+      const Times s = meshlabserver(in, copy, "", log);
       fs::remove(copy);
-      baseline = i == 0 ? s : std::min(baseline, s);
+      baseline.wall = i == 0 ? s.wall : std::min(baseline.wall, s.wall);
+      baseline.cpu = i == 0 ? s.cpu : std::min(baseline.cpu, s.cpu);
     }
-    std::ofstream(baseline_file) << fmt(baseline, 17) << "\n";
+    std::ofstream(baseline_file) << fmt(baseline.wall, 17) << " " << fmt(baseline.cpu, 17) << "\n";
   }
 
   const bool twostep = std::string(peer.name) == "meshlab-twostep";
@@ -195,9 +210,10 @@ PeerRun run_meshlab(const PeerInfo& peer, const Params& parameters, const TriMes
   const std::string script = (dir / ("meshlab-" + tag + ".mlx")).string();
   std::ofstream(script) << mlx.str();
   const std::string out = (dir / ("out-" + tag + ".ply")).string();
-  const double total = meshlabserver(in, out, script, log);
+  const Times total = meshlabserver(in, out, script, log);
   PeerRun r = read_result(out);
-  r.seconds = std::max(0.0, total - baseline);
+  r.seconds = std::max(0.0, total.wall - baseline.wall);
+  r.cpu_seconds = std::max(0.0, total.cpu - baseline.cpu);
   std::error_code ec;
   fs::remove(script, ec);
   fs::remove(log, ec);

@@ -245,8 +245,30 @@ void details_markdown(std::ostream& md, const Experiment& e, int ei,
   md << "\n</details>\n\n";
 }
 
+// A group's base run (its defaults), its best run (lowest mean MSAE; a grid point wins a tie with
+// the base, so that a base equal to a grid point is reported as that point) and its run count.
+struct Best {
+  const Aggregate *base = nullptr, *best = nullptr;
+  int points = 0;
+};
+Best base_and_best(const Experiment& e, const std::vector<const Aggregate*>& runs, const std::string& g) {
+  Best b;
+  for (const Aggregate* a : runs) {
+    const MethodSpec& m = e.methods[a->method];
+    if (m.group != g) continue;
+    ++b.points;
+    if (m.grid.empty()) b.base = a;
+    if (a->msae.n == 0) continue;
+    if (!b.best || a->msae.mean < b.best->msae.mean ||
+        (a->msae.mean == b.best->msae.mean && !m.grid.empty()))
+      b.best = a;
+  }
+  return b;
+}
+
 // The grid keys whose value in `m` is the smallest or largest of its group's grid: a best point
-// there may not be the optimum.
+// there may not be the optimum. A peer's value at the end of the peer's own range is not an edge
+// (the grid cannot go further).
 std::vector<std::string> grid_edges(const Experiment& e, const MethodSpec& m) {
   std::vector<std::string> out;
   if (m.grid.empty()) return out;
@@ -266,6 +288,9 @@ std::vector<std::string> grid_edges(const Experiment& e, const MethodSpec& m) {
     if (values.size() < 2) continue;
     char* end = nullptr;
     const double x = std::strtod(value.c_str(), &end);
+    if (!m.peer.empty())
+      for (const PeerParameter& q : peer_info(m.peer).parameters)
+        if (key == q.name && (x == q.min || x == q.max)) lo = -INFINITY, hi = INFINITY;
     if (end && *end == '\0' && (x == lo || x == hi)) out.push_back(key + "=" + value);
   }
   return out;
@@ -275,7 +300,7 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
                    const std::vector<Aggregate>& aggs) {
   md << "| mesh (V, F) | method | defaults: MSAE x 1e-3, mean angle, E_v,2/bbox x 1e-3; s | "
         "tuned: MSAE x 1e-3, mean angle, E_v,2/bbox x 1e-3; s | best parameters | grid points | "
-        "ASO s / s (defaults, tuned) |\n"
+        "ASO CPU s / CPU s (defaults, tuned) |\n"
      << "|---|---|---|---|---|---|---|\n";
   // Group by case (mesh, level, direction) and method group, in manifest order.
   std::vector<std::string> groups;
@@ -293,13 +318,8 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
     // ASO's defaults and tuned runs of this case: the time ratio's numerator.
     const Aggregate *aso_base = nullptr, *aso_best = nullptr;
     for (const auto& g : groups) {
-      const Aggregate *base = nullptr, *best = nullptr;
-      for (const Aggregate* a : by_case[k]) {
-        const MethodSpec& m = e.methods[a->method];
-        if (m.group != g) continue;
-        if (m.grid.empty()) base = a;
-        if (a->msae.n > 0 && (!best || a->msae.mean < best->msae.mean)) best = a;
-      }
+      const auto [base, best, points] = base_and_best(e, by_case[k], g);
+      (void)points;
       if (base && e.methods[base->method].method == "aso" && e.methods[base->method].peer.empty()) {
         aso_base = base;
         aso_best = best;
@@ -307,15 +327,7 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
       }
     }
     for (const auto& g : groups) {
-      const Aggregate *base = nullptr, *best = nullptr;
-      int points = 0;
-      for (const Aggregate* a : by_case[k]) {
-        const MethodSpec& m = e.methods[a->method];
-        if (m.group != g) continue;
-        ++points;
-        if (m.grid.empty()) base = a;
-        if (a->msae.n > 0 && (!best || a->msae.mean < best->msae.mean)) best = a;
-      }
+      const auto [base, best, points] = base_and_best(e, by_case[k], g);
       if (points == 0) continue;
       const Aggregate* any = base ? base : best;
       if (!any) continue;
@@ -331,9 +343,10 @@ void tune_markdown(std::ostream& md, const Experiment& e, int ei,
         if (!edges.empty()) params += " (on the grid's edge: " + join(edges, ", ") + ")";
       }
       auto ratio = [](const Aggregate* num, const Aggregate* den) {
-        if (!num || !den || num->seconds.n == 0 || den->seconds.n == 0 || den->seconds.mean <= 0)
+        if (!num || !den || num->cpu_seconds.n == 0 || den->cpu_seconds.n == 0 ||
+            den->cpu_seconds.mean <= 0)
           return std::string("-");
-        return sig(num->seconds.mean / den->seconds.mean);
+        return sig(num->cpu_seconds.mean / den->cpu_seconds.mean);
       };
       md << "| " << mesh_label(*any) << (any->published ? "" : ", k = " + fmt(any->level, 3) + " " + any->direction)
          << " | " << g << " | " << numbers(base) << " | " << (best ? "**" + numbers(best) + "**" : "-")
@@ -359,7 +372,9 @@ void peers_markdown(std::ostream& md, const Results& res) {
         "Open3D and VTK in a long-lived Python driver (imports once), time.perf_counter around "
         "the filter call; MeshLab: wall time of `xvfb-run meshlabserver` with the filter minus "
         "the fastest of three runs loading and saving the same mesh without it (meshlabserver "
-        "reports no per-filter time, so these are the least precise, about ±0.05 s).\n\n"
+        "reports no per-filter time, so these are the least precise, about ±0.05 s). CPU seconds "
+        "(results.csv, the time ratios): the same spans in CPU time (MeshLab: its process tree's "
+        "rusage minus the baseline's), which waits less on a loaded machine than wall time.\n\n"
      << "| peer | call | Debian package | defaults | where the defaults come from |\n"
      << "|---|---|---|---|---|\n";
   for (const auto& name : used) {
@@ -508,7 +523,7 @@ void write_reports(const Results& res, const std::vector<Aggregate>& aggs, const
       seen.push_back(m.group);
       std::vector<std::pair<std::string, std::vector<std::string>>> values;
       for (const auto& o : e.methods) {
-        if (o.group != m.group) continue;
+        if (o.group != m.group || o.implicit_base) continue;  // grid points hold every key, in order
         for (const auto& [k, v] : o.params) {
           auto it = std::find_if(values.begin(), values.end(), [&](const auto& x) { return x.first == k; });
           if (it == values.end()) values.push_back({k, {v}});

@@ -264,11 +264,9 @@ Results run_benchmark(const Manifest& manifest, const RunSettings& settings) {
         Vertices V;
         if (!peer.empty()) {
           const PeerInfo& info = peer_info(peer);
-          const double cpu0 = thread_cpu_seconds();
           PeerRun out = run_peer(info, peer_params[order[k]], *c.noisy,
                                  (scratch / ("case-" + std::to_string(r.case_index))).string());
-          // CPU time is this thread's, so only meaningful for the in-process (CGAL) peers.
-          r.cpu_seconds = std::string(info.tool) == "cgal" ? thread_cpu_seconds() - cpu0 : 0;
+          r.cpu_seconds = out.cpu_seconds;  // the filter call's, as the peer's runner measured it
           r.seconds = out.seconds;
           JsonObject j;
           j.add("peer", peer);

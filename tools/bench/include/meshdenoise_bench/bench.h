@@ -115,7 +115,8 @@ struct Run {
   int flipped = 0, iterations = 0;
   double seconds = 0, seconds_normals = 0, seconds_vertices = 0;
   double cpu_seconds = 0;  ///< CPU time of the worker thread during denoise() (all of the
-                           ///< run's work when threads = 1; less than seconds when it waited)
+                           ///< run's work when threads = 1; less than seconds when it waited);
+                           ///< for a peer, the CPU time of its filter call (PeerRun)
   std::string parameters_json;  ///< method_parameters_json of the options actually used
   Vertices V;                   ///< when keep_result
 };

@@ -11,7 +11,8 @@
 //   thread (imports once); the driver times the filter call with time.perf_counter and reports it.
 // - meshlab-*: meshlabserver under xvfb-run (one process per run, binary PLY in and out); its
 //   seconds are the wall time of that process minus the fastest of three runs that load and save
-//   the same mesh without a filter (meshlabserver reports no per-filter time).
+//   the same mesh without a filter (meshlabserver reports no per-filter time); likewise its CPU
+//   time (rusage of the process tree).
 #pragma once
 
 #include <string>
@@ -65,6 +66,8 @@ struct PeerRun {
   Vertices V;            ///< #V x 3, the filtered positions in input order
   Faces F;               ///< #F x 3, the faces as the peer gave them back (checked)
   double seconds = 0;    ///< the filter call only (see the header comment)
+  double cpu_seconds = 0;  ///< CPU time of the same span (for MeshLab: of the process tree,
+                           ///< minus the baseline's), robust where the wall time waits on load
 };
 
 /// Runs the peer on `noisy` with the full parameter list from peer_parameters(). `scratch` is a
