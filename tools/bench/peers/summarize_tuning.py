@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""One table of the peers manifest's tuning: per case and method, the defaults beside the best
+point over all tuning passes (docs/results/peers/{.,extend,extend3}/summary.csv and results.csv).
+
+    summarize_tuning.py docs/results/peers > docs/results/peers/tuned-summary.md
+"""
+import collections
+import csv
+import os
+import sys
+
+# report folder -> {experiment: the case it tunes}
+PASSES = [(".", {"tuned": "tuned", "tuned-block": "tuned-block", "impulsive": "impulsive"}),
+          ("extend", {"extend": "tuned", "extend-block": "tuned-block"}),
+          ("extend3", {"extend3": "tuned", "extend3-block": "tuned-block", "extend3-impulsive": "impulsive"})]
+
+
+def main(root):
+    points, base, cpu = collections.defaultdict(list), {}, {}
+    for n, (sub, exps) in enumerate(PASSES):
+        d = os.path.join(root, sub)
+        for r in csv.DictReader(open(os.path.join(d, "results.csv"))):
+            cpu[(n, r["experiment"], r["label"])] = float(r["cpu_seconds"])
+        for r in csv.DictReader(open(os.path.join(d, "summary.csv"))):
+            if r["experiment"] not in exps or r["msae_mean"] in ("", "null"):
+                continue
+            group = r["label"].split(" ")[0]
+            for suffix in ("-grid", "-ext3", "-ext"):
+                group = group.replace(suffix, "")
+            key = (exps[r["experiment"]], r["mesh"], "%g" % round(float(r["level"]), 3), group)
+            entry = (float(r["msae_mean"]), n, r, cpu[(n, r["experiment"], r["label"])])
+            if " " in r["label"]:
+                points[key].append(entry)
+            elif n == 0:
+                base[key] = entry
+
+    def cell(e):
+        r = e[2]
+        return "%.3g | %.3g | %.3g (%.2g)" % (float(r["msae_mean"]) * 1e3,
+                                             float(r["ev2_bbox_mean"]) * 1e3,
+                                             float(r["seconds_mean"]), e[3])
+
+    print("# Tuning, all passes: defaults beside the best grid point\n")
+    print("Made by `tools/bench/peers/summarize_tuning.py docs/results/peers` from the reports of this "
+          "folder. MSAE x 1e-3 rad^2, E_v,2 / bounding-box diagonal x 1e-3, wall seconds (CPU "
+          "seconds) of the filter call; seed 1; 'pass' is the tuning pass (1: README.md, 2: "
+          "extend/, 3: extend3/) whose grid point won.\n")
+    print("| case | method | defaults: MSAE | E_v,2 | s (CPU s) | tuned: MSAE | E_v,2 | s (CPU s) | "
+          "tuned parameters (pass) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for key in base:
+        if key not in points:
+            continue
+        best = min(points[key], key=lambda e: e[0])
+        name = {"tuned": "%s %s" % (key[1], key[2]), "tuned-block": "block 0.4",
+                "impulsive": "fandisk impulsive (10%, 1.0)"}[key[0]]
+        params = best[2]["label"].split(" ", 1)[1]
+        print("| %s | %s | %s | %s | %s (%d) |" % (name, key[3], cell(base[key]), cell(best), params,
+                                                   best[1] + 1))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "docs/results/peers")
