@@ -72,7 +72,7 @@ title My bench
 cad cube block
 smooth bunny
 max-error 15
-method A aso preset=auto   # trailing comment
+method A aso preset=kind   # trailing comment
 method B bnf-local sigma-s=0.3
 
 experiment first
@@ -115,7 +115,7 @@ method C tv
   EXPECT_EQ(labels(a), (std::vector<std::string>{"B", "A"}));
   EXPECT_EQ(a.methods[0].method, "bnf-local");
   EXPECT_EQ(a.methods[0].params, (bench::Params{{"sigma-s", "0.3"}}));
-  EXPECT_EQ(a.methods[1].params, (bench::Params{{"preset", "auto"}}));
+  EXPECT_EQ(a.methods[1].params, (bench::Params{{"preset", "kind"}}));
   EXPECT_EQ(a.rows, (std::vector<Dim>{Dim::Mesh, Dim::Level}));
   EXPECT_EQ(a.columns, (std::vector<Dim>{Dim::Method, Dim::Direction}));
   EXPECT_TRUE(a.sheets);
@@ -250,7 +250,7 @@ TEST_F(Harness, ErrorsNameFileLineAndProblem) {
       {exp + "method X tv alpha=abc\n", bad() + " line 3: tv: alpha = 'abc' is not a number"},
       {exp + "method X tv iterations=2.5\n", bad() + " line 3: tv: iterations = 2.5 is not an integer"},
       {exp + "method X tv alpha\n", bad() + " line 3: parameter 'alpha' is not key=value"},
-      {exp + "method X aso preset=sharp\n", bad() + " line 3: preset 'sharp' is not cad, smooth or auto"},
+      {exp + "method X aso preset=sharp\n", bad() + " line 3: preset 'sharp' is not cad, smooth or kind"},
       {exp + "methods ASO\n", bad() + " line 3: no global method labelled 'ASO'"},
       {exp + "seeds x\n", bad() + " line 3: seeds: 'x' is not a number"},
       {exp + "directions sideways\n", bad() + " line 3: direction 'sideways' is not normal or random"},
@@ -301,14 +301,14 @@ bench::MethodSpec spec(const std::string& method, bench::Params params) {
   return s;
 }
 
-// What the manifests rely on: preset=auto by mesh kind, explicit keys over the preset, shared
+// What the manifests rely on: preset=kind by mesh kind, explicit keys over the preset, shared
 // vertex-* keys, booleans; errors carry the given context.
 TEST(BuildMethod, MapsKeysOntoTheOptionsStructs) {
   using namespace meshdenoise;
   const AsoOptions cad = AsoOptions::preset("cad"), smooth = AsoOptions::preset("smooth");
   auto aso = [](const MethodOptions& o) { return std::get<AsoOptions>(o); };
 
-  AsoOptions o = aso(bench::build_method(spec("aso", {{"preset", "auto"}}), "smooth", "ctx"));
+  AsoOptions o = aso(bench::build_method(spec("aso", {{"preset", "kind"}}), "smooth", "ctx"));
   EXPECT_EQ(o.alpha, smooth.alpha);
   EXPECT_EQ(o.sigma, smooth.sigma);
   o = aso(bench::build_method(spec("aso", {}), "cad", "ctx"));
