@@ -14,6 +14,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/vertex_update.h"
 #include "reorder.h"
+#include "vertex_update_detail.h"
 
 namespace meshdenoise {
 namespace {
@@ -175,7 +176,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       change += A[f] * (filtered[f] - N[f]).squaredNorm();
       area_sum += A[f];
     }
-    V = update_vertices(V, F, topo, targets, sun).V;
+    V = detail::update_vertices_as_given(V, F, topo, targets, sun).V;
 
     // Isotropic fairing towards the edge-length-weighted one-ring barycentre (Jacobi).
     if (factor > 0) {

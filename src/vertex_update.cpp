@@ -11,6 +11,7 @@
 #include "spd_solver.h"
 #include "timer.h"
 #include "reorder.h"
+#include "vertex_update_detail.h"
 
 namespace meshdenoise {
 namespace {
@@ -213,13 +214,26 @@ PositionResult update_vertices(const VerticesRef& V0, const FacesRef& F, const T
                                          const detail::MeshOrder& order) {
       return update_vertices(V2, F2, t2, detail::faces_from_input_order(target_normals, order), options, progress);
     });
+  PositionResult result =
+      detail::update_vertices_as_given(V0, F, topo, target_normals, options, progress);
+  result.residual = normal_deviation(result.V, F, target_normals);
+  return result;
+}
+
+namespace detail {
+
+PositionResult update_vertices_as_given(const VerticesRef& V0, const FacesRef& F,
+                                        const Topology& topo, const Vectors& target_normals,
+                                        const VertexUpdateOptions& options,
+                                        const ProgressCallback& progress) {
   PositionResult result;
   result.V = options.scheme == VertexUpdateScheme::Zhang2018
                  ? zhang2018(V0, F, topo, target_normals, options, progress, result.profile)
                  : sun2007(V0, F, topo, target_normals, options, progress, result.profile);
   result.iterations = options.iterations;
-  result.residual = normal_deviation(result.V, F, target_normals);
   return result;
 }
+
+}  // namespace detail
 
 }  // namespace meshdenoise
