@@ -113,7 +113,9 @@ Command register_denoise(CLI::App& parent) {
             .add("noise_std", choice->estimate.noise_std)
             .add("mean_edge_length", choice->estimate.mean_edge_length)
             .add("samples", choice->estimate.samples);
-        j.add("estimate", e).add("auto_reason", choice->reason);
+        if (choice->estimate.samples > 0) j.add("estimate", e);
+        else j.add_null("estimate");  // too small to measure: auto used the defaults
+        j.add("auto_reason", choice->reason);
       } else {
         j.add_null("estimate").add_null("auto_reason");
       }

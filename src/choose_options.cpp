@@ -52,6 +52,11 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
   const MethodInfo& m = method_info(method);  // throws for an unknown method
   AutoChoice c{method_defaults(m.name), estimate, {}};
+  if (estimate.samples == 0) {
+    c.reason = "no noise estimate (no vertex has a neighbourhood to fit: mesh too small): " +
+               std::string(m.name) + "'s defaults";
+    return c;
+  }
   char buf[160];
   std::snprintf(buf, sizeof buf, "estimated noise level %.3g mean edge lengths, feature score %.3g",
                 estimate.noise_level, estimate.feature_score);
@@ -74,7 +79,14 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
 
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method) {
   method_info(method);  // an unknown method fails before the estimate's cost
-  return choose_options(estimate(V, F), method);
+  validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, not as a missing estimate
+  MeshEstimate e;       // samples 0: no estimate, the method's defaults
+  try {
+    e = estimate(V, F);
+  } catch (const InvalidMeshError&) {
+    // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
+  }
+  return choose_options(e, method);
 }
 
 }  // namespace meshdenoise

@@ -34,6 +34,7 @@ MeshEstimate estimate_of(double noise_level, double feature_score) {
   MeshEstimate e;
   e.noise_level = noise_level;
   e.feature_score = feature_score;
+  e.samples = 100;  // 0 would mean "no estimate"
   return e;
 }
 
@@ -51,6 +52,27 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRule) {
   EXPECT_EQ(a.reason, b.reason);
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
+}
+
+TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
+  // A tetrahedron: no vertex has five neighbours, so there is no estimate.
+  TriMesh t;
+  t.V.resize(4, 3);
+  t.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  t.F.resize(4, 3);
+  t.F << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  for (const char* method : {"aso", "l0", "bnf-local"}) {
+    const AutoChoice c = choose_options(t.V, t.F, method);
+    EXPECT_EQ(c.estimate.samples, 0);
+    const MethodOptions d = method_defaults(method);
+    for (const ParameterInfo& p : method_info(method).parameters)
+      EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
+    EXPECT_NE(c.reason.find("no noise estimate"), std::string::npos) << c.reason;
+    EXPECT_NO_THROW(denoise(t, c.options));
+  }
+  TriMesh bad = t;
+  bad.F(0, 0) = 7;
+  EXPECT_THROW(choose_options(bad.V, bad.F, "aso"), InvalidMeshError);
 }
 
 TEST(ChooseOptions, EveryMethodGetsValidOptionsOfItsOwnKind) {

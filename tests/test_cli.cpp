@@ -369,6 +369,17 @@ TEST_F(Cli, InterruptLeavesNoPartialOutput) {
   }
 }
 
+TEST_F(Cli, AutoOnAMeshTooSmallToMeasureUsesTheDefaults) {
+  std::ofstream(path("tet.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                    "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+  const Json d = run_json("denoise " + qpath("tet.obj") + " -o " + qpath("out.obj") + " --json");
+  EXPECT_EQ(d["preset"].string, "auto");
+  EXPECT_EQ(d["estimate"].type, Json::Null);
+  EXPECT_NE(d["auto_reason"].string.find("no noise estimate"), std::string::npos);
+  EXPECT_EQ(num(d, "alpha"), meshdenoise::AsoOptions{}.alpha);  // ASO's defaults
+  EXPECT_TRUE(fs::exists(path("out.obj")));
+}
+
 TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   make_cube_pair();
   const Json before = run_json("eval " + qpath("noisy.obj") + " --reference " + qpath("cube.obj") +

@@ -20,12 +20,14 @@ struct AutoChoice {
 
 /// Parameters of `method` ("aso", "l0", ...; every method has an auto choice) for (V, F):
 /// estimate(V, F), then the method's rule. Deterministic; the cost is that of estimate() (linear
-/// in the mesh size). Methods without a fitted rule keep their defaults, and `reason` says so.
-/// Throws InvalidParameterError for an unknown method, and what estimate() throws.
+/// in the mesh size). Methods without a fitted rule keep their defaults, and `reason` says so;
+/// so does a mesh estimate() cannot measure (too small to fit: `estimate.samples` is 0).
+/// Throws InvalidParameterError for an unknown method, InvalidMeshError for an invalid mesh.
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F,
                           std::string_view method = "aso");
 
-/// The rule alone, for an estimate already at hand (choose_options is estimate() then this).
+/// The rule alone, for an estimate already at hand (choose_options is estimate() then this);
+/// an estimate with samples 0 stands for none and gives the method's defaults.
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method = "aso");
 
 }  // namespace meshdenoise

@@ -2,7 +2,9 @@
 // this file needs no array conversion. Returns {"parameters": {snake_name: value} of the fields the
 // rule set, "reason": str}; md.denoise passes the parameters as keywords under the caller's own.
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -15,10 +17,15 @@ namespace py = pybind11;
 namespace meshdenoise {
 namespace {
 
-py::dict py_choose_options(double noise_level, double feature_score, const std::string& method) {
+// None estimates (md.info of a mesh too small to fit) stand for no estimate: samples 0.
+py::dict py_choose_options(std::optional<double> noise_level, std::optional<double> feature_score,
+                           const std::string& method) {
   MeshEstimate e;
-  e.noise_level = noise_level;
-  e.feature_score = feature_score;
+  if (noise_level && feature_score) {
+    e.noise_level = *noise_level;
+    e.feature_score = *feature_score;
+    e.samples = 1;
+  }
   const AutoChoice c = choose_options(e, method);
   const MethodOptions defaults = method_defaults(method);
   py::dict chosen;

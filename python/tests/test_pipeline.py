@@ -49,3 +49,14 @@ def test_update_vertices_keywords_and_defaults(noisy):
         md.update_vertices(V, F, n, vertex_update="sun", vertex_fidelity=0.1)
     with pytest.raises(md.InvalidParameterError, match="vertex-iterations"):
         md.update_vertices(V, F, n, vertex_iterations=0)
+
+
+def test_auto_on_a_mesh_too_small_to_measure_uses_the_defaults():
+    # A tetrahedron: no vertex has five neighbours, so there is no noise estimate.
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]])
+    F = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]], dtype=np.int32)
+    for method in ("aso", "l0"):
+        r = md.denoise(V, F, method=method)
+        assert r.auto["noise_level"] is None and "no noise estimate" in r.auto["reason"]
+        plain = md.denoise(V, F, method=method, preset=None)
+        assert np.array_equal(r.V, plain.V)
