@@ -12,26 +12,48 @@ import sys
 # report folder -> {experiment: the case it tunes}
 PASSES = [(".", {"tuned": "tuned", "tuned-block": "tuned-block", "impulsive": "impulsive"}),
           ("extend", {"extend": "tuned", "extend-block": "tuned-block"}),
-          ("extend3", {"extend3": "tuned", "extend3-block": "tuned-block", "extend3-impulsive": "impulsive"})]
+          ("extend3", {"extend3": "tuned", "extend3-block": "tuned-block", "extend3-impulsive": "impulsive"}),
+          ("coverage", {"tuned-organic": "organic", "tuned-organic-bunny": "organic",
+                        "tuned-random": "random"}),
+          ("coverage-ext", {"ext-organic": "organic", "ext-organic-bunny": "organic",
+                            "ext-random": "random"})]
+# Method-group suffixes of the passes' grids (longest first where one is a prefix of another).
+SUFFIXES = ("-grid", "-ext3", "-ext", "-org2", "-org", "-rnd2", "-rnd")
+
+
+def level(row):
+    """The noise level as printed ("published" for the published pairs)."""
+    try:
+        return "%g" % round(float(row["level"]), 3)
+    except ValueError:
+        return row["level"]
 
 
 def main(root):
     points, base, cpu = collections.defaultdict(list), {}, {}
     for n, (sub, exps) in enumerate(PASSES):
         d = os.path.join(root, sub)
+        if not os.path.isdir(d):
+            continue
         for r in csv.DictReader(open(os.path.join(d, "results.csv"))):
-            cpu[(n, r["experiment"], r["label"])] = float(r["cpu_seconds"])
+            cpu[(n, r["experiment"], r["mesh"], level(r), r["direction"],
+                 r["label"])] = float(r["cpu_seconds"])
         for r in csv.DictReader(open(os.path.join(d, "summary.csv"))):
             if r["experiment"] not in exps or r["msae_mean"] in ("", "null"):
                 continue
             group = r["label"].split(" ")[0]
-            for suffix in ("-grid", "-ext3", "-ext"):
-                group = group.replace(suffix, "")
-            key = (exps[r["experiment"]], r["mesh"], "%g" % round(float(r["level"]), 3), group)
-            entry = (float(r["msae_mean"]), n, r, cpu[(n, r["experiment"], r["label"])])
+            for suffix in SUFFIXES:
+                if group.endswith(suffix):
+                    group = group[:-len(suffix)]
+                    break
+            key = (exps[r["experiment"]], r["mesh"], level(r), group,
+                   r.get("direction", "normal"))
+            entry = (float(r["msae_mean"]), n, r, cpu[(n, r["experiment"], r["mesh"],
+                                                       level(r), r["direction"],
+                                                       r["label"])])
             if " " in r["label"]:
                 points[key].append(entry)
-            elif n == 0:
+            elif key not in base:
                 base[key] = entry
 
     def cell(e):
@@ -43,8 +65,9 @@ def main(root):
     print("# Tuning, all passes: defaults beside the best grid point\n")
     print("Made by `tools/bench/peers/summarize_tuning.py docs/results/peers` from the reports of this "
           "folder. MSAE x 1e-3 rad^2, E_v,2 / bounding-box diagonal x 1e-3, wall seconds (CPU "
-          "seconds) of the filter call; seed 1; 'pass' is the tuning pass (1: README.md, 2: "
-          "extend/, 3: extend3/) whose grid point won.\n")
+          "seconds) of the filter call; seed 1 (the published pairs: noise as published); 'pass' is "
+          "the tuning pass (1: README.md, 2: extend/, 3: extend3/, 4: coverage/, 5: coverage-ext/) "
+          "whose grid point won.\n")
     print("| case | method | defaults: MSAE | E_v,2 | s (CPU s) | tuned: MSAE | E_v,2 | s (CPU s) | "
           "tuned parameters (pass) |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -52,8 +75,11 @@ def main(root):
         if key not in points:
             continue
         best = min(points[key], key=lambda e: e[0])
-        name = {"tuned": "%s %s" % (key[1], key[2]), "tuned-block": "block 0.4",
-                "impulsive": "fandisk impulsive (10%, 1.0)"}[key[0]]
+        name = {"tuned-block": "block 0.4", "impulsive": "fandisk impulsive (10%, 1.0)"}.get(
+            key[0], key[1].replace("pairs/", "") + " (pair)" if key[1].startswith("pairs/")
+            else "%s %s" % (key[1], key[2]))
+        if key[4] == "random":
+            name += " random"
         params = best[2]["label"].split(" ", 1)[1]
         print("| %s | %s | %s | %s | %s (%d) |" % (name, key[3], cell(base[key]), cell(best), params,
                                                    best[1] + 1))
