@@ -39,7 +39,9 @@ def main(root):
             cpu[(n, r["experiment"], r["mesh"], level(r), r["direction"],
                  r["label"])] = float(r["cpu_seconds"])
         for r in csv.DictReader(open(os.path.join(d, "summary.csv"))):
-            if r["experiment"] not in exps or r["msae_mean"] in ("", "null"):
+            # A grid point with a failed run (a peer's own error) has no mean to rank.
+            if (r["experiment"] not in exps or r["msae_mean"] in ("", "null")
+                    or r.get("failed", "0") not in ("", "0")):
                 continue
             group = r["label"].split(" ")[0]
             for suffix in SUFFIXES:
