@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """One table of the peers manifest's tuning: per case and method, the defaults beside the best
-point over all tuning passes (docs/results/peers/{.,extend,extend3}/summary.csv and results.csv).
+point over all tuning passes (docs/results/peers/{.,extend,extend3,coverage,coverage-ext}/summary.csv
+and results.csv).
 
     summarize_tuning.py docs/results/peers > docs/results/peers/tuned-summary.md
 """
