@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """One table of the peers manifest's tuning: per case and method, the defaults beside the best
-point over all tuning passes (docs/results/peers/{.,extend,extend3,coverage,coverage-ext}/summary.csv
+point over all tuning passes (docs/results/peers/{.,extend,extend3,coverage,coverage-ext*}/summary.csv
 and results.csv).
 
     summarize_tuning.py docs/results/peers > docs/results/peers/tuned-summary.md
@@ -17,9 +17,10 @@ PASSES = [(".", {"tuned": "tuned", "tuned-block": "tuned-block", "impulsive": "i
           ("coverage", {"tuned-organic": "organic", "tuned-organic-bunny": "organic",
                         "tuned-random": "random"}),
           ("coverage-ext", {"ext-organic": "organic", "ext-organic-bunny": "organic",
-                            "ext-random": "random"})]
+                            "ext-random": "random"}),
+          ("coverage-ext2", {"ext2-organic": "organic", "ext2-organic-bunny": "organic"})]
 # Method-group suffixes of the passes' grids (longest first where one is a prefix of another).
-SUFFIXES = ("-grid", "-ext3", "-ext", "-org2", "-org", "-rnd2", "-rnd")
+SUFFIXES = ("-grid", "-ext3", "-ext", "-org3", "-org2", "-org", "-rnd2", "-rnd")
 
 
 def level(row):
@@ -69,7 +70,7 @@ def main(root):
     print("Made by `tools/bench/peers/summarize_tuning.py docs/results/peers` from the reports of this "
           "folder. MSAE x 1e-3 rad^2, E_v,2 / bounding-box diagonal x 1e-3, wall seconds (CPU "
           "seconds) of the filter call; seed 1 (the published pairs: noise as published); 'pass' is "
-          "the tuning pass (1: README.md, 2: extend/, 3: extend3/, 4: coverage/, 5: coverage-ext/) "
+          "the tuning pass (1: README.md, 2: extend/, 3: extend3/, 4: coverage/, 5: coverage-ext/, 6: coverage-ext2/) "
           "whose grid point won.\n")
     print("| case | method | defaults: MSAE | E_v,2 | s (CPU s) | tuned: MSAE | E_v,2 | s (CPU s) | "
           "tuned parameters (pass) |")
