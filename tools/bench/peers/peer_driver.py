@@ -13,6 +13,7 @@ thread, like the harness's own runs.
 """
 import os
 import sys
+import tempfile
 import time
 
 os.environ["OMP_NUM_THREADS"] = "1"
@@ -129,9 +130,25 @@ def run_vtk(mods, peer, V, F, p):
         f.SetEdgeAngle(p["edge-angle"])
     elif peer != "vtk-sinc":
         raise ValueError(f"unknown peer {peer}")
-    t0, c0 = time.perf_counter(), time.process_time()
-    f.Update()
-    seconds = (time.perf_counter() - t0, time.process_time() - c0)
+    # The filter reports failure (pass-band too small: "An optimal offset for the smoothing filter
+    # could not be found") by printing to stdout, not by an exception: capture fd 1 during the call
+    # and fail the run on anything it printed.
+    log = core.vtkStringOutputWindow()
+    core.vtkOutputWindow.SetInstance(log)
+    with tempfile.TemporaryFile() as said:
+        saved = os.dup(1)
+        os.dup2(said.fileno(), 1)
+        try:
+            t0, c0 = time.perf_counter(), time.process_time()
+            f.Update()
+            seconds = (time.perf_counter() - t0, time.process_time() - c0)
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+        said.seek(0)
+        text = said.read().decode(errors="replace") + log.GetOutput()
+    if text.strip() or f.GetErrorCode():
+        raise ValueError("VTK: " + (" ".join(text.split()) or "filter failed"))
     out = f.GetOutput()
     Vo = nps.vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64)
     polys = out.GetPolys()
@@ -143,6 +160,11 @@ def run_vtk(mods, peer, V, F, p):
 
 
 def serve(tool):
+    # Answers go to a private copy of stdout; fd 1 becomes stderr, so whatever a native library
+    # prints to stdout (VTK's output window, Open3D's warnings) cannot desynchronise the protocol.
+    answers = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)
+    sys.stdout = sys.stderr
     mod = load(tool)
     for line in sys.stdin:
         fields = line.rstrip("\n").split("\t")
@@ -159,8 +181,8 @@ def serve(tool):
             answer = "ok %.9g %.9g" % seconds
         except Exception as e:  # the harness reports it as the run's error
             answer = "error " + (" ".join(str(e).split()) or type(e).__name__)
-        sys.stdout.write(answer + "\n")
-        sys.stdout.flush()
+        answers.write(answer + "\n")
+        answers.flush()
 
 
 def main():
