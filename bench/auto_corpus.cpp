@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
@@ -26,17 +27,10 @@
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
+using bench_support::read_clean;
+using bench_support::split;
 
 namespace {
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, sep))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // The faces reached first by a breadth-first walk over shared vertices from face #F/2, reindexed.
 TriMesh patch(const TriMesh& m, int faces) {
@@ -85,11 +79,7 @@ TriMesh load_whole(const std::string& data, const std::string& name) {
   if (name == "gen-icosphere") return icosphere(3);
   if (name == "gen-cad_part") return cad_part(20);
   if (name == "gen-plane") return plane_grid(40);
-  for (const char* ext : {".obj", ".off", ".ply"}) {
-    const fs::path p = fs::path(data) / "clean" / (name + ext);
-    if (fs::exists(p)) return read_mesh(p.string());
-  }
-  throw std::runtime_error("no mesh " + name + " in " + data + "/clean");
+  return read_clean(data, name);
 }
 
 struct Input {

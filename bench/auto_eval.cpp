@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "meshdenoise/choose_options.h"
+#include "bench_support.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
@@ -21,25 +22,10 @@
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
+using bench_support::read_clean;
+using bench_support::split;
 
 namespace {
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, sep))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-TriMesh read_clean(const std::string& data, const std::string& name) {
-  for (const char* ext : {".obj", ".off", ".ply"}) {
-    const fs::path p = fs::path(data) / "clean" / (name + ext);
-    if (fs::exists(p)) return read_mesh(p.string());
-  }
-  throw std::runtime_error("no mesh " + name + " in " + data + "/clean");
-}
 
 struct Input {
   std::string mesh, kind;  // kind: "pair" or "noise"
