@@ -122,14 +122,13 @@ def _resolve_auto(V, F, method, preset, params):
     estimates, under the caller's own keywords. Returns (preset, params, auto record or None)."""
     if preset != "auto":
         return preset, params, None
-    est = _core.info(V, F)
-    c = _core.choose_options(est["noise_level"], est["feature_score"], method)
+    c = _core.choose_options(V, F, method)
     # The caller's keywords win, under either spelling (lambda_ or lambda).
     given = {k.rstrip("_") for k, v in params.items() if v is not None}
     merged = {k: v for k, v in c["parameters"].items() if k not in given}
     merged.update(params)
-    return None, merged, {"noise_level": est["noise_level"],
-                          "feature_score": est["feature_score"], "reason": c["reason"]}
+    return None, merged, {"noise_level": c["noise_level"],
+                          "feature_score": c["feature_score"], "reason": c["reason"]}
 
 
 def denoise(V, F, method="aso", preset="auto", progress=None, **params) -> Result:

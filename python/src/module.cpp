@@ -30,6 +30,7 @@
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise/choose_options.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/mesh_data.h"
@@ -1049,13 +1050,27 @@ py::tuple py_shape(const std::string& name, int n) {
 }  // namespace
 
 namespace meshdenoise {
-void register_auto(py::module_& m);  // auto_binding.cpp
+py::dict auto_choice_dict(const AutoChoice& c, const std::string& method);  // auto_binding.cpp
 }  // namespace meshdenoise
+
+namespace {
+
+// md.denoise(preset="auto"): the library's choose_options (estimate, then the rule; the defaults
+// for a mesh too small to measure), as the CLI calls it.
+py::dict py_choose_options(const py::handle& Vobj, const py::handle& Fobj, const std::string& method) {
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const AutoChoice c = without_gil([&] { return choose_options(V, F, method); });
+  return meshdenoise::auto_choice_dict(c, method);
+}
+
+}  // namespace
 
 PYBIND11_MODULE(_meshdenoise, m) {
   m.doc() = "Compiled core of the meshdenoise package; use `import meshdenoise`.";
   register_exceptions(m);
-  meshdenoise::register_auto(m);
+  m.def("choose_options", &py_choose_options, py::arg("V"), py::arg("F"), py::arg("method"),
+        "The auto preset's parameters for the mesh (choose_options).");
   bind_attributes(m);
   m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
   m.def("vertex_update_parameters", &vertex_update_parameters,
