@@ -97,8 +97,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd& m = system.measure();
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
   system.set_weights(Nin, sigma);
-  // 1e-6 relative: tighter tolerances changed fandisk-0.3's MSAE in the fifth digit only.
-  detail::SpdSolver solver({o.solver, 1e-6, 2000, "ASO N-step"});
+  detail::SpdSolver solver({o.solver, o.cg_tolerance, 2000, "ASO N-step"});
 
   // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.

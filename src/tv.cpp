@@ -9,6 +9,7 @@ AsoOptions TvOptions::as_aso() const {
   o.iterations = iterations;
   o.tolerance = tolerance;
   o.solver = solver;
+  o.cg_tolerance = cg_tolerance;
   o.regularizer = RegularizerOperator::Gradient;
   o.isotropic = true;
   o.fixed_weights = true;

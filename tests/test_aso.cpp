@@ -64,6 +64,8 @@ TEST(Aso, DenoisesANoisyCube) {
   EXPECT_TRUE(r.V.allFinite());
 }
 
+// Invariance holds up to the CG tolerance: round-off differs between the two poses, so the
+// solves stop at different iterates. Measured at the default 1e-4: 7.8e-5 l.
 TEST(Aso, RigidMotionCommutes) {
   const TriMesh m = noisy_cube();
   const Eigen::Matrix3d R =
@@ -71,10 +73,15 @@ TEST(Aso, RigidMotionCommutes) {
   const Eigen::RowVector3d t(5, -3, 100);
   TriMesh moved = m;
   moved.V = (m.V * R.transpose()).rowwise() + t;
-  const DenoiseResult a = denoise(m, AsoOptions::preset("cad"));
-  const DenoiseResult b = denoise(moved, AsoOptions::preset("cad"));
-  const Vertices a_moved = (a.V * R.transpose()).rowwise() + t;
-  EXPECT_LT(max_row_distance(a_moved, b.V), 1e-5 * mean_edge_length(m.V, m.F));
+  for (double tol : {AsoOptions{}.cg_tolerance, 1e-9}) {
+    AsoOptions o = AsoOptions::preset("cad");
+    o.cg_tolerance = tol;
+    const DenoiseResult a = denoise(m, o);
+    const DenoiseResult b = denoise(moved, o);
+    const Vertices a_moved = (a.V * R.transpose()).rowwise() + t;
+    EXPECT_LT(max_row_distance(a_moved, b.V), std::max(10 * tol, 1e-6) * mean_edge_length(m.V, m.F))
+        << tol;
+  }
 }
 
 TEST(Aso, UniformScalingCommutes) {
@@ -96,14 +103,23 @@ TEST(Aso, SameInputSameOutput) {
   EXPECT_EQ(a.V, b.V);
 }
 
+// CG agrees with the factorisation to its tolerance, and closer when asked: the difference of
+// the normals after 10 iterations shrinks with the tolerance (measured 7.8e-4 at 1e-4).
 TEST(Aso, CholeskyAndConjugateGradientsAgree) {
   const TriMesh m = noisy_cube();
   AsoOptions o = AsoOptions::preset("cad");
   o.iterations = 10;
-  const DenoiseResult cg = denoise(m, o);
   o.solver = LinearSolver::Cholesky;
   const DenoiseResult chol = denoise(m, o);
-  EXPECT_LT((cg.normals - chol.normals).rowwise().norm().maxCoeff(), 1e-4);
+  o.solver = LinearSolver::ConjugateGradient;
+  double last = 1;
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    o.cg_tolerance = tol;
+    const double d = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
+    EXPECT_LT(d, 20 * tol) << tol;
+    EXPECT_LT(d, last) << tol;
+    last = d;
+  }
 }
 
 TEST(Aso, FixedWeightsDifferFromDynamic) {

@@ -54,11 +54,13 @@ TEST(Tv, PlaneAndCubeAreFixedPoints) {
 
 TEST(Tv, RigidMotionAndScaleCommute) {
   const TriMesh m = noisy_cube();
-  const DenoiseResult a = denoise(m, TvOptions{});
+  TvOptions o;
+  o.cg_tolerance = 1e-9;  // invariance up to round-off; looser solves stop at different iterates
+  const DenoiseResult a = denoise(m, o);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
   TriMesh moved = m;
   moved.V = ((m.V * R.transpose()) * 1000.0).rowwise() + Eigen::RowVector3d(1, 2, 3);
-  const DenoiseResult b = denoise(moved, TvOptions{});
+  const DenoiseResult b = denoise(moved, o);
   const Vertices expect = ((a.V * R.transpose()) * 1000.0).rowwise() + Eigen::RowVector3d(1, 2, 3);
   EXPECT_LT(max_row_distance(expect, b.V) / 1000.0, 1e-5 * mean_edge_length(m.V, m.F));
 }

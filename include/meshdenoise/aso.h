@@ -37,6 +37,7 @@ struct AsoOptions {
   bool isotropic = false;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
+  double cg_tolerance = 1e-4;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
   static const std::vector<Parameter<AsoOptions>>& parameters();
@@ -81,6 +82,11 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                    .doc = "regulariser: ASO's second-order operator, or the section 4.3 "
                           "ablations"}),
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
+        parameter(&O::cg_tolerance,
+                  {.name = "cg-tolerance",
+                   .doc = "relative residual |b - A x| / |b| at which each warm-started CG solve "
+                          "of the normal step stops; only with solver cg (docs/methods/aso.md)",
+                   .range = open(0, 1)}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

@@ -15,6 +15,7 @@ struct TvOptions {
   int iterations = 70;
   double tolerance = 1e-5;
   LinearSolver solver = LinearSolver::ConjugateGradient;
+  double cg_tolerance = AsoOptions{}.cg_tolerance;
   /// The Sun-style iterative update of the TV paper's family (Sun et al. 2007), 20 iterations;
   /// VertexUpdateScheme::Zhang2018 compares it on ASO's vertex stage.
   VertexUpdateOptions vertex{VertexUpdateScheme::Sun2007, 20, 0.001};
@@ -37,7 +38,7 @@ inline const std::vector<Parameter<TvOptions>>& TvOptions::parameters() {
     std::vector<Parameter<O>> t{
         parameter(&O::alpha, info("alpha")),         parameter(&O::penalty, info("penalty")),
         parameter(&O::iterations, info("iterations")), parameter(&O::tolerance, info("tolerance")),
-        parameter(&O::solver, info("solver")),
+        parameter(&O::solver, info("solver")),       parameter(&O::cg_tolerance, info("cg-tolerance")),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

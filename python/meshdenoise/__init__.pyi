@@ -105,6 +105,7 @@ def denoise(
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
+    cg_tolerance: Optional[float] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -148,6 +149,8 @@ def denoise(
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
+      cg_tolerance : float, default 0.0001, range (0, 1)
+          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -267,6 +270,7 @@ def denoise(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
+    cg_tolerance: Optional[float] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -301,6 +305,8 @@ def denoise(
           (ε) stop when the area-weighted mean squared normal change is below this.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
+      cg_tolerance : float, default 0.0001, range (0, 1)
+          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
@@ -433,6 +439,7 @@ def filter_normals(
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
+    cg_tolerance: Optional[float] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -465,6 +472,8 @@ def filter_normals(
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
+      cg_tolerance : float, default 0.0001, range (0, 1)
+          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -562,6 +571,7 @@ def filter_normals(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
+    cg_tolerance: Optional[float] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -585,6 +595,8 @@ def filter_normals(
           (ε) stop when the area-weighted mean squared normal change is below this.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
+      cg_tolerance : float, default 0.0001, range (0, 1)
+          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
