@@ -97,7 +97,10 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd& m = system.measure();
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
   system.set_weights(Nin, sigma);
-  detail::SpdSolver solver({o.solver, o.cg_tolerance, 2000, "ASO N-step"});
+  // Inexact N-steps: solve to a residual proportional to how far the normals still move
+  // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
+  constexpr double kCgFloor = 1e-6, kCgCeiling = 1e-3;
+  detail::SpdSolver solver({o.solver, kCgFloor, 2000, "ASO N-step"});
 
   // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.
@@ -131,6 +134,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
       return area(t) / area_sum * d;
     });
     profile.add_seconds("normalise", clock.lap());
+    solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), kCgFloor, kCgCeiling));
 
     // P-step: shrinkage of W = D N - lambda / r with threshold 1/r; then the multiplier, and Y
     // for the next N-step. Rows of face t are contiguous.

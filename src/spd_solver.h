@@ -53,6 +53,9 @@ class SpdSolver {
  public:
   explicit SpdSolver(SpdSolverOptions options) : options_(options) {}
 
+  /// For solvers whose accuracy follows an outer iteration (ASO's N-step).
+  void set_cg_tolerance(double tolerance) { options_.cg_tolerance = tolerance; }
+
   /// Solves A X = B; A symmetric with both triangles stored, its pattern the same on every call.
   /// X holds the warm start on entry (same shape as B) and the solution on return. A is an
   /// Eigen compressed sparse matrix (either storage order: it is symmetric), B at most 3 columns.

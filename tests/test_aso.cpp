@@ -64,8 +64,9 @@ TEST(Aso, DenoisesANoisyCube) {
   EXPECT_TRUE(r.V.allFinite());
 }
 
-// Invariance holds up to the CG tolerance: round-off differs between the two poses, so the
-// solves stop at different iterates. Measured at the default 1e-4: 7.8e-5 l.
+// Invariance holds up to the CG accuracy: round-off differs between the two poses, so the
+// solves stop at different iterates. Measured: 7.4e-5 l at the default, 5.6e-7 l with every
+// solve to 1e-6 (cg_tolerance 0).
 TEST(Aso, RigidMotionCommutes) {
   const TriMesh m = noisy_cube();
   const Eigen::Matrix3d R =
@@ -73,14 +74,14 @@ TEST(Aso, RigidMotionCommutes) {
   const Eigen::RowVector3d t(5, -3, 100);
   TriMesh moved = m;
   moved.V = (m.V * R.transpose()).rowwise() + t;
-  for (double tol : {AsoOptions{}.cg_tolerance, 1e-9}) {
+  for (const auto& [c, bound] : {std::pair{AsoOptions{}.cg_tolerance, 1e-3}, std::pair{0.0, 1e-5}}) {
     AsoOptions o = AsoOptions::preset("cad");
-    o.cg_tolerance = tol;
+    o.cg_tolerance = c;
     const DenoiseResult a = denoise(m, o);
     const DenoiseResult b = denoise(moved, o);
     const Vertices a_moved = (a.V * R.transpose()).rowwise() + t;
-    EXPECT_LT(max_row_distance(a_moved, b.V), std::max(10 * tol, 1e-6) * mean_edge_length(m.V, m.F))
-        << tol;
+    const double d = max_row_distance(a_moved, b.V) / mean_edge_length(m.V, m.F);
+    EXPECT_LT(d, bound) << c;
   }
 }
 
@@ -103,8 +104,8 @@ TEST(Aso, SameInputSameOutput) {
   EXPECT_EQ(a.V, b.V);
 }
 
-// CG agrees with the factorisation to its tolerance, and closer when asked: the difference of
-// the normals after 10 iterations shrinks with the tolerance (measured 7.8e-4 at 1e-4).
+// CG agrees with the factorisation to its accuracy, and closer when asked: after 10 iterations
+// the normals differ by 2.2e-3 at the default and by 3.2e-6 with every solve to 1e-6.
 TEST(Aso, CholeskyAndConjugateGradientsAgree) {
   const TriMesh m = noisy_cube();
   AsoOptions o = AsoOptions::preset("cad");
@@ -112,14 +113,12 @@ TEST(Aso, CholeskyAndConjugateGradientsAgree) {
   o.solver = LinearSolver::Cholesky;
   const DenoiseResult chol = denoise(m, o);
   o.solver = LinearSolver::ConjugateGradient;
-  double last = 1;
-  for (double tol : {1e-4, 1e-6, 1e-8}) {
-    o.cg_tolerance = tol;
-    const double d = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
-    EXPECT_LT(d, 20 * tol) << tol;
-    EXPECT_LT(d, last) << tol;
-    last = d;
-  }
+  const double d_default = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
+  o.cg_tolerance = 0;
+  const double d_tight = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
+  EXPECT_LT(d_default, 1e-2);
+  EXPECT_LT(d_tight, 1e-4);
+  EXPECT_LT(d_tight, d_default);
 }
 
 TEST(Aso, FixedWeightsDifferFromDynamic) {

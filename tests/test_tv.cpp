@@ -55,7 +55,7 @@ TEST(Tv, PlaneAndCubeAreFixedPoints) {
 TEST(Tv, RigidMotionAndScaleCommute) {
   const TriMesh m = noisy_cube();
   TvOptions o;
-  o.cg_tolerance = 1e-9;  // invariance up to round-off; looser solves stop at different iterates
+  o.cg_tolerance = 0;  // every solve to 1e-6: looser solves stop at different iterates
   const DenoiseResult a = denoise(m, o);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
   TriMesh moved = m;

@@ -37,7 +37,7 @@ struct AsoOptions {
   bool isotropic = false;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
-  double cg_tolerance = 1e-4;
+  double cg_tolerance = 0.01;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
   static const std::vector<Parameter<AsoOptions>>& parameters();
@@ -84,9 +84,10 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
         parameter(&O::cg_tolerance,
                   {.name = "cg-tolerance",
-                   .doc = "relative residual |b - A x| / |b| at which each warm-started CG solve "
-                          "of the normal step stops; only with solver cg (docs/methods/aso.md)",
-                   .range = open(0, 1)}),
+                   .doc = "c: each CG solve of the normal step stops at relative residual c x the "
+                          "RMS change of the normals in the previous iteration, within [1e-6, 1e-3] "
+                          "(1e-6 for the first); 0 solves every step to 1e-6; only with solver cg",
+                   .range = closed(0, 1)}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

@@ -149,8 +149,8 @@ def denoise(
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
-      cg_tolerance : float, default 0.0001, range (0, 1)
-          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
+      cg_tolerance : float, default 0.01, range [0, 1]
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -305,8 +305,8 @@ def denoise(
           (ε) stop when the area-weighted mean squared normal change is below this.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
-      cg_tolerance : float, default 0.0001, range (0, 1)
-          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
+      cg_tolerance : float, default 0.01, range [0, 1]
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
@@ -472,8 +472,8 @@ def filter_normals(
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
-      cg_tolerance : float, default 0.0001, range (0, 1)
-          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
+      cg_tolerance : float, default 0.01, range [0, 1]
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -595,8 +595,8 @@ def filter_normals(
           (ε) stop when the area-weighted mean squared normal change is below this.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
-      cg_tolerance : float, default 0.0001, range (0, 1)
-          relative residual |b - A x| / |b| at which each warm-started CG solve of the normal step stops; only with solver cg (docs/methods/aso.md).
+      cg_tolerance : float, default 0.01, range [0, 1]
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
