@@ -130,6 +130,33 @@ class Input {
   size_t line_ = 0;
 };
 
+/// Whitespace-separated tokens of an Input, read across lines (the ascii PLY and STL bodies).
+class TokenStream {
+ public:
+  explicit TokenStream(Input& in) : in_(in), line_(in.line_number()) {}
+  /// The next token; false at the end of the input.
+  bool next(string_view& tok) {
+    while (!cur_.next(tok)) {
+      string_view l;
+      if (!in_.line(l)) return false;
+      cur_ = Tokens{l};
+      line_ = in_.line_number();
+    }
+    return true;
+  }
+  /// The next token of the current line only; false at its end.
+  bool next_in_line(string_view& tok) { return cur_.next(tok); }
+  /// The line of the last token.
+  size_t line() const { return line_; }
+  /// Bytes of the current line not yet read.
+  size_t unread_in_line() const { return cur_.rest.size(); }
+
+ private:
+  Input& in_;
+  Tokens cur_{};
+  size_t line_;
+};
+
 // ------------------------------------------------------------------------------------ staging
 
 /// Rows of K values appended one at a time, in blocks mapped straight from the kernel, then moved

@@ -439,18 +439,9 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
                " bytes of unexpected data after the last element (are the header counts wrong?)");
   } else {
     // ascii: whitespace-separated tokens, read across lines
-    Tokens cur{};
-    size_t tok_line = in.line_number();
+    TokenStream tokens(in);
     string_view tok;
-    auto token = [&]() {
-      while (!cur.next(tok)) {
-        string_view l;
-        if (!in.line(l)) return false;
-        cur = Tokens{l};
-        tok_line = in.line_number();
-      }
-      return true;
-    };
+    auto token = [&] { return tokens.next(tok); };
     for (auto& e : elements) {
       std::vector<RawColumn>* cols = columns_for(e);
       for (unsigned long long i = 0; i < e.count; ++i)
@@ -465,7 +456,7 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
             long long v, lo, hi;
             int_range(t, lo, hi);
             if (!parse_int(tok, v) || v < lo || v > hi)
-              fail(path, at_line(tok_line) + item_of(e, i) + "property '" + p.name +
+              fail(path, at_line(tokens.line()) + item_of(e, i) + "property '" + p.name +
                              "': " + quoted(tok) + " is not a valid integer of its type");
             return v;
           };
@@ -488,7 +479,7 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
               return x;
             }
             if (n != Num::ok)
-              fail(path, at_line(tok_line) + item_of(e, i) + "property '" + p.name +
+              fail(path, at_line(tokens.line()) + item_of(e, i) + "property '" + p.name +
                              "': " + coordinate_problem(n, tok));
             // The value the property holds: a float property rounds to float.
             return t == ScalarType::float32 ? static_cast<double>(static_cast<float>(x)) : x;
@@ -506,8 +497,8 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
           }
           const long long n = integer(p.count_type);
           // Each list entry takes at least two bytes: bound the count before using it.
-          if (static_cast<unsigned long long>(n) > (in.remaining() + cur.rest.size() + 2) / 2)
-            fail(path, at_line(tok_line) + item_of(e, i) + "list count " + std::to_string(n) +
+          if (static_cast<unsigned long long>(n) > (in.remaining() + tokens.unread_in_line() + 2) / 2)
+            fail(path, at_line(tokens.line()) + item_of(e, i) + "list count " + std::to_string(n) +
                            " exceeds what remains of the file (absurd count, or truncated)");
           if (p.role == Role::indices) {
             corner_check(n, i);
@@ -531,7 +522,7 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
         }
     }
     if (token())
-      fail(path, at_line(tok_line) +
+      fail(path, at_line(tokens.line()) +
                      "unexpected data after the last element (are the header counts wrong?)");
   }
   // Dropped roles: back to empty arrays, as for a file without them.

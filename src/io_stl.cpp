@@ -120,23 +120,14 @@ void read_stl(Input& in, MeshData& mesh, ReadReport& report) {
   }
 
   // ascii
-  Tokens cur{};
-  size_t line = 0;
+  TokenStream tokens(in);
   string_view tok;
-  auto token = [&]() {
-    while (!cur.next(tok)) {
-      string_view l;
-      if (!in.line(l)) return false;
-      cur = Tokens{l};
-      line = in.line_number();
-    }
-    return true;
-  };
+  auto token = [&] { return tokens.next(tok); };
   // Skips a solid's name (the rest of the line), refusing keywords.
   auto skip_name = [&]() {
-    while (cur.next(tok))
+    while (tokens.next_in_line(tok))
       if (is_keyword(tok))
-        fail(path, at_line(line) + "solid name contains the keyword " + quoted(tok));
+        fail(path, at_line(tokens.line()) + "solid name contains the keyword " + quoted(tok));
   };
   if (!token() || tok != "solid") {
     if (in.size() < 84) fail(path, "neither ascii STL (no 'solid') nor binary STL (too short)");
@@ -151,14 +142,14 @@ void read_stl(Input& in, MeshData& mesh, ReadReport& report) {
   while (token()) {
     if (!in_solid) {
       if (tok != "solid")
-        fail(path, at_line(line) + "unexpected " + quoted(tok) + " after 'endsolid'");
+        fail(path, at_line(tokens.line()) + "unexpected " + quoted(tok) + " after 'endsolid'");
       skip_name();
       in_solid = true;
     } else if (tok == "endsolid") {
       skip_name();
       in_solid = false;
     } else if (tok == "facet") {
-      const size_t facet_line = line;
+      const size_t facet_line = tokens.line();
       int corners = 0;
       int c[3];
       for (;;) {
@@ -167,26 +158,26 @@ void read_stl(Input& in, MeshData& mesh, ReadReport& report) {
                          " (truncated)");
         if (tok == "endfacet") break;
         if (tok == "facet" || tok == "solid" || tok == "endsolid")
-          fail(path, at_line(line) + "the facet of line " + std::to_string(facet_line) +
+          fail(path, at_line(tokens.line()) + "the facet of line " + std::to_string(facet_line) +
                          " is not closed by 'endfacet'");
         if (tok != "vertex") continue;  // normal, outer loop, endloop: ignored
         if (corners == 3)
-          fail(path, at_line(line) + "facet has more than 3 vertices (STL holds triangles only)");
+          fail(path, at_line(tokens.line()) + "facet has more than 3 vertices (STL holds triangles only)");
         double x[3];
         for (int k = 0; k < 3; ++k) {
           if (!token())
             fail(path, "the file ends inside the facet of line " + std::to_string(facet_line) +
                            " (truncated)");
           if (const Num n = parse_double(tok, x[k]); n != Num::ok)
-            fail(path, at_line(line) + "vertex " + coordinate_problem(n, tok));
+            fail(path, at_line(tokens.line()) + "vertex " + coordinate_problem(n, tok));
         }
         c[corners++] = weld.add(x);
       }
       if (corners < 3)
-        fail(path, at_line(line) + "facet has " + std::to_string(corners) + " vertices; 3 are needed");
+        fail(path, at_line(tokens.line()) + "facet has " + std::to_string(corners) + " vertices; 3 are needed");
       polys.add(c, 3);
     } else {
-      fail(path, at_line(line) + "unexpected " + quoted(tok) + " (expected 'facet' or 'endsolid')");
+      fail(path, at_line(tokens.line()) + "unexpected " + quoted(tok) + " (expected 'facet' or 'endsolid')");
     }
   }
   if (in_solid) fail(path, "the file ends before 'endsolid' (truncated?)");
