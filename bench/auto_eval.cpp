@@ -5,7 +5,8 @@
 //   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
 // SPEC: pair:NAME-LEVEL (DATA_DIR/pairs/NAME-LEVEL) or noise:MESH:LEVEL:SEED (normal-direction
 // Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "preset=cad",
-// "preset=smooth", or "name=v name=v" on top of the method's defaults.
+// "preset=smooth", or "name=v name=v" on top of the method's defaults; "name*=f" multiplies a
+// real parameter (e.g. "auto alpha*=1.25": a neighbour of the auto choice).
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -94,8 +95,15 @@ int main(int argc, char** argv) {
       }
       for (const auto& kv : words) {
         const auto eq = kv.find('=');
-        if (kv.substr(0, eq) == "preset") o = method_defaults(method, kv.substr(eq + 1));
-        else set_parameter_text(o, kv.substr(0, eq), kv.substr(eq + 1));
+        if (kv.substr(0, eq) == "preset") {
+          o = method_defaults(method, kv.substr(eq + 1));
+        } else if (eq > 0 && kv[eq - 1] == '*') {  // name*=f: scales the value chosen so far
+          const std::string name = kv.substr(0, eq - 1);
+          const double v = std::get<double>(get_parameter(o, name));
+          set_parameter(o, name, v * std::stod(kv.substr(eq + 1)));
+        } else {
+          set_parameter_text(o, kv.substr(0, eq), kv.substr(eq + 1));
+        }
       }
       // The main parameters actually used, for the report.
       std::string chosen;
