@@ -19,3 +19,7 @@ target_link_libraries(auto_corpus PRIVATE meshdenoise)
 # Held-out evaluation of the auto preset (docs/results/auto; scripts/auto-results.sh runs it).
 add_executable(auto_eval ${CMAKE_CURRENT_SOURCE_DIR}/auto_eval.cpp)
 target_link_libraries(auto_eval PRIVATE meshdenoise)
+
+# Experiments behind the auto preset's selection stage (docs/methods/auto.md).
+add_executable(auto_select ${CMAKE_CURRENT_SOURCE_DIR}/auto_select.cpp)
+target_link_libraries(auto_select PRIVATE meshdenoise)

@@ -23,64 +23,13 @@
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
-#include "meshdenoise/shapes.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
-using bench_support::read_clean;
+using bench_support::load_corpus_mesh;
 using bench_support::split;
 
 namespace {
-
-// The faces reached first by a breadth-first walk over shared vertices from face #F/2, reindexed.
-TriMesh patch(const TriMesh& m, int faces) {
-  const int nf = static_cast<int>(m.F.rows()), nv = static_cast<int>(m.V.rows());
-  if (faces >= nf) return m;
-  std::vector<std::vector<int>> vf(static_cast<size_t>(nv));
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(m.F(f, k))].push_back(f);
-  std::vector<char> seen(static_cast<size_t>(nf), 0);
-  std::vector<int> order{nf / 2};
-  seen[static_cast<size_t>(nf / 2)] = 1;
-  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
-    for (int k = 0; k < 3; ++k)
-      for (int g : vf[static_cast<size_t>(m.F(order[i], k))])
-        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
-          seen[static_cast<size_t>(g)] = 1;
-          order.push_back(g);
-        }
-  std::vector<int> index(static_cast<size_t>(nv), -1);
-  TriMesh out;
-  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
-  int next = 0;
-  for (size_t i = 0; i < order.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      int& j = index[static_cast<size_t>(m.F(order[i], k))];
-      if (j < 0) j = next++;
-      out.F(static_cast<Eigen::Index>(i), k) = j;
-    }
-  out.V.resize(next, 3);
-  for (int v = 0; v < nv; ++v)
-    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = m.V.row(v);
-  return out;
-}
-
-TriMesh load_whole(const std::string& data, const std::string& name);
-
-TriMesh load(const std::string& data, const std::string& name) {
-  const auto at = name.find('@');
-  if (at == std::string::npos) return load_whole(data, name);
-  return patch(load_whole(data, name.substr(0, at)), std::stoi(name.substr(at + 1)));
-}
-
-TriMesh load_whole(const std::string& data, const std::string& name) {
-  // Generated shapes at a size comparable to the small shared meshes.
-  if (name == "gen-cube") return cube(10);
-  if (name == "gen-icosphere") return icosphere(3);
-  if (name == "gen-cad_part") return cad_part(20);
-  if (name == "gen-plane") return plane_grid(40);
-  return read_clean(data, name);
-}
 
 struct Input {
   double level, fraction;
@@ -167,7 +116,7 @@ int main(int argc, char** argv) {
   std::printf("mesh,faces,level,direction,fraction,seed,noise_level,feature_score,method,setting,"
               "msae,flipped,seconds\n");
   for (const auto& name : meshes) {
-    const TriMesh clean = load(data, name);
+    const TriMesh clean = load_corpus_mesh(data, name);
     for (const Input& in : inputs) {
       NoiseOptions no;
       no.level = in.level;

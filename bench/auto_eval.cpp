@@ -4,7 +4,8 @@
 // corpus (bench/auto_corpus). One CSV line per (input, setting) on stdout.
 //   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
 // SPEC: pair:NAME-LEVEL (DATA_DIR/pairs/NAME-LEVEL) or noise:MESH:LEVEL:SEED (normal-direction
-// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "preset=cad",
+// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "rule" (the fitted
+// rule without the trial on patches, select_aso_options), "preset=cad",
 // "preset=smooth", or "name=v name=v" on top of the method's defaults.
 #include <cstdio>
 #include <filesystem>
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
       MethodOptions o = method_defaults(method);
       if (!words.empty() && words[0] == "auto") {
         o = auto_choice.options;
+        words.erase(words.begin());
+      } else if (!words.empty() && words[0] == "rule") {  // the rule alone, no trial on patches
+        o = choose_options(auto_choice.estimate, method).options;
         words.erase(words.begin());
       }
       for (const auto& kv : words) {

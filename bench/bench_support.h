@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "meshdenoise/io.h"
+#include "meshdenoise/shapes.h"
 
 namespace meshdenoise::bench_support {
 
@@ -40,6 +41,54 @@ inline TriMesh read_clean(const std::string& data, const std::string& name) {
     if (std::filesystem::exists(p)) return read_mesh(p.string());
   }
   throw std::runtime_error("no mesh " + name + " in " + data + "/clean");
+}
+
+/// The faces reached first by a breadth-first walk over shared vertices from face #F/2,
+/// reindexed (the corpus's patches: NAME@N).
+inline TriMesh patch(const TriMesh& m, int faces) {
+  const int nf = static_cast<int>(m.F.rows()), nv = static_cast<int>(m.V.rows());
+  if (faces >= nf) return m;
+  std::vector<std::vector<int>> vf(static_cast<size_t>(nv));
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(m.F(f, k))].push_back(f);
+  std::vector<char> seen(static_cast<size_t>(nf), 0);
+  std::vector<int> order{nf / 2};
+  seen[static_cast<size_t>(nf / 2)] = 1;
+  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
+    for (int k = 0; k < 3; ++k)
+      for (int g : vf[static_cast<size_t>(m.F(order[i], k))])
+        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
+          seen[static_cast<size_t>(g)] = 1;
+          order.push_back(g);
+        }
+  std::vector<int> index(static_cast<size_t>(nv), -1);
+  TriMesh out;
+  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
+  int next = 0;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& j = index[static_cast<size_t>(m.F(order[i], k))];
+      if (j < 0) j = next++;
+      out.F(static_cast<Eigen::Index>(i), k) = j;
+    }
+  out.V.resize(next, 3);
+  for (int v = 0; v < nv; ++v)
+    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = m.V.row(v);
+  return out;
+}
+
+/// A corpus mesh by name: a clean mesh's file stem in DATA/clean, or gen-cube, gen-icosphere,
+/// gen-cad_part, gen-plane (generated at a size comparable to the small shared meshes);
+/// NAME@N is patch(NAME, N).
+inline TriMesh load_corpus_mesh(const std::string& data, const std::string& name) {
+  const auto at = name.find('@');
+  if (at != std::string::npos)
+    return patch(load_corpus_mesh(data, name.substr(0, at)), std::stoi(name.substr(at + 1)));
+  if (name == "gen-cube") return cube(10);
+  if (name == "gen-icosphere") return icosphere(3);
+  if (name == "gen-cad_part") return cad_part(20);
+  if (name == "gen-plane") return plane_grid(40);
+  return read_clean(data, name);
 }
 
 }  // namespace meshdenoise::bench_support

@@ -26,12 +26,26 @@ def f3(x):
     return "–" if x is None else f"{x * 1e3:.3g}"
 
 
+def candidate(kv, rule_row):
+    """Which of select_aso_options' candidates auto's alpha, sigma (and penalty) are."""
+    a, s = float(kv["alpha"]), float(kv["sigma"])
+    if rule_row:
+        rk = dict(t.split("=") for t in rule_row["chosen"].split())
+        if abs(a - float(rk["alpha"])) < 1e-3 * a and abs(s - float(rk["sigma"])) < 1e-3 * s:
+            return "rule"
+    if (a, s) == (4.0, 0.7):
+        return "cad"
+    if (a, s) == (8.0, 3.0):
+        return "smooth"
+    return {0.7: "rule-sharp", 3.0: "rule-smooth"}.get(s, "?")
+
+
 def main():
     d = sys.argv[1]
-    presets, tuned, auto, methods = (read(f"{d}/{n}.csv") for n in
-                                     ("presets", "tuned", "auto", "methods"))
+    presets, tuned, rule, auto, methods = (read(f"{d}/{n}.csv") for n in
+                                           ("presets", "tuned", "rule", "auto", "methods"))
     rows = defaultdict(dict)
-    for r in presets + auto:
+    for r in presets + rule + auto:
         rows[key(r)][r["setting"]] = r
     best = {}
     # tuned: the best of the grid and the two presets, on the inputs the grid ran on.
@@ -56,18 +70,22 @@ def main():
       "`--preset smooth`; tuned: the best of a 5 x 4 grid (alpha 3, 5, 8, 13, 21 x sigma 0.5, 0.8, "
       "1.3, 3) and the two presets, chosen on the ground truth, run on the shared pairs and on fandisk / block at seed "
       "1 only (cut for time). true: the noise level added (pairs: the published level); est.: "
-      "`meshdenoise info`'s noise_level; score: its feature_score. Targets: auto <= 1.05 x "
+      "`meshdenoise info`'s noise_level; score: its feature_score; rule: the fitted rule alone "
+      "(auto before the trial on patches, `auto_eval --setting rule`); chosen: the candidate "
+      "auto's trial on patches picked (select_aso_options: rule, rule-sharp / rule-smooth = the "
+      "rule's alpha with cad's / smooth's sigma, cad, smooth). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
-    w("| input | true | est. | score | auto alpha, sigma | auto | cad | smooth | tuned (alpha, sigma) | "
-      "auto / min(cad, smooth) | auto / tuned |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|")
+    w("| input | true | est. | score | rule | chosen | auto alpha, sigma | auto | cad | smooth | "
+      "tuned (alpha, sigma) | rule / min(cad, smooth) | auto / min(cad, smooth) | auto / tuned |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     n_pre = n_pre_ok = n_tun = n_tun_ok = 0
-    ratios_pre, ratios_tun = [], []
+    ratios_pre, ratios_tun, ratios_rule = [], [], []
+    n_rule_ok = 0
     by_level = defaultdict(list)
     for k in sorted(rows, key=lambda k: (k[1] != "pair", k[0], k[2], k[3])):
         s = rows[k]
-        a, c, sm = s.get("auto"), s.get("preset=cad"), s.get("preset=smooth")
+        a, c, sm, ru = s.get("auto"), s.get("preset=cad"), s.get("preset=smooth"), s.get("rule")
         if not (c and sm):
             continue
         any_row = a or c
@@ -86,13 +104,20 @@ def main():
             n_tun += 1
             n_tun_ok += rt <= 1.10
             ratios_tun.append(rt)
+        mr = float(ru["msae"]) if ru else None
+        rr = mr / min(mc, ms) if mr else None
+        if rr is not None:
+            ratios_rule.append(rr)
+            n_rule_ok += rr <= 1.05
         kv = dict(t.split("=") for t in a["chosen"].split()) if a else {}
         chosen = f"{float(kv['alpha']):.3g}, {float(kv['sigma']):.3g}" if a else "–"
+        cand = candidate(kv, ru) if a else "–"
         tch = (t["setting"].replace("alpha=", "").replace(" sigma=", ", ").replace("preset=", "")
                if t else "")
         w(f"| {label(k)} | {k[2]:g} | {float(any_row['noise_level']):.3f} | "
-          f"{float(any_row['feature_score']):.3f} | {chosen} | {f3(ma)} | {f3(mc)} | {f3(ms)} | "
-          f"{f3(mt)}{' (' + tch + ')' if t else ''} | "
+          f"{float(any_row['feature_score']):.3f} | {f3(mr)} | {cand} | {chosen} | {f3(ma)} | "
+          f"{f3(mc)} | {f3(ms)} | {f3(mt)}{' (' + tch + ')' if t else ''} | "
+          f"{'–' if rr is None else f'{rr:.2f}' + ('*' if rr > 1.05 else '')} | "
           f"{'–' if rp is None else f'{rp:.2f}' + ('*' if rp > 1.05 else '')} | "
           f"{'–' if rt is None else f'{rt:.2f}' + ('*' if rt > 1.10 else '')} |")
     w("")
@@ -101,7 +126,8 @@ def main():
         return math.exp(sum(map(math.log, v)) / len(v)) if v else float("nan")
     w(f"auto <= 1.05 x better preset on {n_pre_ok} of {n_pre} inputs (geometric mean of "
       f"auto / min(cad, smooth): {gm(ratios_pre):.3f}); auto <= 1.10 x tuned on {n_tun_ok} of "
-      f"{n_tun} (geometric mean {gm(ratios_tun):.3f}).")
+      f"{n_tun} (geometric mean {gm(ratios_tun):.3f}). The rule alone: <= 1.05 x better preset "
+      f"on {n_rule_ok} of {len(ratios_rule)} (geometric mean {gm(ratios_rule):.3f}).")
     w("")
     w("| noise level | inputs | auto / min(cad, smooth), geometric mean | best | worst | within 1.05 |")
     w("|---|---|---|---|---|---|")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
-# Stages (default all): presets tuned auto methods sheets report. Each but sheets and report
+# Stages (default all): presets tuned rule auto methods sheets report. Each but sheets and report
 # writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
 # and the better preset differ most in each direction (fandisk-0.3 and joint at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 shift || true
 stages=("$@")
-[ ${#stages[@]} -eq 0 ] && stages=(presets tuned auto methods sheets report)
+[ ${#stages[@]} -eq 0 ] && stages=(presets tuned rule auto methods sheets report)
 out=docs/results/auto
 data=../shared/data
 mkdir -p "$out"
@@ -31,6 +31,7 @@ for stage in "${stages[@]}"; do
       grid=()
       for a in 3 5 8 13 21; do for s in 0.5 0.8 1.3 3; do grid+=(--setting "alpha=$a sigma=$s"); done; done
       ev --inputs "$tuned_inputs" "${grid[@]}" > "$out/tuned.csv" ;;
+    rule) ev --inputs "$all" --setting rule > "$out/rule.csv" ;;
     auto) ev --inputs "$all" --setting auto > "$out/auto.csv" ;;
     methods)
       { for m in l0 bnf-local bnf-global rhm tv; do

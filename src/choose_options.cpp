@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <variant>
 
 #include "meshdenoise/errors.h"
 
@@ -51,7 +53,7 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
 
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
   const MethodInfo& m = method_info(method);  // throws for an unknown method
-  AutoChoice c{method_defaults(m.name), estimate, {}};
+  AutoChoice c{method_defaults(m.name), estimate, {}, {}};
   if (estimate.samples == 0) {
     c.reason = "no noise estimate (no vertex has a neighbourhood to fit: mesh too small): " +
                std::string(m.name) + "'s defaults";
@@ -77,8 +79,10 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
   return c;
 }
 
-AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method) {
+AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method,
+                          const SelectOptions& select) {
   method_info(method);  // an unknown method fails before the estimate's cost
+  select.validate();
   validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, not as a missing estimate
   MeshEstimate e;       // samples 0: no estimate, the method's defaults
   try {
@@ -86,7 +90,30 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   } catch (const InvalidMeshError&) {
     // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
   }
-  return choose_options(e, method);
+  AutoChoice c = choose_options(e, method);
+  const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
+  if (!rule || e.samples == 0) return c;
+  c.selection = select_aso_options(V, F, e, *rule, select);
+  const Selection& s = c.selection;
+  if (s.patches == 0) {
+    c.reason += "; nothing tried (no patch of " + std::to_string(select.patch_faces) +
+                " faces to try on): the rule's values";
+    return c;
+  }
+  const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "; tried on %d patches (%d faces, %.2g s), score = re-noised MSAE x "
+                "exp(%g x residual correlation):", s.patches, s.faces, s.seconds,
+                select.correlation_weight);
+  c.reason += buf;
+  for (const SelectCandidate& t : s.candidates) {
+    std::snprintf(buf, sizeof buf, " %s (alpha %.3g, sigma %.3g) %.3g%s", t.label.c_str(),
+                  t.options.alpha, t.options.sigma, t.score, &t == &s.candidates.back() ? "" : ",");
+    c.reason += buf;
+  }
+  c.reason += " -> " + won.label;
+  c.options = won.options;
+  return c;
 }
 
 }  // namespace meshdenoise

@@ -1,5 +1,7 @@
 // The auto preset: a method's parameters chosen from the mesh itself (estimate(): noise level
-// and feature score) by rules fitted on a training corpus of seeded noise on clean meshes.
+// and feature score) by rules fitted on a training corpus of seeded noise on clean meshes; for
+// ASO the rule's choice is then checked against the presets by trying them on patches
+// (select_aso_options).
 // docs/methods/auto.md gives the rules, the corpus and how well they do on meshes they never saw.
 #pragma once
 
@@ -9,25 +11,32 @@
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/methods.h"
+#include "meshdenoise/select_options.h"
 
 namespace meshdenoise {
 
 struct AutoChoice {
   MethodOptions options;  ///< the method's defaults with the estimated fields replaced
   MeshEstimate estimate;  ///< what the choice was made from
-  std::string reason;     ///< one line: the estimates and the rule that turned them into values
+  std::string reason;     ///< one line: the estimates, the rule's values, what was tried and chosen
+  Selection selection;    ///< ASO's trial of candidates (patches 0: none was run)
 };
 
 /// Parameters of `method` ("aso", "l0", ...; every method has an auto choice) for (V, F):
-/// estimate(V, F), then the method's rule. Deterministic; the cost is that of estimate() (linear
-/// in the mesh size). Methods without a fitted rule keep their defaults, and `reason` says so;
-/// so does a mesh estimate() cannot measure (too small to fit: `estimate.samples` is 0).
-/// Throws InvalidParameterError for an unknown method, InvalidMeshError for an invalid mesh.
+/// estimate(V, F), then the method's rule; for ASO then select_aso_options(V, F, estimate,
+/// rule's choice, select), whose winner is the result. Deterministic; the cost is that of
+/// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: 10 ASO runs on
+/// each of select.patches patches). Methods without a fitted rule keep their defaults, and
+/// `reason` says so; so does a mesh estimate() cannot measure (too small to fit:
+/// `estimate.samples` is 0), which is not tried either.
+/// Throws InvalidParameterError for an unknown method or bad select options, InvalidMeshError
+/// for an invalid mesh.
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F,
-                          std::string_view method = "aso");
+                          std::string_view method = "aso", const SelectOptions& select = {});
 
-/// The rule alone, for an estimate already at hand (choose_options is estimate() then this);
-/// an estimate with samples 0 stands for none and gives the method's defaults.
+/// The rule alone, for an estimate already at hand (choose_options is estimate(), this, then
+/// for ASO the selection); an estimate with samples 0 stands for none and gives the method's
+/// defaults.
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method = "aso");
 
 }  // namespace meshdenoise

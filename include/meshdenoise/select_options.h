@@ -1,0 +1,83 @@
+// The auto preset's second stage for ASO: choose among a few parameter sets by trying them on
+// patches of the input, scored without ground truth (docs/methods/auto.md). The rule of
+// choose_options() settles between the CAD regime (sigma 0.5-0.8) and the organic one (sigma
+// 1.3-3) because the estimates cannot tell the two apart; trying both can.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "meshdenoise/aso.h"
+#include "meshdenoise/estimate.h"
+#include "meshdenoise/mesh.h"
+#include "meshdenoise/parameters.h"
+
+namespace meshdenoise {
+
+struct SelectOptions {
+  int patches = 3;
+  int patch_faces = 2000;
+  int seed = 1;
+  double correlation_weight = 0.5;
+
+  static const std::vector<Parameter<SelectOptions>>& parameters();
+  /// Throws InvalidParameterError naming the parameter and its range.
+  void validate() const;
+};
+
+inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() {
+  using O = SelectOptions;
+  static const std::vector<Parameter<O>> table{
+      parameter(&O::patches, {.name = "select-patches",
+                              .doc = "connected patches of the input the candidates run on; 0 "
+                                     "turns the selection off (the rule alone)",
+                              .range = closed(0, 64)}),
+      parameter(&O::patch_faces, {.name = "select-patch-faces",
+                                  .doc = "faces per patch (the whole mesh when it has fewer "
+                                         "than the patches together)",
+                                  .range = closed(50, 1000000)}),
+      parameter(&O::seed, {.name = "select-seed",
+                           .doc = "seed of the re-noising (patch k uses seed + k)",
+                           .range = closed(0, 1000000000)}),
+      parameter(&O::correlation_weight,
+                {.name = "select-correlation-weight",
+                 .doc = "w of the score MSAE x exp(w x correlation): how much structure in the "
+                        "removed displacement counts against a candidate",
+                 .range = closed(0, 100)}),
+  };
+  return table;
+}
+
+struct SelectCandidate {
+  std::string label;   ///< rule, rule-sharp, rule-smooth, cad or smooth
+  AsoOptions options;  ///< what it runs
+  double score = 0;    ///< renoise_msae x exp(w x correlation); the smallest wins
+  double renoise_msae = 0;  ///< MSAE (rad^2) against the stand-in clean patch, mean over patches
+  double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
+};
+
+struct Selection {
+  std::vector<SelectCandidate> candidates;
+  int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
+  int patches = 0;     ///< patches tried (0: none, the rule is kept)
+  int faces = 0;       ///< faces over all patches
+  double seconds = 0;  ///< wall time of the selection
+};
+
+/// Tries five parameter sets on `options.patches` connected patches of (V, F) (#V x 3, #F x 3;
+/// grown breadth-first over shared vertices from evenly spaced face indices): the rule's choice
+/// `rule`, the rule's alpha with the sigma of preset cad and of preset smooth, and the presets
+/// cad and smooth. Score (self-supervised re-noising): the rule's result on a patch stands for
+/// the clean patch; seeded normal-direction noise at e.noise_level is added to it; each
+/// candidate denoises that, and its MSAE against the stand-in is multiplied by
+/// exp(w x correlation), the correlation across edges of the normal displacement the candidate
+/// removes from the real patch (white for noise, positive where it removes or adds structure:
+/// lost features, staircasing). `e` is estimate(V, F). Deterministic (fixed seeds, patches from
+/// face indices). Cost: 10 ASO runs per patch of patch_faces faces, whatever the mesh size.
+/// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
+/// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
+/// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
+Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                             const AsoOptions& rule, const SelectOptions& options = {});
+
+}  // namespace meshdenoise

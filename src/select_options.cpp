@@ -1,0 +1,126 @@
+#include "meshdenoise/select_options.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/errors.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "timer.h"
+
+namespace meshdenoise {
+
+void SelectOptions::validate() const { check_parameters(*this, "select"); }
+
+namespace {
+
+// The faces reached first by a breadth-first walk over shared vertices from `seed`, reindexed.
+// vf: the faces of each vertex.
+TriMesh grow_patch(const VerticesRef& V, const FacesRef& F,
+                   const std::vector<std::vector<int>>& vf, int seed, int faces) {
+  const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V.rows());
+  std::vector<char> seen(static_cast<size_t>(nf), 0);
+  std::vector<int> order{seed};
+  seen[static_cast<size_t>(seed)] = 1;
+  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
+    for (int k = 0; k < 3; ++k)
+      for (int g : vf[static_cast<size_t>(F(order[i], k))])
+        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
+          seen[static_cast<size_t>(g)] = 1;
+          order.push_back(g);
+        }
+  std::vector<int> index(static_cast<size_t>(nv), -1);
+  TriMesh out;
+  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
+  int next = 0;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& j = index[static_cast<size_t>(F(order[i], k))];
+      if (j < 0) j = next++;
+      out.F(static_cast<Eigen::Index>(i), k) = j;
+    }
+  out.V.resize(next, 3);
+  for (int v = 0; v < nv; ++v)
+    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = V.row(v);
+  return out;
+}
+
+std::vector<TriMesh> patches_of(const VerticesRef& V, const FacesRef& F, const SelectOptions& o) {
+  const int nf = static_cast<int>(F.rows());
+  if (o.patches == 0) return {};
+  if (static_cast<long long>(o.patches) * o.patch_faces >= nf)
+    return {TriMesh{Vertices(V), Faces(F)}};
+  std::vector<std::vector<int>> vf(static_cast<size_t>(V.rows()));
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(F(f, k))].push_back(f);
+  std::vector<TriMesh> out;
+  for (int p = 0; p < o.patches; ++p) {
+    // Evenly spaced seed faces; a patch that stops short (a small component) is dropped.
+    const int seed = static_cast<int>((2LL * p + 1) * nf / (2LL * o.patches));
+    TriMesh m = grow_patch(V, F, vf, seed, o.patch_faces);
+    if (2 * m.F.rows() >= o.patch_faces) out.push_back(std::move(m));
+  }
+  return out;
+}
+
+// Correlation across the edges of the normal-direction displacement that turned P into D (0 for
+// white residuals, 1 for a smooth displacement field).
+double residual_correlation(const TriMesh& P, const Vertices& D) {
+  const Vectors n = vertex_normals(D, P.F);
+  const Eigen::VectorXd r = ((P.V - D).array() * n.array()).rowwise().sum();
+  double num = 0, den = 0;
+  for (Eigen::Index f = 0; f < P.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int i = P.F(f, k), j = P.F(f, (k + 1) % 3);
+      num += r(i) * r(j);
+      den += 0.5 * (r(i) * r(i) + r(j) * r(j));
+    }
+  return den > 0 ? num / den : 0.0;
+}
+
+}  // namespace
+
+Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                             const AsoOptions& rule, const SelectOptions& o) {
+  o.validate();
+  rule.validate();
+  validate_mesh(TriMeshRef{V, F});
+  detail::Timer clock;
+  Selection s;
+  const AsoOptions cad = AsoOptions::preset("cad"), smooth = AsoOptions::preset("smooth");
+  AsoOptions rule_sharp = rule, rule_smooth = rule;
+  rule_sharp.sigma = cad.sigma;
+  rule_smooth.sigma = smooth.sigma;
+  s.candidates = {{"rule", rule}, {"rule-sharp", rule_sharp}, {"rule-smooth", rule_smooth},
+                  {"cad", cad}, {"smooth", smooth}};
+  const std::vector<TriMesh> patches = patches_of(V, F, o);
+  if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
+  const double scale = 1.0 / static_cast<double>(patches.size());
+  for (size_t p = 0; p < patches.size(); ++p) {
+    const TriMesh& P = patches[p];
+    s.faces += static_cast<int>(P.F.rows());
+    Vertices D0;  // the rule's result: the stand-in clean patch
+    for (SelectCandidate& c : s.candidates) {
+      const Vertices D = denoise(P, c.options).V;
+      c.correlation += scale * residual_correlation(P, D);
+      if (&c == &s.candidates.front()) D0 = D;
+    }
+    NoiseOptions no;  // the same noise for every candidate
+    no.level = e.noise_level;
+    no.seed = static_cast<std::uint64_t>(o.seed) + p;
+    const TriMesh renoised{add_noise(D0, P.F, no), P.F};
+    for (SelectCandidate& c : s.candidates)
+      c.renoise_msae += scale * normal_error(denoise(renoised, c.options).V, D0, P.F).msae;
+  }
+  s.patches = static_cast<int>(patches.size());
+  for (SelectCandidate& c : s.candidates)
+    c.score = c.renoise_msae * std::exp(o.correlation_weight * c.correlation);
+  for (size_t i = 1; i < s.candidates.size(); ++i)
+    if (s.candidates[i].score < s.candidates[static_cast<size_t>(s.chosen)].score)
+      s.chosen = static_cast<int>(i);
+  s.seconds = clock.seconds();
+  return s;
+}
+
+}  // namespace meshdenoise

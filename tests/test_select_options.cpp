@@ -1,0 +1,154 @@
+#include "meshdenoise/select_options.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "meshdenoise/choose_options.h"
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/errors.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+
+using namespace meshdenoise;
+
+namespace {
+
+TriMesh noisy(const TriMesh& m, double level, std::uint64_t seed) {
+  NoiseOptions o;
+  o.level = level;
+  o.seed = seed;
+  return {add_noise(m.V, m.F, o), m.F};
+}
+
+// A smooth organic-like shape: a sphere with bumps of a few edge lengths' width everywhere
+// (radius 1 + 0.08 sin 5x sin 5y sin 5z), no sharp feature.
+TriMesh bumpy_sphere(int subdivisions) {
+  TriMesh m = icosphere(subdivisions);
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    const Eigen::RowVector3d p = m.V.row(i);
+    m.V.row(i) = p * (1 + 0.08 * std::sin(5 * p.x()) * std::sin(5 * p.y()) * std::sin(5 * p.z()));
+  }
+  return m;
+}
+
+const SelectCandidate& chosen(const Selection& s) {
+  return s.candidates.at(static_cast<size_t>(s.chosen));
+}
+
+double msae_with(const TriMesh& in, const TriMesh& clean, const AsoOptions& o) {
+  return normal_error(denoise(in, o).V, clean.V, clean.F).msae;
+}
+
+}  // namespace
+
+TEST(SelectOptions, ACadShapeGetsASmallSigmaAndASmoothShapeALargeOne) {
+  // cad_part at a resolution outside the corpus (20) and a bumpy sphere, both at a noise level
+  // where the rule's sigma (about 1) is a compromise: the trial must leave it for the regime
+  // of the shape, and land within 5 % of the better preset.
+  struct Case {
+    TriMesh clean;
+    double level;
+    bool cad;
+  };
+  const Case cases[] = {{cad_part(24), 0.3, true}, {bumpy_sphere(4), 0.3, false}};
+  for (const Case& c : cases) {
+    const TriMesh in = noisy(c.clean, c.level, 5);
+    const AutoChoice a = choose_options(in.V, in.F, "aso");
+    ASSERT_GT(a.selection.patches, 0) << a.reason;
+    const AsoOptions& o = chosen(a.selection).options;
+    EXPECT_EQ(std::get<AsoOptions>(a.options).sigma, o.sigma);
+    if (c.cad) EXPECT_LE(o.sigma, 0.8) << a.reason;
+    else EXPECT_GE(o.sigma, 1.3) << a.reason;
+    const double got = msae_with(in, c.clean, o);
+    const double best = std::min(msae_with(in, c.clean, AsoOptions::preset("cad")),
+                                 msae_with(in, c.clean, AsoOptions::preset("smooth")));
+    EXPECT_LE(got, 1.05 * best) << a.reason;
+    EXPECT_NE(a.reason.find("-> " + chosen(a.selection).label), std::string::npos) << a.reason;
+  }
+}
+
+TEST(SelectOptions, DeterministicAndBoundedByThePatches) {
+  const TriMesh in = noisy(cad_part(30), 0.25, 2);  // 6.8K faces: three patches of 1000
+  const MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  SelectOptions o;
+  o.patch_faces = 1000;
+  const Selection a = select_aso_options(in.V, in.F, e, rule, o);
+  const Selection b = select_aso_options(in.V, in.F, e, rule, o);
+  ASSERT_EQ(a.patches, 3);
+  EXPECT_LE(a.faces, 3 * 1000);
+  EXPECT_GE(a.faces, 3 * 500);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  EXPECT_EQ(a.chosen, b.chosen);
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    EXPECT_EQ(a.candidates[i].score, b.candidates[i].score);  // bitwise
+    EXPECT_GT(a.candidates[i].renoise_msae, 0);
+  }
+  // The candidates: the rule, its alpha with each preset's sigma, the presets.
+  EXPECT_EQ(a.candidates[0].options.alpha, rule.alpha);
+  EXPECT_EQ(a.candidates[0].options.sigma, rule.sigma);
+  EXPECT_EQ(a.candidates[1].options.alpha, rule.alpha);
+  EXPECT_EQ(a.candidates[1].options.sigma, AsoOptions::preset("cad").sigma);
+  EXPECT_EQ(a.candidates[2].options.sigma, AsoOptions::preset("smooth").sigma);
+  EXPECT_EQ(a.candidates[4].options.penalty, AsoOptions::preset("smooth").penalty);
+  // Another seed re-noises differently (the scores move), the same mesh gives the same patches.
+  o.seed = 7;
+  const Selection c = select_aso_options(in.V, in.F, e, rule, o);
+  EXPECT_EQ(c.faces, a.faces);
+  EXPECT_NE(c.candidates[0].renoise_msae, a.candidates[0].renoise_msae);
+}
+
+TEST(SelectOptions, OffOrNothingToTryKeepsTheRule) {
+  const TriMesh in = noisy(cad_part(12), 0.3, 1);
+  SelectOptions off;
+  off.patches = 0;
+  const AutoChoice a = choose_options(in.V, in.F, "aso", off);
+  const AutoChoice r = choose_options(estimate(in.V, in.F), "aso");
+  EXPECT_EQ(a.selection.patches, 0);
+  EXPECT_EQ(std::get<AsoOptions>(a.options).alpha, std::get<AsoOptions>(r.options).alpha);
+  EXPECT_EQ(std::get<AsoOptions>(a.options).sigma, std::get<AsoOptions>(r.options).sigma);
+  EXPECT_NE(a.reason.find("nothing tried"), std::string::npos) << a.reason;
+  // Ten separate cubes of 12 faces: a patch of 100 faces stops at 12 and is dropped.
+  const TriMesh one = cube(1);
+  TriMesh many;
+  many.V.resize(10 * one.V.rows(), 3);
+  many.F.resize(10 * one.F.rows(), 3);
+  for (int k = 0; k < 10; ++k) {
+    many.V.middleRows(k * one.V.rows(), one.V.rows()) = one.V;
+    many.V.middleRows(k * one.V.rows(), one.V.rows()).col(0).array() += 3.0 * k;
+    many.F.middleRows(k * one.F.rows(), one.F.rows()) =
+        (one.F.array() + static_cast<int>(k * one.V.rows())).matrix();
+  }
+  MeshEstimate e;
+  e.noise_level = 0.1;
+  e.samples = 10;
+  SelectOptions small;
+  small.patches = 1;
+  small.patch_faces = 100;
+  EXPECT_EQ(select_aso_options(many.V, many.F, e, AsoOptions{}, small).patches, 0);
+  small.patch_faces = 120;  // the whole mesh is one patch
+  EXPECT_EQ(select_aso_options(many.V, many.F, e, AsoOptions{}, small).patches, 1);
+  e.samples = 0;  // no estimate: nothing to re-noise with
+  EXPECT_EQ(select_aso_options(many.V, many.F, e, AsoOptions{}, small).patches, 0);
+}
+
+TEST(SelectOptions, BadOptionsAndMeshesThrow) {
+  const TriMesh m = cube(2);
+  MeshEstimate e;
+  e.noise_level = 0.1;
+  e.samples = 10;
+  SelectOptions o;
+  o.patch_faces = 10;
+  EXPECT_THROW(select_aso_options(m.V, m.F, e, AsoOptions{}, o), InvalidParameterError);
+  EXPECT_THROW(choose_options(m.V, m.F, "aso", o), InvalidParameterError);
+  o = SelectOptions{};
+  o.correlation_weight = -1;
+  EXPECT_THROW(select_aso_options(m.V, m.F, e, AsoOptions{}, o), InvalidParameterError);
+  TriMesh bad = m;
+  bad.F(0, 0) = 99;
+  EXPECT_THROW(select_aso_options(bad.V, bad.F, e, AsoOptions{}, {}), InvalidMeshError);
+}
