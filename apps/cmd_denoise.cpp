@@ -3,6 +3,7 @@
 // do not apply to the chosen method are a usage error rather than silently ignored; explicit
 // options override the preset. The default preset, auto, chooses the parameters from the mesh
 // (choose_options), after reading it; the arguments are checked before that.
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -69,8 +70,11 @@ Command register_denoise(CLI::App& parent) {
     print_warnings(a.input, report.notes);
     const TriMesh mesh{std::move(data.V), std::move(data.F)};
     std::optional<AutoChoice> choice;
+    double seconds_auto = 0;
     if (a.method.is_auto()) {
+      const auto t0 = std::chrono::steady_clock::now();
       choice = choose_options(mesh.V, mesh.F, a.method.method());
+      seconds_auto = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       options = a.method.build(choice->options);
     }
     const MainParameters p = main_parameters(options, mesh.V, mesh.F);
@@ -115,9 +119,9 @@ Command register_denoise(CLI::App& parent) {
             .add("samples", choice->estimate.samples);
         if (choice->estimate.samples > 0) j.add("estimate", e);
         else j.add_null("estimate");  // too small to measure: auto used the defaults
-        j.add("auto_reason", choice->reason);
+        j.add("auto_reason", choice->reason).add("seconds_auto", seconds_auto);
       } else {
-        j.add_null("estimate").add_null("auto_reason");
+        j.add_null("estimate").add_null("auto_reason").add_null("seconds_auto");
       }
       print_json(j);
     } else if (!a.quiet) {

@@ -141,8 +141,9 @@ def main():
         w("## Where auto and the better preset differ most")
         w("")
         w("Face normal error against the ground truth (`meshdenoise render --error-against`, "
-          "0-20 degrees): fandisk-0.3, where auto loses most to cad, and joint at noise 0.7 "
-          "(seed 1), where it wins most.")
+          "0-20 degrees) of the two inputs where auto and the better preset differ most: gargoyle at "
+          "noise 0.4, where auto (cad chosen) loses most to smooth, and bunny at noise 0.7, where "
+          "auto (the rule's alpha with sigma 3) wins most over cad (seed 1 both).")
         w("")
         for f in sheets:
             w(f"![{f}](sheets/{f})")

@@ -3,7 +3,7 @@
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
 # Stages (default all): presets tuned rule auto methods sheets report. Each but sheets and report
 # writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
-# and the better preset differ most in each direction (fandisk-0.3 and joint at 0.7, seed 1).
+# and the better preset differ most in each direction (gargoyle at 0.4 and bunny at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
 # direction), seeds 1-3 on fandisk and block, seed 1 on the four large ones (cut for time).
 set -euo pipefail
@@ -42,16 +42,16 @@ for stage in "${stages[@]}"; do
       cli="$build/meshdenoise"
       tmp=$(mktemp -d)
       mkdir -p "$out/sheets"
-      cp "$data/pairs/fandisk-0.3/noisy.obj" "$tmp/fandisk-0.3.obj"
-      cp "$data/pairs/fandisk-0.3/clean.obj" "$tmp/fandisk-0.3-clean.obj"
-      "$cli" noise "$data/clean/joint.obj" -o "$tmp/joint-0.7.obj" --level 0.7 --seed 1 --quiet
-      cp "$data/clean/joint.obj" "$tmp/joint-0.7-clean.obj"
-      for case in fandisk-0.3:cad joint-0.7:cad; do
-        name=${case%%:*} preset=${case##*:}
+      rm -f "$out/sheets/"*.png
+      for case in gargoyle:0.4:smooth bunny:0.7:cad; do
+        IFS=: read -r mesh level preset <<< "$case"
+        name=$mesh-$level
+        clean=$(ls "$data/clean/$mesh".* | head -n 1)
+        "$cli" noise "$clean" -o "$tmp/$name.obj" --level "$level" --seed 1 --quiet
         for p in auto "$preset"; do
           OMP_NUM_THREADS=1 nice -n 10 "$cli" denoise "$tmp/$name.obj" -o "$tmp/$name-$p.obj" --preset "$p" --quiet
           "$cli" render "$tmp/$name-$p.obj" -o "$out/sheets/$name-$p.png" \
-            --error-against "$tmp/$name-clean.obj" --size 500x500 --quiet
+            --error-against "$clean" --size 500x500 --quiet
         done
       done
       rm -r "$tmp" ;;

@@ -40,18 +40,29 @@ MeshEstimate estimate_of(double noise_level, double feature_score) {
 
 }  // namespace
 
-TEST(ChooseOptions, MeshPathIsEstimateThenRule) {
+TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   const TriMesh m = noisy(cad_part(12), 0.3);
   const AutoChoice a = choose_options(m.V, m.F, "aso");
   const MeshEstimate e = estimate(m.V, m.F);
   EXPECT_EQ(a.estimate.noise_level, e.noise_level);
   EXPECT_EQ(a.estimate.feature_score, e.feature_score);
-  const AutoChoice b = choose_options(e, "aso");
-  EXPECT_EQ(param(a.options, "alpha"), param(b.options, "alpha"));
-  EXPECT_EQ(param(a.options, "sigma"), param(b.options, "sigma"));
-  EXPECT_EQ(a.reason, b.reason);
+  const AutoChoice b = choose_options(e, "aso");  // the rule alone
+  ASSERT_GT(a.selection.patches, 0) << a.reason;
+  const AsoOptions& rule = a.selection.candidates.front().options;
+  EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
+  EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
+  const AsoOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
+  EXPECT_EQ(param(a.options, "alpha"), won.alpha);
+  EXPECT_EQ(param(a.options, "sigma"), won.sigma);
+  EXPECT_EQ(param(a.options, "penalty"), won.penalty);
+  EXPECT_EQ(a.reason.rfind(b.reason, 0), 0u) << a.reason;  // the rule's line, then the trial
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("tried on"), std::string::npos) << a.reason;
+  // Methods other than ASO have no trial: the mesh path is the rule's.
+  const AutoChoice l = choose_options(m.V, m.F, "l0");
+  EXPECT_EQ(l.selection.patches, 0);
+  EXPECT_EQ(l.reason, choose_options(e, "l0").reason);
 }
 
 TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
@@ -68,6 +79,7 @@ TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
     for (const ParameterInfo& p : method_info(method).parameters)
       EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
     EXPECT_NE(c.reason.find("no noise estimate"), std::string::npos) << c.reason;
+    EXPECT_EQ(c.selection.patches, 0);  // nothing tried either
     EXPECT_NO_THROW(denoise(t, c.options));
   }
   TriMesh bad = t;
@@ -107,18 +119,18 @@ TEST(ChooseOptions, UnknownMethodThrowsBeforeEstimating) {
   EXPECT_THROW(choose_options(estimate_of(0.2, 0.1), "gnf"), InvalidParameterError);
 }
 
-TEST(ChooseOptions, AsoAutoStaysBetweenThePresetsOnACadShape) {
-  // cad_part at another resolution than the corpus's (20). The target, auto <= 1.05 x
-  // the better preset, is not met on CAD shapes (docs/results/auto: the estimates do not tell
-  // CAD from detailed organic shapes, and the rule settles between them); this guards what the
-  // rule does reach: well below the wrong preset and within 2x of the right one.
+TEST(ChooseOptions, AsoAutoMatchesTheBetterPresetOnACadShape) {
+  // cad_part at another resolution than the corpus's (20). The rule alone settles between the
+  // presets on CAD shapes (the estimates do not tell CAD from detailed organic shapes); the
+  // trial on patches must bring auto within 5 % of the better preset (the target) and
+  // well below the wrong one.
   const TriMesh clean = cad_part(16);
   for (const double level : {0.2, 0.5}) {
     const TriMesh in = noisy(clean, level, 3);
     const double a = msae_with(in, clean, choose_options(in.V, in.F, "aso").options);
     const double cad = msae_with(in, clean, method_defaults("aso", "cad"));
     const double smooth = msae_with(in, clean, method_defaults("aso", "smooth"));
-    EXPECT_LE(a, 2.0 * std::min(cad, smooth)) << level << ": cad " << cad << " smooth " << smooth;
+    EXPECT_LE(a, 1.05 * std::min(cad, smooth)) << level << ": cad " << cad << " smooth " << smooth;
     EXPECT_LE(a, 0.6 * std::max(cad, smooth)) << level << ": cad " << cad << " smooth " << smooth;
   }
 }

@@ -392,7 +392,8 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   expect_keys(d, {"method", "seconds", "seconds_normals", "seconds_vertices", "iterations",
                   "residual", "vertices", "faces", "alpha", "sigma", "penalty", "alpha_bbox",
                   "reoriented_faces", "output", "preset", "parameters", "estimate",
-                  "auto_reason"});
+                  "auto_reason", "seconds_auto"});
+  EXPECT_GE(num(d, "seconds_auto"), 0.0);
   EXPECT_EQ(d["method"].string, "aso");
   EXPECT_EQ(d["preset"].string, "auto");
   EXPECT_EQ(d["output"].string, path("out.obj"));
@@ -432,6 +433,28 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("rad^2"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("degrees"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, AutoIsTheSameOnOneAndTwoThreads) {
+  // The trial on patches runs ASO several times; what it picks, and so the output file, must
+  // not depend on the thread count.
+  make_cube_pair(6);
+  std::string reasons[2], files[2];
+  for (int t = 1; t <= 2; ++t) {
+    const std::string out = path("out" + std::to_string(t) + ".obj");
+    const std::string json = path("out" + std::to_string(t) + ".json");
+    const std::string command = "OMP_NUM_THREADS=" + std::to_string(t) + " " + quote(cli_) +
+                                " denoise " + qpath("noisy.obj") + " -o " + quote(out) +
+                                " --json > " + quote(json) + " </dev/null";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    const auto j = JsonParser(read_text(json)).parse_document();
+    ASSERT_TRUE(j && j->type == Json::Object) << read_text(json);
+    reasons[t - 1] = (*j)["auto_reason"].string;
+    files[t - 1] = read_text(out);
+  }
+  EXPECT_NE(reasons[0].find("tried on"), std::string::npos) << reasons[0];
+  EXPECT_EQ(reasons[0], reasons[1]);
+  EXPECT_EQ(files[0], files[1]);
 }
 
 TEST_F(Cli, PresetCadIsExactAndFlagsOverrideAuto) {

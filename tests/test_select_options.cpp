@@ -30,7 +30,7 @@ TriMesh bumpy_sphere(int subdivisions) {
   TriMesh m = icosphere(subdivisions);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
     const Eigen::RowVector3d p = m.V.row(i);
-    m.V.row(i) = p * (1 + 0.08 * std::sin(5 * p.x()) * std::sin(5 * p.y()) * std::sin(5 * p.z()));
+    m.V.row(i) = p * (1 + 0.04 * std::sin(12 * p.x()) * std::sin(12 * p.y()) * std::sin(12 * p.z()));
   }
   return m;
 }

@@ -1,7 +1,7 @@
 // md.denoise(preset="auto"): a choose_options() result as Python values. Returns {"parameters":
-// {snake_name: value} of the fields the rule set, "reason": str, "noise_level", "feature_score"
-// (None when the mesh was too small to measure)}; md.denoise passes the parameters as keywords
-// under the caller's own.
+// {snake_name: value} of the fields auto set (those that differ from the defaults), "reason":
+// str, "noise_level", "feature_score" (None when the mesh was too small to measure)}; md.denoise
+// passes the parameters as keywords under the caller's own.
 #include <pybind11/pybind11.h>
 
 #include <string>
@@ -21,7 +21,7 @@ py::dict auto_choice_dict(const AutoChoice& c, const std::string& method) {
   for (const ParameterInfo& p : method_info(method).parameters) {
     const ParameterValue v = get_parameter(c.options, p.name);
     if (v == get_parameter(defaults, p.name)) continue;
-    // The rules set numbers only (integers as whole doubles).
+    // Auto sets numbers only (integers as whole doubles).
     const double d = std::get<double>(v);
     if (p.kind == ParameterKind::Integer) chosen[py::str(snake_name(p.name))] = static_cast<long>(d);
     else chosen[py::str(snake_name(p.name))] = d;

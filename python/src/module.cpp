@@ -1055,8 +1055,8 @@ py::dict auto_choice_dict(const AutoChoice& c, const std::string& method);  // a
 
 namespace {
 
-// md.denoise(preset="auto"): the library's choose_options (estimate, then the rule; the defaults
-// for a mesh too small to measure), as the CLI calls it.
+// md.denoise(preset="auto"): the library's choose_options (estimate, the rule, for ASO the trial
+// on patches; the defaults for a mesh too small to measure), as the CLI calls it.
 py::dict py_choose_options(const py::handle& Vobj, const py::handle& Fobj, const std::string& method) {
   const VerticesView V = to_vertices(Vobj, "V");
   const FacesView F = to_faces(Fobj, "F");
