@@ -1,7 +1,8 @@
 // Experiments behind the auto preset's selection stage (select_aso_options, docs/methods/auto.md):
 // for each input, every candidate's scores (no ground truth) and, with --truth, its MSAE
 // (rad^2) on the whole input against the clean mesh (--truth: of the candidates named). One CSV line per (input, candidate).
-//   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--truth LABEL,...]
+//   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--stand-in rule|rule-and-smooth|every]
+//               [--truth LABEL,...]
 // SPEC: pair:NAME-LEVEL, noise:MESH:LEVEL:SEED (as auto_eval), or
 // corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as auto_corpus: NAME@N, gen-...), or
 // subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first, bench_scaling's recipe).
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
     if (k == "--inputs") specs = split(v, ',');
     else if (k == "--patches") so.patches = std::stoi(v);
     else if (k == "--patch-faces") so.patch_faces = std::stoi(v);
+    else if (k == "--stand-in") so.stand_in = *enum_from_name<SelectStandIn>(v);
     else if (k == "--truth") truth = split(v, ',');
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -80,7 +82,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("input,faces,noise_level,feature_score,candidate,alpha,sigma,renoise_msae,"
-              "correlation,score,chosen,msae,select_seconds,patch_faces\n");
+              "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in\n");
   for (const auto& spec : specs) {
     const Input in = load(data, spec);
     const MeshEstimate e = estimate(in.noisy.V, in.noisy.F);
@@ -89,11 +91,15 @@ int main(int argc, char** argv) {
     for (const SelectCandidate& c : s.candidates) {
       double msae = -1;
       if (std::find(truth.begin(), truth.end(), c.label) != truth.end()) msae = normal_error(denoise(in.noisy, c.options).V, in.clean.V, in.clean.F).msae;
-      std::printf("%s,%d,%.5f,%.5f,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d\n", spec.c_str(),
+      std::string by;  // "label=msae;..." over the stand-ins
+      for (size_t k = 0; k < s.stand_ins.size(); ++k)
+        by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
+              std::to_string(c.renoise[k]);
+      std::printf("%s,%d,%.5f,%.5f,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s\n", spec.c_str(),
                   static_cast<int>(in.noisy.F.rows()), e.noise_level, e.feature_score,
                   c.label.c_str(), c.options.alpha, c.options.sigma, c.renoise_msae,
                   c.correlation, c.score, &c == &s.candidates[static_cast<size_t>(s.chosen)],
-                  msae, s.seconds, s.faces);
+                  msae, s.seconds, s.faces, by.c_str());
       std::fflush(stdout);
     }
   }

@@ -65,6 +65,40 @@ def table(inputs, truth_of, reference_of, names, ref_label):
     return out
 
 
+def stand_in_table(d, grid):
+    """corpus-stand-ins.csv (--stand-in every): the re-noise score against each candidate's
+    result as the stand-in; subsets of stand-ins combined as select_aso_options does."""
+    names = SETS["rule, rule-sharp, rule-smooth, cad, smooth"]
+    inputs = read(f"{d}/select/corpus-stand-ins.csv")
+    truth = {}
+    for r in csv.DictReader(open(f"{d}/select/corpus.csv")):
+        truth.setdefault(r["input"], {})[r["candidate"]] = float(r["msae"])
+    out = ["### Corpus (select/corpus-stand-ins.csv): whose result stands for the clean patch", "",
+           "Five candidates; each stand-in's re-noise MSAE as a ratio to its best candidate, "
+           "combined over the stand-ins by the geometric mean, times exp(w corr) "
+           "(`--stand-in every`; the subsets are computed from it).", "",
+           "| stand-ins | w | within 1.05 x min(cad, smooth) | geometric mean / min(cad, smooth) | "
+           "within 1.10 x grid optimum | geometric mean / grid optimum |", "|---|---|---|---|---|---|"]
+    subsets = [("rule",), ("smooth",), ("rule", "smooth"), ("rule", "cad", "smooth"), tuple(names)]
+    for g in subsets:
+        for w in (0.0, 0.5):
+            a, b = [], []
+            for inp, c in inputs.items():
+                by = {n: dict((kv.split("=")[0], float(kv.split("=")[1]))
+                              for kv in c[n]["renoise_by_stand_in"].split(";")) for n in names}
+                best = {s: min(by[n][s] for n in names) for s in g}
+                p = min(names, key=lambda n: sum(math.log(by[n][s] / best[s]) for s in g) / len(g)
+                        + w * float(c[n]["correlation"]))
+                t = truth[inp]
+                q = inp.split(":")
+                ref = min(grid[(q[1], float(q[2]), q[3], float(q[4]), int(q[5]))], *t.values())
+                a.append(t[p] / min(t["cad"], t["smooth"]))
+                b.append(t[p] / ref)
+            out.append(f"| {', '.join(g)} | {w:g} | {sum(x <= 1.05 for x in a)} of {len(a)} | "
+                       f"{gm(a):.3f} | {sum(y <= 1.10 for y in b)} of {len(b)} | {gm(b):.3f} |")
+    return out + [""]
+
+
 def main():
     d = sys.argv[1]
     grid = defaultdict(lambda: math.inf)
@@ -98,7 +132,9 @@ def main():
            "    OMP_NUM_THREADS=1 build/bench/auto_select ../shared/data --inputs CORPUS_SPECS "
            "--truth rule,rule-sharp,rule-smooth,cad,smooth > corpus.csv",
            "    OMP_NUM_THREADS=1 build/bench/auto_select ../shared/data --inputs HELDOUT_SPECS "
-           "--truth rule-sharp,rule-smooth > heldout.csv", "",
+           "--truth rule-sharp,rule-smooth > heldout.csv",
+           "    OMP_NUM_THREADS=1 build/bench/auto_select ../shared/data --inputs CORPUS_SPECS "
+           "--stand-in every > corpus-stand-ins.csv", "",
            "Landed: renoise x exp(0.5 corr) with the five candidates, the smallest geometric mean "
            "/ grid optimum on the corpus (the objective the rule itself was fitted by, "
            "scripts/fit-auto.py); three candidates pick within 1.05 of the better preset more "
@@ -147,6 +183,7 @@ def main():
         for sname, names in SETS.items():
             out += [f"### Held out (select/{f}), candidates {sname}", ""]
             out += table(inputs, truth, ref, names, "tuned") + [""]
+    out += stand_in_table(d, grid)
     open(f"{d}/select/README.md", "w").write("\n".join(out) + "\n")
 
 

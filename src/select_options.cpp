@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
@@ -92,31 +93,58 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   AsoOptions rule_sharp = rule, rule_smooth = rule;
   rule_sharp.sigma = cad.sigma;
   rule_smooth.sigma = smooth.sigma;
-  s.candidates = {{"rule", rule}, {"rule-sharp", rule_sharp}, {"rule-smooth", rule_smooth},
-                  {"cad", cad}, {"smooth", smooth}};
+  for (const auto& [label, options] : {std::pair{"rule", rule}, {"rule-sharp", rule_sharp},
+                                       {"rule-smooth", rule_smooth}, {"cad", cad},
+                                       {"smooth", smooth}}) {
+    SelectCandidate c;
+    c.label = label;
+    c.options = options;
+    s.candidates.push_back(std::move(c));
+  }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
+  const size_t n = s.candidates.size();
+  switch (o.stand_in) {
+    case SelectStandIn::Rule: s.stand_ins = {0}; break;
+    case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, static_cast<int>(n) - 1}; break;
+    case SelectStandIn::Every:
+      for (size_t i = 0; i < n; ++i) s.stand_ins.push_back(static_cast<int>(i));
+      break;
+  }
+  for (SelectCandidate& c : s.candidates) c.renoise.assign(s.stand_ins.size(), 0.0);
   for (size_t p = 0; p < patches.size(); ++p) {
     const TriMesh& P = patches[p];
     s.faces += static_cast<int>(P.F.rows());
-    Vertices D0;  // the rule's result: the stand-in clean patch
-    for (SelectCandidate& c : s.candidates) {
-      const Vertices D = denoise(P, c.options).V;
-      c.correlation += scale * residual_correlation(P, D);
-      if (&c == &s.candidates.front()) D0 = D;
+    std::vector<Vertices> D(n);
+    for (size_t i = 0; i < n; ++i) {
+      D[i] = denoise(P, s.candidates[i].options).V;
+      s.candidates[i].correlation += scale * residual_correlation(P, D[i]);
     }
     NoiseOptions no;  // the same noise for every candidate
     no.level = e.noise_level;
     no.seed = static_cast<std::uint64_t>(o.seed) + p;
-    const TriMesh renoised{add_noise(D0, P.F, no), P.F};
-    for (SelectCandidate& c : s.candidates)
-      c.renoise_msae += scale * normal_error(denoise(renoised, c.options).V, D0, P.F).msae;
+    for (size_t k = 0; k < s.stand_ins.size(); ++k) {
+      const Vertices& D0 = D[static_cast<size_t>(s.stand_ins[k])];
+      const TriMesh renoised{add_noise(D0, P.F, no), P.F};
+      for (SelectCandidate& c : s.candidates)
+        c.renoise[k] += scale * normal_error(denoise(renoised, c.options).V, D0, P.F).msae;
+    }
   }
   s.patches = static_cast<int>(patches.size());
-  for (SelectCandidate& c : s.candidates)
-    c.score = c.renoise_msae * std::exp(o.correlation_weight * c.correlation);
-  for (size_t i = 1; i < s.candidates.size(); ++i)
+  // Each stand-in's scores as ratios to its best, combined by the geometric mean.
+  std::vector<double> best(s.stand_ins.size(), std::numeric_limits<double>::infinity());
+  for (const SelectCandidate& c : s.candidates)
+    for (size_t k = 0; k < best.size(); ++k) best[k] = std::min(best[k], c.renoise[k]);
+  for (SelectCandidate& c : s.candidates) {
+    c.renoise_msae = c.renoise.front();
+    double log_ratio = 0;
+    for (size_t k = 0; k < best.size(); ++k)
+      log_ratio += std::log(std::max(c.renoise[k], 1e-300) / std::max(best[k], 1e-300));
+    c.score = std::exp(log_ratio / static_cast<double>(best.size()) +
+                       o.correlation_weight * c.correlation);
+  }
+  for (size_t i = 1; i < n; ++i)
     if (s.candidates[i].score < s.candidates[static_cast<size_t>(s.chosen)].score)
       s.chosen = static_cast<int>(i);
   s.seconds = clock.seconds();

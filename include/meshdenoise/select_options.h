@@ -4,17 +4,33 @@
 // 1.3-3) because the estimates cannot tell the two apart; trying both can.
 #pragma once
 
+#include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "meshdenoise/aso.h"
+#include "meshdenoise/enum_names.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/parameters.h"
 
 namespace meshdenoise {
 
+/// Whose result stands for the clean patch in the re-noise score.
+enum class SelectStandIn {
+  Rule,           ///< the rule's result
+  RuleAndSmooth,  ///< the rule's and preset smooth's, the scores combined
+  Every,          ///< every candidate's, the scores combined
+};
+
+template <>
+struct EnumNames<SelectStandIn> {
+  static constexpr std::array<std::string_view, 3> names{"rule", "rule-and-smooth", "every"};
+};
+
 struct SelectOptions {
+  SelectStandIn stand_in = SelectStandIn::Rule;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -28,6 +44,10 @@ struct SelectOptions {
 inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() {
   using O = SelectOptions;
   static const std::vector<Parameter<O>> table{
+      parameter(&O::stand_in, {.name = "select-stand-in",
+                               .doc = "whose result stands for the clean patch: rule, "
+                                      "rule-and-smooth or every candidate's (scores combined "
+                                      "by the geometric mean of each one's ratio to its best)"}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -52,13 +72,15 @@ struct SelectCandidate {
   std::string label;   ///< rule, rule-sharp, rule-smooth, cad or smooth
   AsoOptions options;  ///< what it runs
   double score = 0;    ///< renoise_msae x exp(w x correlation); the smallest wins
-  double renoise_msae = 0;  ///< MSAE (rad^2) against the stand-in clean patch, mean over patches
+  double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in, mean over patches
+  std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins)
   double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
 };
 
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
+  std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
   double seconds = 0;  ///< wall time of the selection
@@ -68,12 +90,14 @@ struct Selection {
 /// grown breadth-first over shared vertices from evenly spaced face indices): the rule's choice
 /// `rule`, the rule's alpha with the sigma of preset cad and of preset smooth, and the presets
 /// cad and smooth. Score (self-supervised re-noising): the rule's result on a patch stands for
-/// the clean patch; seeded normal-direction noise at e.noise_level is added to it; each
-/// candidate denoises that, and its MSAE against the stand-in is multiplied by
-/// exp(w x correlation), the correlation across edges of the normal displacement the candidate
-/// removes from the real patch (white for noise, positive where it removes or adds structure:
-/// lost features, staircasing). `e` is estimate(V, F). Deterministic (fixed seeds, patches from
-/// face indices). Cost: 10 ASO runs per patch of patch_faces faces, whatever the mesh size.
+/// the clean patch (options.stand_in: or several candidates' results, each one's MSAEs taken as
+/// ratios to its best and combined by the geometric mean); seeded normal-direction noise at
+/// e.noise_level is added to it; each candidate denoises that, and its MSAE against the
+/// stand-in is multiplied by exp(w x correlation), the correlation across edges of the normal
+/// displacement the candidate removes from the real patch (white for noise, positive where it
+/// removes or adds structure: lost features, staircasing). `e` is estimate(V, F).
+/// Deterministic (fixed seeds, patches from face indices). Cost: 5 + 5 x (stand-ins) ASO runs
+/// per patch of patch_faces faces (10 with the default), whatever the mesh size.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
