@@ -7,6 +7,7 @@
 // corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as auto_corpus: NAME@N, gen-...), or
 // subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first, bench_scaling's recipe).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -82,10 +83,14 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("input,faces,noise_level,feature_score,candidate,alpha,sigma,renoise_msae,"
-              "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in\n");
+              "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in,"
+              "estimate_seconds\n");
   for (const auto& spec : specs) {
     const Input in = load(data, spec);
+    const auto t0 = std::chrono::steady_clock::now();
     const MeshEstimate e = estimate(in.noisy.V, in.noisy.F);
+    const double estimate_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
     const Selection s = select_aso_options(in.noisy.V, in.noisy.F, e, rule, so);
     for (const SelectCandidate& c : s.candidates) {
@@ -95,11 +100,12 @@ int main(int argc, char** argv) {
       for (size_t k = 0; k < s.stand_ins.size(); ++k)
         by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
               std::to_string(c.renoise[k]);
-      std::printf("%s,%d,%.5f,%.5f,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s\n", spec.c_str(),
+      std::printf("%s,%d,%.5f,%.5f,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f\n",
+                  spec.c_str(),
                   static_cast<int>(in.noisy.F.rows()), e.noise_level, e.feature_score,
                   c.label.c_str(), c.options.alpha, c.options.sigma, c.renoise_msae,
                   c.correlation, c.score, &c == &s.candidates[static_cast<size_t>(s.chosen)],
-                  msae, s.seconds, s.faces, by.c_str());
+                  msae, s.seconds, s.faces, by.c_str(), estimate_seconds);
       std::fflush(stdout);
     }
   }

@@ -103,8 +103,10 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
   char buf[160];
   // No seconds here: the reason is the same on every run (the CLI's JSON has them apart).
-  std::snprintf(buf, sizeof buf, "; tried on %d patches (%d faces), score = re-noised MSAE x "
-                "exp(%g x residual correlation):", s.patches, s.faces, select.correlation_weight);
+  std::snprintf(buf, sizeof buf, "; tried on %d patches (%d faces), score = re-noised MSAE "
+                "against the %s result / the best one's x exp(%g x residual correlation):",
+                s.patches, s.faces, std::string(enum_name(select.stand_in)).c_str(),
+                select.correlation_weight);
   c.reason += buf;
   for (const SelectCandidate& t : s.candidates) {
     std::snprintf(buf, sizeof buf, " %s (alpha %.3g, sigma %.3g) %.3g%s", t.label.c_str(),
