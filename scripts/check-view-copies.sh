@@ -8,12 +8,14 @@
 # not part of ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The methods' own working arrays, not copies of the input: "file: source line".
+# The methods' own working arrays, not copies of the input: "file: source line". (The
+# selection's copy is of a mesh no larger than its patches together, 6000 faces by default.)
 KNOWN=(
   "src/denoise.cpp: Faces F = mesh.F;"
   "src/estimate.cpp: Faces Fo = F;"
   "src/noise.cpp: Vertices out = V;"
   "src/rhm.cpp: Vertices V = V0, faired(V0.rows(), 3);"
+  "src/select_options.cpp: return {TriMesh{Vertices(V), Faces(F)}};"
   "src/vertex_update.cpp: Vertices X = V0;"
   "src/vertex_update.cpp: Vertices X = V0, next = V0;"
 )
