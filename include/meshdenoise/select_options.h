@@ -71,7 +71,9 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 struct SelectCandidate {
   std::string label;   ///< rule, rule-sharp, rule-smooth, cad or smooth
   AsoOptions options;  ///< what it runs
-  double score = 0;    ///< renoise_msae x exp(w x correlation); the smallest wins
+  /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
+  /// x exp(w x correlation); the smallest wins.
+  double score = 0;
   double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in, mean over patches
   std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins)
   double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
