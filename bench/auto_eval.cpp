@@ -4,9 +4,10 @@
 // corpus (bench/auto_corpus). One CSV line per (input, setting) on stdout.
 //   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
 // SPEC: pair:NAME-LEVEL (DATA_DIR/pairs/NAME-LEVEL) or noise:MESH:LEVEL:SEED (normal-direction
-// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "preset=cad",
-// "preset=smooth", or "name=v name=v" on top of the method's defaults; "name*=f" multiplies a
-// real parameter (e.g. "auto alpha*=1.25": a neighbour of the auto choice).
+// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "rule" (the fitted
+// rule without the trial on patches, select_aso_options), "preset=cad", "preset=smooth", or
+// "name=v name=v" on top of the method's defaults; "name*=f" multiplies a real parameter of the
+// setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice).
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -91,6 +92,9 @@ int main(int argc, char** argv) {
       MethodOptions o = method_defaults(method);
       if (!words.empty() && words[0] == "auto") {
         o = auto_choice.options;
+        words.erase(words.begin());
+      } else if (!words.empty() && words[0] == "rule") {  // the rule alone, no trial on patches
+        o = choose_options(auto_choice.estimate, method).options;
         words.erase(words.begin());
       }
       for (const auto& kv : words) {
