@@ -169,6 +169,41 @@ def main():
               f"{f3(mi)} | {f3(float(dft['msae']))} | {f3(float(au['msae']))} | "
               f"{mi / float(dft['msae']):.1f}x | {mi / float(au['msae']):.1f}x |")
         w("")
+    spread = read(f"{d}/spread.csv")
+    if spread:
+        w("## How the result changes around the auto choice")
+        w("")
+        w("The auto choice (alpha, sigma) and its 8 neighbours, alpha and sigma each x 0.8, 1 or "
+          "1.25 (`auto_eval --setting \"auto alpha*=FA sigma*=FS\"`); MSAE x 1e-3 rad^2. worst / "
+          "auto: the largest neighbour over the auto result (1.00 = flat); flipped: faces whose "
+          "normal is more than 90 degrees from the ground truth, at auto and the most among the "
+          "neighbours.")
+        w("")
+        w("| input | auto alpha, sigma | auto | best neighbour | worst neighbour | worst / auto | "
+          "flipped auto / max |")
+        w("|---|---|---|---|---|---|---|")
+        g = defaultdict(dict)
+        for r in spread:
+            g[key(r)][r["setting"]] = r
+        ratios = []
+        for k in sorted(g, key=lambda k: (k[1] != "pair", k[0], k[2], k[3])):
+            s = g[k]
+            a = s.get("auto")
+            nbs = [r for t, r in s.items() if t != "auto"]
+            if not (a and nbs):
+                continue
+            ma = float(a["msae"])
+            ms = [float(r["msae"]) for r in nbs]
+            ratios.append(max(ms) / ma)
+            kv = dict(t.split("=") for t in a["chosen"].split())
+            w(f"| {label(k)} | {float(kv['alpha']):.3g}, {float(kv['sigma']):.3g} | {f3(ma)} | "
+              f"{f3(min(ms))} | {f3(max(ms))} | {max(ms) / ma:.2f} | {a['flipped']} / "
+              f"{max(int(r['flipped']) for r in nbs)} |")
+        w("")
+        if ratios:
+            w(f"Worst neighbour over auto: median {sorted(ratios)[len(ratios) // 2]:.2f}, "
+              f"largest {max(ratios):.2f} ({len(ratios)} inputs).")
+            w("")
     open(f"{d}/README.md", "w").write("\n".join(out) + "\n")
 
 

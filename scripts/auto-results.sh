@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
-# Stages (default all): presets tuned rule auto methods sheets report. Each but sheets and report
+# Stages (default all): presets tuned rule auto spread methods sheets report. Each but sheets and report
 # writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
 # and the better preset differ most in each direction (gargoyle at 0.4 and bunny at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 shift || true
 stages=("$@")
-[ ${#stages[@]} -eq 0 ] && stages=(presets tuned rule auto methods sheets report)
+[ ${#stages[@]} -eq 0 ] && stages=(presets tuned rule auto spread methods sheets report)
 out=docs/results/auto
 data=../shared/data
 mkdir -p "$out"
@@ -23,6 +23,7 @@ for l in 0.2 0.4 0.7; do
 done
 all="$pairs,$(IFS=,; echo "${small[*]}"),$(IFS=,; echo "${large[*]}")"
 tuned_inputs="pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.4:1,noise:fandisk:0.7:1,noise:block:0.2:1,noise:block:0.4:1,noise:block:0.7:1"
+spread_inputs="$pairs,noise:fandisk:0.2:1,noise:fandisk:0.4:1,noise:fandisk:0.7:1,noise:block:0.2:1,noise:block:0.4:1,noise:block:0.7:1,noise:joint:0.7:1,noise:casting:0.7:1"
 ev() { OMP_NUM_THREADS=1 nice -n 10 "$build/bench/auto_eval" "$data" "$@"; }
 for stage in "${stages[@]}"; do
   case $stage in
@@ -33,6 +34,13 @@ for stage in "${stages[@]}"; do
       ev --inputs "$tuned_inputs" "${grid[@]}" > "$out/tuned.csv" ;;
     rule) ev --inputs "$all" --setting rule > "$out/rule.csv" ;;
     auto) ev --inputs "$all" --setting auto > "$out/auto.csv" ;;
+    spread)  # the auto choice and its 8 neighbours (alpha, sigma x 0.8 / 1.25)
+      nb=(--setting auto)
+      for fa in 0.8 1 1.25; do for fs in 0.8 1 1.25; do
+        [ "$fa" = 1 ] && [ "$fs" = 1 ] && continue
+        nb+=(--setting "auto alpha*=$fa sigma*=$fs")
+      done; done
+      ev --inputs "$spread_inputs" "${nb[@]}" > "$out/spread.csv" ;;
     methods)
       { for m in l0 bnf-local bnf-global rhm tv; do
           ev --inputs "pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.7:1" \

@@ -113,12 +113,19 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       break;
   }
   for (SelectCandidate& c : s.candidates) c.renoise.assign(s.stand_ins.size(), 0.0);
+  // The trial solves every N-step to 1e-6 (cg_tolerance 0): candidates differ by a few percent,
+  // and the inexact default moves single runs by as much (docs/methods/aso.md, "Solver
+  // accuracy"); the patches are small, so this costs little. The chosen options keep the default.
+  auto exact = [](AsoOptions x) {
+    x.cg_tolerance = 0;
+    return x;
+  };
   for (size_t p = 0; p < patches.size(); ++p) {
     const TriMesh& P = patches[p];
     s.faces += static_cast<int>(P.F.rows());
     std::vector<Vertices> D(n);
     for (size_t i = 0; i < n; ++i) {
-      D[i] = denoise(P, s.candidates[i].options).V;
+      D[i] = denoise(P, exact(s.candidates[i].options)).V;
       s.candidates[i].correlation += scale * residual_correlation(P, D[i]);
     }
     NoiseOptions no;  // the same noise for every candidate
@@ -128,7 +135,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       const Vertices& D0 = D[static_cast<size_t>(s.stand_ins[k])];
       const TriMesh renoised{add_noise(D0, P.F, no), P.F};
       for (SelectCandidate& c : s.candidates)
-        c.renoise[k] += scale * normal_error(denoise(renoised, c.options).V, D0, P.F).msae;
+        c.renoise[k] += scale * normal_error(denoise(renoised, exact(c.options)).V, D0, P.F).msae;
     }
   }
   s.patches = static_cast<int>(patches.size());
