@@ -19,3 +19,10 @@ target_link_libraries(auto_corpus PRIVATE meshdenoise)
 # Held-out evaluation of the auto preset (docs/results/auto; scripts/auto-results.sh runs it).
 add_executable(auto_eval ${CMAKE_CURRENT_SOURCE_DIR}/auto_eval.cpp)
 target_link_libraries(auto_eval PRIVATE meshdenoise)
+
+# Time, phases, MSAE and result digests of chosen methods on the shared pairs
+# (docs/results/performance.md): method_timing [--pairs ...] [--methods ...] [--repeat N].
+add_executable(method_timing ${CMAKE_CURRENT_SOURCE_DIR}/method_timing.cpp)
+target_link_libraries(method_timing PRIVATE meshdenoise)
+get_filename_component(MESHDENOISE_TIMING_DATA ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+target_compile_definitions(method_timing PRIVATE MESHDENOISE_DATA_DIR="${MESHDENOISE_TIMING_DATA}")

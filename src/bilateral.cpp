@@ -10,6 +10,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/neighborhoods.h"
 #include "reorder.h"
+#include "timer.h"
 
 namespace meshdenoise {
 namespace {
@@ -180,8 +181,12 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
                                          const detail::MeshOrder&) {
       return bnf_global_filter_normals(V2, F2, t2, o, progress);
     });
+  detail::Timer clock;
+  NormalFilterResult result;
+  StageProfile& profile = result.profile;
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
+  profile.add_seconds("rings", clock.lap());
   const std::vector<Vec3> N0 = rows_of(face_normals(V, F));
   const Eigen::VectorXd A = face_areas(V, F);
 
@@ -219,6 +224,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   // One CG on the three columns at once (I3 ⊗ M): shared step sizes keep the iterates
   // equivariant under rotations of the mesh. Jacobi preconditioner, warm start from N0.
   const std::vector<double> diag = sys.diagonal();
+  profile.add_seconds("weights", clock.lap());
   std::vector<Vec3> b(nf), x = N0, r(nf), z(nf), p(nf, Vec3::Zero()), p_next(nf), q(nf);
   for (int i = 0; i < nf; ++i) b[i] = (o.lambda * sys.d[i]) * N0[i];
   sys.direction_product(x, p, 0.0, p_next, q);  // q = M x
@@ -230,7 +236,9 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   double rz = dot(r, z), rr = dot(r, r), beta = 0;
   const int blocks = block_count(nf);
   std::vector<double> rz_part(blocks), rr_part(blocks);
+  int cg_iterations = 0;
   for (int it = 0; it < kMaxCgIterations && rr > kCgTolerance * kCgTolerance * b_norm2; ++it) {
+    cg_iterations = it + 1;
     const double pq = sys.direction_product(z, p, beta, p_next, q);
     p.swap(p_next);
     if (!(pq > 0)) break;
@@ -259,11 +267,12 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
     if (progress) progress({"normals", it + 1, kMaxCgIterations, std::sqrt(rr / b_norm2)});
   }
 
+  profile.add_count("cg iterations", cg_iterations);
+  profile.add_seconds("solve", clock.lap());
   for (int i = 0; i < nf; ++i) {
     const double len = x[i].norm();
     x[i] = len > 0 ? Vec3(x[i] / len) : N0[i];
   }
-  NormalFilterResult result;
   result.normals = matrix_of(x);
   result.iterations = 1;
   result.residual = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0.0;

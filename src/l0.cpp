@@ -9,6 +9,7 @@
 #include "spd_solver.h"
 #include "meshdenoise/errors.h"
 #include "reorder.h"
+#include "timer.h"
 
 namespace meshdenoise {
 
@@ -206,7 +207,9 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
                                          const detail::MeshOrder&) {
       return l0_denoise(V2, F2, t2, options, progress);
     });
+  detail::Timer clock;
   L0Result result;
+  StageProfile& profile = result.profile;
   result.V = V;
   L0Report* report = &result.report;
   const int n = static_cast<int>(V.rows());
@@ -242,8 +245,10 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   Vectors delta(m, 3);
   double beta = options.beta_min;
   double a = options.regularizer * gamma;
+  profile.add_seconds("setup", clock.lap());
   for (int round = 0; round < total; ++round, beta *= options.beta_rate, a *= 0.5) {
     if (!options.fixed_operator && round > 0) compute_coefficients(P, quads, coef);
+    profile.add_seconds("coefficients", clock.lap());
 
     // Threshold step: delta minimises beta |Dp - delta|^2 + lambda |delta|_0 edge by edge.
     const double threshold = lambda / beta;
@@ -261,8 +266,15 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
       if (delta.row(k).isZero()) continue;
       for (int r = 0; r < 4; ++r) rhs.row(quads[k].v[r]) += beta * coef[k][r] * delta.row(k);
     }
+    profile.add_seconds("threshold", clock.lap());
     Vertices next = P;
-    const int iterations = solver.solve(system.assemble(coef, a, beta), rhs, next).cg_iterations;
+    const SpMat& A = system.assemble(coef, a, beta);
+    profile.add_seconds("assembly", clock.lap());
+    const detail::SpdSolveReport solved = solver.solve(A, rhs, next);
+    const int iterations = solved.cg_iterations;
+    profile.add_count("cg iterations", iterations);
+    profile.add_count("factorisations", solved.factorised ? 1 : 0);
+    profile.add_seconds("solve", clock.lap());
     if (!next.allFinite())
       throw InvalidMeshError("l0_denoise: non-finite positions in round " +
                              std::to_string(round + 1));
@@ -286,6 +298,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     P = std::move(next);
     result.iterations = round + 1;
     result.residual = residual;
+    profile.add_seconds("record", clock.lap());
     if (progress) progress(Progress{"positions", round + 1, total, residual});
   }
   result.V = (P * lbar).rowwise() + centre;

@@ -14,6 +14,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/vertex_update.h"
 #include "reorder.h"
+#include "timer.h"
 #include "vertex_update_detail.h"
 
 namespace meshdenoise {
@@ -75,6 +76,9 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                                          const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
+  detail::Timer clock;
+  PositionResult result;
+  StageProfile& profile = result.profile;
   const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V0.rows());
   // Connectivity never changes: the growth steps (vertex rings that never cross a boundary or
   // non-manifold edge) and the fairing rings are built once.
@@ -90,11 +94,11 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   std::vector<std::vector<double>> distances(threads);
 
   Vertices V = V0, faired(V0.rows(), 3);
-  PositionResult result;
   std::vector<Vec3> C(nf), N(nf), filtered(nf);
   std::vector<double> A(nf);
   Vectors targets(nf, 3);
   double factor = o.fairing;
+  profile.add_seconds("rings", clock.lap());
   for (int it = 0; it < o.iterations; ++it) {
     // Centroids, unit normals and areas: the expressions of face_centroids, face_normals and
     // face_areas, in one parallel pass.
@@ -111,6 +115,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
     // afresh on the current centroids: early vertex steps move them by up to the noise level,
     // a sizeable part of a radius of about two centroid spacings.
     const double R = o.radius * mean_centroid_distance(V, F, topo), R2 = R * R;
+    profile.add_seconds("geometry", clock.lap());
 
 #pragma omp parallel
     {
@@ -170,6 +175,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       }
     }
 
+    profile.add_seconds("filter", clock.lap());
     double change = 0, area_sum = 0;
     for (int f = 0; f < nf; ++f) {
       targets.row(f) = filtered[f].transpose();
@@ -177,6 +183,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       area_sum += A[f];
     }
     V = detail::update_vertices_as_given(V, F, topo, targets, sun).V;
+    profile.add_seconds("vertex step", clock.lap());
 
     // Isotropic fairing towards the edge-length-weighted one-ring barycentre (Jacobi).
     if (factor > 0) {
@@ -196,6 +203,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       }
       V.swap(faired);
     }
+    profile.add_seconds("fairing", clock.lap());
     factor *= o.fairing_decay;
     result.iterations = it + 1;
     result.residual = change / std::max(area_sum, 1e-300);
