@@ -92,6 +92,8 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);
   std::vector<std::vector<double>> distances(threads);
+  // Per face, the faces its last growth examined in order: h if it was within R, ~h if not.
+  std::vector<std::vector<int>> examined(static_cast<size_t>(nf));
 
   Vertices V = V0, faired(V0.rows(), 3);
   std::vector<Vec3> C(nf), N(nf), filtered(nf);
@@ -135,27 +137,49 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
         const Vec3 cf = C[f];
         int* que = queue.data();
         double* dist2 = d2.data();
-        int* was = seen.data();
-        size_t nq = 1, ns = 1;
+        size_t nq = 1;
         que[0] = f;
         dist2[0] = 0.0;
-        was[0] = f;
-        mark[f] = 1;
-        for (size_t q = 0; q < nq; ++q) {
-          const int g = que[q];
-          for (int p = rings.offsets[g]; p < rings.offsets[g + 1]; ++p) {
-            const int h = rings.faces[p];
-            if (mark[h]) continue;
-            mark[h] = 1;
-            was[ns++] = h;
-            const double dh = (C[h] - cf).squaredNorm();
-            if (dh <= R2) {
-              que[nq] = h;
-              dist2[nq++] = dh;
-            }
+        // The growth is decided by which faces it examines and which of those lie within R:
+        // if every face the last growth from f examined is inside (or outside) again, today's
+        // growth examines the same faces in the same order and accepts the same ones, so the
+        // queue is the accepted entries of the list, in order. Only otherwise grow afresh.
+        std::vector<int>& list = examined[static_cast<size_t>(f)];
+        bool same = it > 0;
+        for (size_t k = 0; same && k < list.size(); ++k) {
+          const int e = list[k];
+          const int h = e >= 0 ? e : ~e;
+          const double dh = (C[h] - cf).squaredNorm();
+          if ((dh <= R2) != (e >= 0)) same = false;
+          else if (e >= 0) {
+            que[nq] = h;
+            dist2[nq++] = dh;
           }
         }
-        for (size_t k = 0; k < ns; ++k) mark[was[k]] = 0;
+        if (!same) {
+          int* was = seen.data();
+          size_t ns = 0;
+          nq = 1;
+          mark[f] = 1;
+          for (size_t q = 0; q < nq; ++q) {
+            const int g = que[q];
+            for (int p = rings.offsets[g]; p < rings.offsets[g + 1]; ++p) {
+              const int h = rings.faces[p];
+              if (mark[h]) continue;
+              mark[h] = 1;
+              const double dh = (C[h] - cf).squaredNorm();
+              const bool inside = dh <= R2;
+              was[ns++] = inside ? h : ~h;
+              if (inside) {
+                que[nq] = h;
+                dist2[nq++] = dh;
+              }
+            }
+          }
+          mark[f] = 0;
+          for (size_t k = 0; k < ns; ++k) mark[was[k] >= 0 ? was[k] : ~was[k]] = 0;
+          list.assign(was, was + ns);  // exact size: the lists hold about 37 #F ints on bunny
+        }
         // Spatial sigma: the mean centroid distance within this neighbourhood (centre excluded).
         double mean_dist = 0;
         for (size_t q = 1; q < nq; ++q) mean_dist += std::sqrt(dist2[q]);
