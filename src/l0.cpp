@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "spd_solver.h"
@@ -86,6 +87,7 @@ Coef area_coefficients(const Vertices& P, const Quad& q) {
 void compute_coefficients(const Vertices& P, const std::vector<Quad>& quads,
                           std::vector<Coef>& coef) {
   coef.resize(quads.size());
+#pragma omp parallel for schedule(static)
   for (long i = 0; i < static_cast<long>(quads.size()); ++i)
     coef[i] = area_coefficients(P, quads[i]);
 }
@@ -116,12 +118,30 @@ double mean_dihedral_angle(const Vertices& P, const FacesRef& F, const std::vect
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 
+// CSR lists of `keys` grouped by `bucket(key)`, each list in the order the keys are given.
+struct Lists {
+  std::vector<int> offsets, keys;
+};
+
+template <class Bucket>
+Lists group_by(int buckets, int count, Bucket&& bucket) {
+  Lists l;
+  l.offsets.assign(static_cast<size_t>(buckets) + 1, 0);
+  for (int key = 0; key < count; ++key) ++l.offsets[bucket(key) + 1];
+  for (int b = 0; b < buckets; ++b) l.offsets[b + 1] += l.offsets[b];
+  l.keys.resize(static_cast<size_t>(count));
+  std::vector<int> fill(l.offsets.begin(), l.offsets.end() - 1);
+  for (int key = 0; key < count; ++key) l.keys[fill[bucket(key)]++] = key;
+  return l;
+}
+
 // I + a R^T R + beta D^T D, both triangles stored (CG reads all of it, LDL^T the lower half),
-// with a pattern fixed by the quads and, per quad, the value slots of its 4 x 4 vertex pairs, so
-// every round only rewrites values.
+// with a pattern fixed by the quads, so every round only rewrites values. Each value is gathered
+// from the list of its (quad, vertex pair) terms in quad order: the sums of the serial scatter
+// over the quads, in the same order, so the values do not depend on the threads.
 class SystemMatrix {
  public:
-  SystemMatrix(int n, const std::vector<Quad>& quads) : quads_(quads) {
+  SystemMatrix(int n, const std::vector<Quad>& quads) {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<size_t>(n) + 12 * quads.size());
     for (int i = 0; i < n; ++i) t.emplace_back(i, i, 0.0);
@@ -132,23 +152,37 @@ class SystemMatrix {
     A_.resize(n, n);
     A_.setFromTriplets(t.begin(), t.end());
     A_.makeCompressed();
-    diag_.resize(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) diag_[i] = slot(i, i);
-    slots_.resize(quads.size());
-    for (size_t k = 0; k < quads.size(); ++k)
+    is_diag_.assign(static_cast<size_t>(A_.nonZeros()), 0);
+    for (int i = 0; i < n; ++i) is_diag_[slot(i, i)] = 1;
+    // Term 16 k + 4 r + c: quad k's pair (v[r], v[c]).
+    const long terms = 16 * static_cast<long>(quads.size());
+    if (terms > std::numeric_limits<int>::max())
+      throw InvalidMeshError("l0_denoise: too many operator edges");
+    std::vector<int> slot_of(static_cast<size_t>(terms));
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < static_cast<long>(quads.size()); ++k)
       for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) slots_[k][4 * r + c] = slot(quads[k].v[r], quads[k].v[c]);
+        for (int c = 0; c < 4; ++c) slot_of[16 * k + 4 * r + c] = slot(quads[k].v[r], quads[k].v[c]);
+    terms_ = group_by(static_cast<int>(A_.nonZeros()), static_cast<int>(terms),
+                      [&](int key) { return slot_of[static_cast<size_t>(key)]; });
   }
 
   const SpMat& assemble(const std::vector<Coef>& coef, double a, double beta) {
-    double* val = A_.valuePtr();
-    std::fill(val, val + A_.nonZeros(), 0.0);
-    for (int d : diag_) val[d] = 1.0;
-    for (size_t k = 0; k < quads_.size(); ++k) {
+    const long m = static_cast<long>(coef.size());
+    term_.resize(static_cast<size_t>(16 * m));
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < m; ++k) {
       const Coef& c = coef[k];
       for (int r = 0; r < 4; ++r)
-        for (int j = 0; j < 4; ++j)
-          val[slots_[k][4 * r + j]] += a * kR[r] * kR[j] + beta * c[r] * c[j];
+        for (int j = 0; j < 4; ++j) term_[16 * k + 4 * r + j] = a * kR[r] * kR[j] + beta * c[r] * c[j];
+    }
+    double* val = A_.valuePtr();
+    const int nnz = static_cast<int>(A_.nonZeros());
+#pragma omp parallel for schedule(static)
+    for (int s = 0; s < nnz; ++s) {
+      double v = is_diag_[s] ? 1.0 : 0.0;
+      for (int t = terms_.offsets[s]; t < terms_.offsets[s + 1]; ++t) v += term_[terms_.keys[t]];
+      val[s] = v;
     }
     return A_;
   }
@@ -160,10 +194,10 @@ class SystemMatrix {
     return static_cast<int>(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
   }
 
-  const std::vector<Quad>& quads_;
   SpMat A_;  // symmetric, both triangles
-  std::vector<int> diag_;
-  std::vector<std::array<int, 16>> slots_;
+  std::vector<char> is_diag_;
+  Lists terms_;  // per value slot, its terms 16 k + 4 r + c in quad order
+  std::vector<double> term_;  // the terms' values this round
 };
 
 // E_beta(p, delta) of L0Round, for the current operator coefficients.
@@ -237,6 +271,10 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   if (quads.empty()) return result;
 
   SystemMatrix system(n, quads);
+  // Corner 4 k + r: vertex quads[k].v[r].
+  const Lists corners = group_by(n, static_cast<int>(4 * quads.size()), [&](int key) {
+    return quads[static_cast<size_t>(key >> 2)].v[static_cast<size_t>(key & 3)];
+  });
   detail::SpdSolver solver(
       {options.solver, options.cg_tolerance, options.cg_max_iterations, "l0_denoise position system"});
 
@@ -253,6 +291,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     // Threshold step: delta minimises beta |Dp - delta|^2 + lambda |delta|_0 edge by edge.
     const double threshold = lambda / beta;
     int nonzero = 0;
+#pragma omp parallel for schedule(static) reduction(+ : nonzero)
     for (long k = 0; k < m; ++k) {
       const Row3 d = apply(coef[k], quads[k], P);
       const bool keep = d.squaredNorm() >= threshold;
@@ -260,11 +299,18 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
       nonzero += keep ? 1 : 0;
     }
 
-    // Position step: (I + a R^T R + beta D^T D) p = p* + beta D^T delta, three right-hand sides.
-    Vertices rhs = P0;
-    for (long k = 0; k < m; ++k) {
-      if (delta.row(k).isZero()) continue;
-      for (int r = 0; r < 4; ++r) rhs.row(quads[k].v[r]) += beta * coef[k][r] * delta.row(k);
+    // Position step: (I + a R^T R + beta D^T D) p = p* + beta D^T delta, three right-hand sides;
+    // each vertex gathers its quads' terms in quad order (the order of a scatter over the quads).
+    Vertices rhs(n, 3);
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < n; ++v) {
+      Row3 b = P0.row(v);
+      for (int t = corners.offsets[v]; t < corners.offsets[v + 1]; ++t) {
+        const int k = corners.keys[t] >> 2, r = corners.keys[t] & 3;
+        if (delta.row(k).isZero()) continue;
+        b += beta * coef[k][r] * delta.row(k);
+      }
+      rhs.row(v) = b;
     }
     profile.add_seconds("threshold", clock.lap());
     Vertices next = P;

@@ -1,7 +1,11 @@
 #include "meshdenoise/neighborhoods.h"
 
+#include "neighborhoods_detail.h"
+
 #include <algorithm>
 #include <cmath>
+
+#include <omp.h>
 
 namespace meshdenoise {
 
@@ -56,41 +60,54 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
       }
     }
   }
-  // Ring of f: the union of f's fans at its three corners, without f.
+  // Ring of f: the union of f's fans at its three corners, without f. Each thread builds the
+  // rings of one contiguous range of faces; the ranges are joined in order.
   FaceRings rings;
   rings.offsets.assign(static_cast<size_t>(nf) + 1, 0);
-  rings.faces.reserve(static_cast<size_t>(nf) * 13);
-  std::vector<int> ring;
-  for (int f = 0; f < nf; ++f) {
-    ring.clear();
-    for (int k = 0; k < 3; ++k) {
-      const int s = slot[3 * f + k];
-      if (s < 0) continue;  // repeated vertex index: the first corner covers it
-      const int v = F(f, k);
-      for (int t = vo[v]; t < vo[v + 1]; ++t)
-        if (fan[t] == fan[s] && vf[t] != f) ring.push_back(vf[t]);
+  std::vector<std::vector<int>> parts(static_cast<size_t>(std::max(1, omp_get_max_threads())));
+  std::vector<int> begin_of(parts.size() + 1, nf);
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const int begin = static_cast<int>(static_cast<long long>(nf) * t / threads);
+    const int end = static_cast<int>(static_cast<long long>(nf) * (t + 1) / threads);
+    begin_of[t] = begin;
+    std::vector<int>& out = parts[t];
+    out.clear();
+    out.reserve(static_cast<size_t>(end - begin) * 13);
+    std::vector<int> ring;
+    for (int f = begin; f < end; ++f) {
+      ring.clear();
+      for (int k = 0; k < 3; ++k) {
+        const int s = slot[3 * f + k];
+        if (s < 0) continue;  // repeated vertex index: the first corner covers it
+        const int v = F(f, k);
+        for (int u = vo[v]; u < vo[v + 1]; ++u)
+          if (fan[u] == fan[s] && vf[u] != f) ring.push_back(vf[u]);
+      }
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      out.insert(out.end(), ring.begin(), ring.end());
+      rings.offsets[f + 1] = static_cast<int>(ring.size());
     }
-    std::sort(ring.begin(), ring.end());
-    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-    rings.faces.insert(rings.faces.end(), ring.begin(), ring.end());
-    rings.offsets[f + 1] = static_cast<int>(rings.faces.size());
   }
+  for (int f = 0; f < nf; ++f) rings.offsets[f + 1] += rings.offsets[f];
+  rings.faces.resize(static_cast<size_t>(rings.offsets[nf]));
+  for (size_t t = 0; t < parts.size(); ++t)
+    if (begin_of[t] < nf)
+      std::copy(parts[t].begin(), parts[t].end(), rings.faces.begin() + rings.offsets[begin_of[t]]);
   return rings;
 }
 
 double mean_centroid_distance(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
   const Vectors C = face_centroids(V, F);
-  double sum = 0;
-  long long count = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int g = topo.face_neighbors(f, k);
-      if (g > f) {
-        sum += (C.row(f) - C.row(g)).norm();
-        ++count;
-      }
-    }
-  if (count > 0 && sum > 0) return sum / static_cast<double>(count);
+  std::vector<double> terms;
+  const double d = detail::mean_adjacent_distance([&](int f) { return C.row(f); },
+                                                  static_cast<int>(F.rows()), topo, terms);
+  return d > 0 ? d : centroid_distance_fallback(V, F);
+}
+
+double centroid_distance_fallback(const VerticesRef& V, const FacesRef& F) {
   const double l = mean_edge_length(V, F) / std::sqrt(3.0);
   return l > 0 ? l : 1.0;
 }

@@ -13,6 +13,7 @@
 #include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/vertex_update.h"
+#include "neighborhoods_detail.h"
 #include "reorder.h"
 #include "timer.h"
 #include "vertex_update_detail.h"
@@ -97,7 +98,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
 
   Vertices V = V0, faired(V0.rows(), 3);
   std::vector<Vec3> C(nf), N(nf), filtered(nf);
-  std::vector<double> A(nf);
+  std::vector<double> A(nf), distance_terms;
   Vectors targets(nf, 3);
   double factor = o.fairing;
   profile.add_seconds("rings", clock.lap());
@@ -116,7 +117,10 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
     // The radius follows the current mesh (its unit is scale-free), and neighbourhoods are grown
     // afresh on the current centroids: early vertex steps move them by up to the noise level,
     // a sizeable part of a radius of about two centroid spacings.
-    const double R = o.radius * mean_centroid_distance(V, F, topo), R2 = R * R;
+    // mean_centroid_distance(V, F, topo), from the centroids at hand.
+    const double unit = detail::mean_adjacent_distance([&](int f) { return C[f]; }, nf, topo,
+                                                       distance_terms);
+    const double R = o.radius * (unit > 0 ? unit : centroid_distance_fallback(V, F)), R2 = R * R;
     profile.add_seconds("geometry", clock.lap());
 
 #pragma omp parallel

@@ -8,6 +8,7 @@ set(MESHDENOISE_DATA_DIR ${MESHDENOISE_DEFAULT_DATA} CACHE PATH "Shared benchmar
 set(MESHDENOISE_TEST_LIBS_test_bench_manifest meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_progress_line meshdenoise_toolkit)
 set(MESHDENOISE_TEST_LIBS_test_bench_peers meshdenoise_bench)
+set(MESHDENOISE_TEST_LIBS_test_threads OpenMP::OpenMP_CXX)  # omp_set_num_threads
 
 # One executable per test file: test_foo.cpp -> test_foo.
 file(GLOB MESHDENOISE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

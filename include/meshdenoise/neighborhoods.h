@@ -25,4 +25,8 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo);
 /// divided by sqrt(3) (the value for equilateral triangles); 1 if the mesh has no extent at all.
 double mean_centroid_distance(const VerticesRef& V, const FacesRef& F, const Topology& topo);
 
+/// The value of mean_centroid_distance without any adjacent pair: the mean edge length divided
+/// by sqrt(3), or 1 if that is 0.
+double centroid_distance_fallback(const VerticesRef& V, const FacesRef& F);
+
 }  // namespace meshdenoise

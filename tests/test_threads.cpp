@@ -1,0 +1,85 @@
+// Thread-count independence: the parallel loops of RHM (neighbourhood growth and its per-face
+// cache, fairing), L0 (coefficients, threshold, gathered right-hand side and matrix values, CG)
+// and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+#include <tuple>
+#include <utility>
+
+#include "meshdenoise/bilateral.h"
+#include "meshdenoise/l0.h"
+#include "meshdenoise/neighborhoods.h"
+#include "meshdenoise/rhm.h"
+#include "meshdenoise/shapes.h"
+#include "test_support.h"
+
+using namespace meshdenoise;
+
+namespace {
+
+// 2562 vertices, 5120 faces: more than one 2048-row block of the CG sums, uneven thread ranges.
+const TriMesh& mesh() {
+  static const TriMesh m = test::with_noise(icosphere(4), 7, 0.3);
+  return m;
+}
+
+const Topology& topology() {
+  static const Topology t = build_topology(mesh().F, static_cast<int>(mesh().V.rows()));
+  return t;
+}
+
+// f() on one thread, then on two; restores the thread count.
+template <class Fn>
+auto on_one_and_two(Fn&& f) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = f();
+  omp_set_num_threads(2);
+  auto two = f();
+  omp_set_num_threads(before);
+  return std::make_pair(one, two);
+}
+
+}  // namespace
+
+TEST(Threads, RhmSameBits) {
+  RhmOptions o;
+  o.iterations = 15;
+  o.fairing = 0.5;  // large early moves: some faces grow their neighbourhoods afresh
+  const auto [one, two] = on_one_and_two(
+      [&] { return rhm_denoise(mesh().V, mesh().F, topology(), o).V; });
+  EXPECT_TRUE(one == two);
+  EXPECT_FALSE(one == mesh().V);
+}
+
+TEST(Threads, L0SameBits) {
+  L0Options o;
+  o.beta_max = 1;  // 20 rounds
+  const auto [one, two] = on_one_and_two(
+      [&] { return l0_denoise(mesh().V, mesh().F, topology(), o).V; });
+  EXPECT_TRUE(one == two);
+  EXPECT_FALSE(one == mesh().V);
+}
+
+TEST(Threads, BilateralSameBits) {
+  BnfLocalOptions local;
+  local.iterations = 5;
+  const auto [one, two] = on_one_and_two([&] {
+    return std::make_pair(
+        bnf_global_filter_normals(mesh().V, mesh().F, topology(), BnfGlobalOptions{}).normals,
+        bnf_local_filter_normals(mesh().V, mesh().F, topology(), local).normals);
+  });
+  EXPECT_TRUE(one.first == two.first);
+  EXPECT_TRUE(one.second == two.second);
+}
+
+TEST(Threads, RingsAndLengthUnitSameOnAnyCount) {
+  const auto [one, two] = on_one_and_two([&] {
+    const FaceRings r = face_vertex_rings(mesh().F, topology());
+    return std::make_tuple(r.offsets, r.faces, mean_centroid_distance(mesh().V, mesh().F, topology()));
+  });
+  EXPECT_EQ(std::get<0>(one), std::get<0>(two));
+  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+  EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+}
