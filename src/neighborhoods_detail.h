@@ -24,11 +24,11 @@ double mean_adjacent_distance(Centroid&& c, int nf, const Topology& topo,
     }
   double sum = 0;
   long long count = 0;
-  for (const double t : terms)
-    if (t != -1.0) {  // -1: no pair (a NaN distance is summed, as in the serial loop)
-      sum += t;
-      ++count;
-    }
+  for (const double t : terms) {  // -1: no pair (a NaN distance is summed, as in the serial loop)
+    const bool pair = t != -1.0;
+    sum += pair ? t : 0.0;  // + 0.0 leaves the (non-negative) sum's bits unchanged
+    count += pair ? 1 : 0;
+  }
   return count > 0 && sum > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 

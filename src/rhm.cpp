@@ -149,16 +149,20 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
         // growth examines the same faces in the same order and accepts the same ones, so the
         // queue is the accepted entries of the list, in order. Only otherwise grow afresh.
         std::vector<int>& list = examined[static_cast<size_t>(f)];
+        // Branch-free: the entries' sides are unpredictable; a mismatch is checked once at the end.
         bool same = it > 0;
-        for (size_t k = 0; same && k < list.size(); ++k) {
-          const int e = list[k];
-          const int h = e >= 0 ? e : ~e;
-          const double dh = (C[h] - cf).squaredNorm();
-          if ((dh <= R2) != (e >= 0)) same = false;
-          else if (e >= 0) {
+        if (same) {
+          bool differs = false;
+          for (const int e : list) {
+            const int h = e ^ (e >> 31);  // e >= 0 ? e : ~e
+            const double dh = (C[h] - cf).squaredNorm();
+            const bool inside = e >= 0;
+            differs |= (dh <= R2) != inside;
             que[nq] = h;
-            dist2[nq++] = dh;
+            dist2[nq] = dh;
+            nq += inside ? 1 : 0;
           }
+          same = !differs;
         }
         if (!same) {
           int* was = seen.data();
