@@ -35,10 +35,12 @@ struct L0Options {
   /// what the default (false) does every round.
   bool fixed_operator = false;
   /// ConjugateGradient: Jacobi-preconditioned CG warm-started from the previous round, agreeing
-  /// with Cholesky to about 1e-8 l̄; a round it cannot finish within cg_max_iterations is solved
-  /// by Cholesky instead. Cholesky: about three times slower on 35K vertices.
+  /// with Cholesky to about 1e-5 l̄ at the default tolerance (bunny-0.2; 4e-8 l̄ at 1e-10, which
+  /// costs 1.5x the CG iterations; docs/results/performance.md); a round it cannot finish within
+  /// cg_max_iterations is solved by Cholesky instead. Cholesky: about three times slower on 35K
+  /// vertices.
   LinearSolver solver = LinearSolver::ConjugateGradient;
-  double cg_tolerance = 1e-10;
+  double cg_tolerance = 1e-8;
   int cg_max_iterations = 5000;
   /// Diagnostics, not a method parameter: fill L0Report::rounds (costs energy evaluations).
   bool record_rounds = false;

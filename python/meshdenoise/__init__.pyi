@@ -361,7 +361,7 @@ def denoise(
           compute the edge operator D once from the input instead of every round.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           solver of the #V x #V position system.
-      cg_tolerance : float, default 1e-10, range [1e-16, 0.001]
+      cg_tolerance : float, default 1e-08, range [1e-16, 0.001]
           relative residual |b - Ap| / |b| of every coordinate's CG solve; only with solver='cg'.
       cg_max_iterations : int, default 5000, range [1, 1e6]
           CG iterations per coordinate and round before falling back to Cholesky; only with solver='cg'.
