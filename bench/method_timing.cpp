@@ -17,6 +17,7 @@
 #include <ctime>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "meshdenoise/choose_options.h"
@@ -92,14 +93,15 @@ int main(int argc, char** argv) {
         set_parameter_text(options, parts[k].substr(0, eq), parts[k].substr(eq + 1));
       }
       double best = 1e300, best_cpu = 0;
-      DenoiseResult r;
+      DenoiseResult r;  // the fastest run's, phases included
       for (int k = 0; k < repeat; ++k) {
         const double c0 = cpu_seconds();
-        r = denoise(noisy, options);
+        DenoiseResult run = denoise(noisy, options);
         const double cpu = cpu_seconds() - c0;
-        if (r.seconds < best) {
-          best = r.seconds;
+        if (run.seconds < best) {
+          best = run.seconds;
           best_cpu = cpu;
+          r = std::move(run);
         }
       }
       const double msae = normal_error(r.V, clean.V, noisy.F).msae;

@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
+
+#include <omp.h>
 #include <string>
 
 #include "spd_solver.h"
@@ -136,12 +137,13 @@ Lists group_by(int buckets, int count, Bucket&& bucket) {
 }
 
 // I + a R^T R + beta D^T D, both triangles stored (CG reads all of it, LDL^T the lower half),
-// with a pattern fixed by the quads, so every round only rewrites values. Each value is gathered
-// from the list of its (quad, vertex pair) terms in quad order: the sums of the serial scatter
-// over the quads, in the same order, so the values do not depend on the threads.
+// with a pattern fixed by the quads and, per quad, the value slots of its 4 x 4 vertex pairs, so
+// every round only rewrites values. The columns are split into ranges, one per thread; each range
+// walks the quads touching it in quad order and adds only the terms of its own columns, so every
+// value gets the serial scatter's terms in the serial order, whatever the number of ranges.
 class SystemMatrix {
  public:
-  SystemMatrix(int n, const std::vector<Quad>& quads) {
+  SystemMatrix(int n, const std::vector<Quad>& quads) : quads_(quads) {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<size_t>(n) + 12 * quads.size());
     for (int i = 0; i < n; ++i) t.emplace_back(i, i, 0.0);
@@ -152,37 +154,46 @@ class SystemMatrix {
     A_.resize(n, n);
     A_.setFromTriplets(t.begin(), t.end());
     A_.makeCompressed();
-    is_diag_.assign(static_cast<size_t>(A_.nonZeros()), 0);
-    for (int i = 0; i < n; ++i) is_diag_[slot(i, i)] = 1;
-    // Term 16 k + 4 r + c: quad k's pair (v[r], v[c]).
-    const long terms = 16 * static_cast<long>(quads.size());
-    if (terms > std::numeric_limits<int>::max())
-      throw InvalidMeshError("l0_denoise: too many operator edges");
-    std::vector<int> slot_of(static_cast<size_t>(terms));
+    diag_.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) diag_[i] = slot(i, i);
+    slots_.resize(quads.size());
 #pragma omp parallel for schedule(static)
     for (long k = 0; k < static_cast<long>(quads.size()); ++k)
       for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) slot_of[16 * k + 4 * r + c] = slot(quads[k].v[r], quads[k].v[c]);
-    terms_ = group_by(static_cast<int>(A_.nonZeros()), static_cast<int>(terms),
-                      [&](int key) { return slot_of[static_cast<size_t>(key)]; });
+        for (int c = 0; c < 4; ++c) slots_[k][4 * r + c] = slot(quads[k].v[r], quads[k].v[c]);
+    const int parts = std::max(1, std::min(omp_get_max_threads(), n));
+    first_column_.resize(static_cast<size_t>(parts) + 1);
+    for (int p = 0; p <= parts; ++p)
+      first_column_[p] = static_cast<int>(static_cast<long long>(n) * p / parts);
+    touching_.resize(static_cast<size_t>(parts));
+    for (size_t k = 0; k < quads.size(); ++k) {
+      std::array<int, 4> part{};
+      for (int c = 0; c < 4; ++c)
+        part[c] = static_cast<int>(std::upper_bound(first_column_.begin(), first_column_.end(),
+                                                    quads[k].v[c]) - first_column_.begin()) - 1;
+      std::sort(part.begin(), part.end());
+      for (int c = 0; c < 4; ++c)
+        if (c == 0 || part[c] != part[c - 1]) touching_[part[c]].push_back(static_cast<int>(k));
+    }
   }
 
   const SpMat& assemble(const std::vector<Coef>& coef, double a, double beta) {
-    const long m = static_cast<long>(coef.size());
-    term_.resize(static_cast<size_t>(16 * m));
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < m; ++k) {
-      const Coef& c = coef[k];
-      for (int r = 0; r < 4; ++r)
-        for (int j = 0; j < 4; ++j) term_[16 * k + 4 * r + j] = a * kR[r] * kR[j] + beta * c[r] * c[j];
-    }
     double* val = A_.valuePtr();
-    const int nnz = static_cast<int>(A_.nonZeros());
-#pragma omp parallel for schedule(static)
-    for (int s = 0; s < nnz; ++s) {
-      double v = is_diag_[s] ? 1.0 : 0.0;
-      for (int t = terms_.offsets[s]; t < terms_.offsets[s + 1]; ++t) v += term_[terms_.keys[t]];
-      val[s] = v;
+    const int parts = static_cast<int>(touching_.size());
+#pragma omp parallel for schedule(static, 1)
+    for (int p = 0; p < parts; ++p) {
+      const int lo = first_column_[p], hi = first_column_[p + 1];
+      std::fill(val + A_.outerIndexPtr()[lo], val + A_.outerIndexPtr()[hi], 0.0);
+      for (int i = lo; i < hi; ++i) val[diag_[i]] = 1.0;
+      for (const int k : touching_[p]) {
+        const Coef& c = coef[k];
+        for (int j = 0; j < 4; ++j) {
+          const int col = quads_[k].v[j];
+          if (col < lo || col >= hi) continue;
+          for (int r = 0; r < 4; ++r)
+            val[slots_[k][4 * r + j]] += a * kR[r] * kR[j] + beta * c[r] * c[j];
+        }
+      }
     }
     return A_;
   }
@@ -194,10 +205,12 @@ class SystemMatrix {
     return static_cast<int>(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
   }
 
-  SpMat A_;  // symmetric, both triangles
-  std::vector<char> is_diag_;
-  Lists terms_;  // per value slot, its terms 16 k + 4 r + c in quad order
-  std::vector<double> term_;  // the terms' values this round
+  const std::vector<Quad>& quads_;
+  SpMat A_;  // symmetric, both triangles, column-major: slot (row, col) lies in column col
+  std::vector<int> diag_;
+  std::vector<std::array<int, 16>> slots_;
+  std::vector<int> first_column_;           // column ranges, one per part
+  std::vector<std::vector<int>> touching_;  // per part, the quads with a vertex in it, ascending
 };
 
 // E_beta(p, delta) of L0Round, for the current operator coefficients.
