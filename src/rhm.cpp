@@ -115,7 +115,8 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       A[f] = 0.5 * len;
     }
     // The radius follows the current mesh (its unit is scale-free), and neighbourhoods are grown
-    // afresh on the current centroids: early vertex steps move them by up to the noise level,
+    // afresh on the current centroids (or read off the per-face lists below, which give the same
+    // discs): early vertex steps move them by up to the noise level,
     // a sizeable part of a radius of about two centroid spacings.
     // mean_centroid_distance(V, F, topo), from the centroids at hand.
     const double unit = detail::mean_adjacent_distance([&](int f) { return C[f]; }, nf, topo,
