@@ -116,34 +116,35 @@ struct GlobalSystem {
   std::vector<Vec3> tmp;
   std::vector<double> part;
 
-  // The CG search direction and its product in two parallel passes (fewer barriers per
-  // iteration): p_next = z + beta p, q = M p_next; returns p_next . q.
+  // The CG search direction and its product: p_next = z + beta p, q = M p_next; returns
+  // p_next . q. p_next is formed first, so the product gathers one vector per ring entry.
   double direction_product(const std::vector<Vec3>& z, const std::vector<Vec3>& p, double beta,
                            std::vector<Vec3>& p_next, std::vector<Vec3>& q) {
     const int nf = static_cast<int>(d.size()), blocks = block_count(nf);
     part.resize(blocks);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nf; ++i) {  // tmp = (1 - λ) D B p_next
-      const Vec3 pi = z[i] + beta * p[i];
-      p_next[i] = pi;
-      Vec3 s = pi;
-      for (int k = rings.offsets[i]; k < rings.offsets[i + 1]; ++k) {
-        const int j = rings.faces[k];
-        s -= w[k] * (z[j] + beta * p[j]);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (int i = 0; i < nf; ++i) p_next[i] = z[i] + beta * p[i];
+#pragma omp for schedule(static)
+      for (int i = 0; i < nf; ++i) {  // tmp = (1 - λ) D B p_next
+        Vec3 s = p_next[i];
+        for (int k = rings.offsets[i]; k < rings.offsets[i + 1]; ++k)
+          s -= w[k] * p_next[rings.faces[k]];
+        tmp[i] = ((1 - lambda) * d[i]) * s;
       }
-      tmp[i] = ((1 - lambda) * d[i]) * s;
-    }
-#pragma omp parallel for schedule(static)
-    for (int blk = 0; blk < blocks; ++blk) {  // q = Bᵀ tmp + λ D p_next
-      double sum = 0;
-      for (int j = blk * kBlock; j < std::min(nf, (blk + 1) * kBlock); ++j) {
-        Vec3 s = tmp[j] + (lambda * d[j]) * p_next[j];
-        for (int k = rings.offsets[j]; k < rings.offsets[j + 1]; ++k)
-          s -= wt[k] * tmp[rings.faces[k]];
-        q[j] = s;
-        sum += p_next[j].dot(s);
+#pragma omp for schedule(static)
+      for (int blk = 0; blk < blocks; ++blk) {  // q = Bᵀ tmp + λ D p_next
+        double sum = 0;
+        for (int j = blk * kBlock; j < std::min(nf, (blk + 1) * kBlock); ++j) {
+          Vec3 s = tmp[j] + (lambda * d[j]) * p_next[j];
+          for (int k = rings.offsets[j]; k < rings.offsets[j + 1]; ++k)
+            s -= wt[k] * tmp[rings.faces[k]];
+          q[j] = s;
+          sum += p_next[j].dot(s);
+        }
+        part[blk] = sum;
       }
-      part[blk] = sum;
     }
     double sum = 0;
     for (double v : part) sum += v;  // fixed order: the same result on any thread count
