@@ -10,6 +10,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/neighborhoods.h"
 #include "reorder.h"
+#include "timer.h"
 
 namespace meshdenoise {
 namespace {
@@ -115,34 +116,35 @@ struct GlobalSystem {
   std::vector<Vec3> tmp;
   std::vector<double> part;
 
-  // The CG search direction and its product in two parallel passes (fewer barriers per
-  // iteration): p_next = z + beta p, q = M p_next; returns p_next . q.
+  // The CG search direction and its product: p_next = z + beta p, q = M p_next; returns
+  // p_next . q. p_next is formed first, so the product gathers one vector per ring entry.
   double direction_product(const std::vector<Vec3>& z, const std::vector<Vec3>& p, double beta,
                            std::vector<Vec3>& p_next, std::vector<Vec3>& q) {
     const int nf = static_cast<int>(d.size()), blocks = block_count(nf);
     part.resize(blocks);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nf; ++i) {  // tmp = (1 - λ) D B p_next
-      const Vec3 pi = z[i] + beta * p[i];
-      p_next[i] = pi;
-      Vec3 s = pi;
-      for (int k = rings.offsets[i]; k < rings.offsets[i + 1]; ++k) {
-        const int j = rings.faces[k];
-        s -= w[k] * (z[j] + beta * p[j]);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (int i = 0; i < nf; ++i) p_next[i] = z[i] + beta * p[i];
+#pragma omp for schedule(static)
+      for (int i = 0; i < nf; ++i) {  // tmp = (1 - λ) D B p_next
+        Vec3 s = p_next[i];
+        for (int k = rings.offsets[i]; k < rings.offsets[i + 1]; ++k)
+          s -= w[k] * p_next[rings.faces[k]];
+        tmp[i] = ((1 - lambda) * d[i]) * s;
       }
-      tmp[i] = ((1 - lambda) * d[i]) * s;
-    }
-#pragma omp parallel for schedule(static)
-    for (int blk = 0; blk < blocks; ++blk) {  // q = Bᵀ tmp + λ D p_next
-      double sum = 0;
-      for (int j = blk * kBlock; j < std::min(nf, (blk + 1) * kBlock); ++j) {
-        Vec3 s = tmp[j] + (lambda * d[j]) * p_next[j];
-        for (int k = rings.offsets[j]; k < rings.offsets[j + 1]; ++k)
-          s -= wt[k] * tmp[rings.faces[k]];
-        q[j] = s;
-        sum += p_next[j].dot(s);
+#pragma omp for schedule(static)
+      for (int blk = 0; blk < blocks; ++blk) {  // q = Bᵀ tmp + λ D p_next
+        double sum = 0;
+        for (int j = blk * kBlock; j < std::min(nf, (blk + 1) * kBlock); ++j) {
+          Vec3 s = tmp[j] + (lambda * d[j]) * p_next[j];
+          for (int k = rings.offsets[j]; k < rings.offsets[j + 1]; ++k)
+            s -= wt[k] * tmp[rings.faces[k]];
+          q[j] = s;
+          sum += p_next[j].dot(s);
+        }
+        part[blk] = sum;
       }
-      part[blk] = sum;
     }
     double sum = 0;
     for (double v : part) sum += v;  // fixed order: the same result on any thread count
@@ -180,8 +182,12 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
                                          const detail::MeshOrder&) {
       return bnf_global_filter_normals(V2, F2, t2, o, progress);
     });
+  detail::Timer clock;
+  NormalFilterResult result;
+  StageProfile& profile = result.profile;
   const int nf = static_cast<int>(F.rows());
   const FaceRings rings = face_vertex_rings(F, topo);
+  profile.add_seconds("rings", clock.lap());
   const std::vector<Vec3> N0 = rows_of(face_normals(V, F));
   const Eigen::VectorXd A = face_areas(V, F);
 
@@ -219,6 +225,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   // One CG on the three columns at once (I3 ⊗ M): shared step sizes keep the iterates
   // equivariant under rotations of the mesh. Jacobi preconditioner, warm start from N0.
   const std::vector<double> diag = sys.diagonal();
+  profile.add_seconds("weights", clock.lap());
   std::vector<Vec3> b(nf), x = N0, r(nf), z(nf), p(nf, Vec3::Zero()), p_next(nf), q(nf);
   for (int i = 0; i < nf; ++i) b[i] = (o.lambda * sys.d[i]) * N0[i];
   sys.direction_product(x, p, 0.0, p_next, q);  // q = M x
@@ -230,7 +237,9 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   double rz = dot(r, z), rr = dot(r, r), beta = 0;
   const int blocks = block_count(nf);
   std::vector<double> rz_part(blocks), rr_part(blocks);
+  int cg_iterations = 0;
   for (int it = 0; it < kMaxCgIterations && rr > kCgTolerance * kCgTolerance * b_norm2; ++it) {
+    cg_iterations = it + 1;
     const double pq = sys.direction_product(z, p, beta, p_next, q);
     p.swap(p_next);
     if (!(pq > 0)) break;
@@ -259,11 +268,12 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
     if (progress) progress({"normals", it + 1, kMaxCgIterations, std::sqrt(rr / b_norm2)});
   }
 
+  profile.add_count("cg iterations", cg_iterations);
+  profile.add_seconds("solve", clock.lap());
   for (int i = 0; i < nf; ++i) {
     const double len = x[i].norm();
     x[i] = len > 0 ? Vec3(x[i] / len) : N0[i];
   }
-  NormalFilterResult result;
   result.normals = matrix_of(x);
   result.iterations = 1;
   result.residual = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0.0;

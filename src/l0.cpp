@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include <omp.h>
 #include <string>
 
 #include "spd_solver.h"
 #include "meshdenoise/errors.h"
 #include "reorder.h"
+#include "timer.h"
 
 namespace meshdenoise {
 
@@ -85,6 +88,7 @@ Coef area_coefficients(const Vertices& P, const Quad& q) {
 void compute_coefficients(const Vertices& P, const std::vector<Quad>& quads,
                           std::vector<Coef>& coef) {
   coef.resize(quads.size());
+#pragma omp parallel for schedule(static)
   for (long i = 0; i < static_cast<long>(quads.size()); ++i)
     coef[i] = area_coefficients(P, quads[i]);
 }
@@ -115,9 +119,28 @@ double mean_dihedral_angle(const Vertices& P, const FacesRef& F, const std::vect
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 
+// CSR lists of `keys` grouped by `bucket(key)`, each list in the order the keys are given.
+struct Lists {
+  std::vector<int> offsets, keys;
+};
+
+template <class Bucket>
+Lists group_by(int buckets, int count, Bucket&& bucket) {
+  Lists l;
+  l.offsets.assign(static_cast<size_t>(buckets) + 1, 0);
+  for (int key = 0; key < count; ++key) ++l.offsets[bucket(key) + 1];
+  for (int b = 0; b < buckets; ++b) l.offsets[b + 1] += l.offsets[b];
+  l.keys.resize(static_cast<size_t>(count));
+  std::vector<int> fill(l.offsets.begin(), l.offsets.end() - 1);
+  for (int key = 0; key < count; ++key) l.keys[fill[bucket(key)]++] = key;
+  return l;
+}
+
 // I + a R^T R + beta D^T D, both triangles stored (CG reads all of it, LDL^T the lower half),
 // with a pattern fixed by the quads and, per quad, the value slots of its 4 x 4 vertex pairs, so
-// every round only rewrites values.
+// every round only rewrites values. The columns are split into ranges, one per thread; each range
+// walks the quads touching it in quad order and adds only the terms of its own columns, so every
+// value gets the serial scatter's terms in the serial order, whatever the number of ranges.
 class SystemMatrix {
  public:
   SystemMatrix(int n, const std::vector<Quad>& quads) : quads_(quads) {
@@ -134,20 +157,43 @@ class SystemMatrix {
     diag_.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) diag_[i] = slot(i, i);
     slots_.resize(quads.size());
-    for (size_t k = 0; k < quads.size(); ++k)
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < static_cast<long>(quads.size()); ++k)
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) slots_[k][4 * r + c] = slot(quads[k].v[r], quads[k].v[c]);
+    const int parts = std::max(1, std::min(omp_get_max_threads(), n));
+    first_column_.resize(static_cast<size_t>(parts) + 1);
+    for (int p = 0; p <= parts; ++p)
+      first_column_[p] = static_cast<int>(static_cast<long long>(n) * p / parts);
+    touching_.resize(static_cast<size_t>(parts));
+    for (size_t k = 0; k < quads.size(); ++k) {
+      std::array<int, 4> part{};
+      for (int c = 0; c < 4; ++c)
+        part[c] = static_cast<int>(std::upper_bound(first_column_.begin(), first_column_.end(),
+                                                    quads[k].v[c]) - first_column_.begin()) - 1;
+      std::sort(part.begin(), part.end());
+      for (int c = 0; c < 4; ++c)
+        if (c == 0 || part[c] != part[c - 1]) touching_[part[c]].push_back(static_cast<int>(k));
+    }
   }
 
   const SpMat& assemble(const std::vector<Coef>& coef, double a, double beta) {
     double* val = A_.valuePtr();
-    std::fill(val, val + A_.nonZeros(), 0.0);
-    for (int d : diag_) val[d] = 1.0;
-    for (size_t k = 0; k < quads_.size(); ++k) {
-      const Coef& c = coef[k];
-      for (int r = 0; r < 4; ++r)
-        for (int j = 0; j < 4; ++j)
-          val[slots_[k][4 * r + j]] += a * kR[r] * kR[j] + beta * c[r] * c[j];
+    const int parts = static_cast<int>(touching_.size());
+#pragma omp parallel for schedule(static, 1)
+    for (int p = 0; p < parts; ++p) {
+      const int lo = first_column_[p], hi = first_column_[p + 1];
+      std::fill(val + A_.outerIndexPtr()[lo], val + A_.outerIndexPtr()[hi], 0.0);
+      for (int i = lo; i < hi; ++i) val[diag_[i]] = 1.0;
+      for (const int k : touching_[p]) {
+        const Coef& c = coef[k];
+        for (int j = 0; j < 4; ++j) {
+          const int col = quads_[k].v[j];
+          if (col < lo || col >= hi) continue;
+          for (int r = 0; r < 4; ++r)
+            val[slots_[k][4 * r + j]] += a * kR[r] * kR[j] + beta * c[r] * c[j];
+        }
+      }
     }
     return A_;
   }
@@ -160,9 +206,11 @@ class SystemMatrix {
   }
 
   const std::vector<Quad>& quads_;
-  SpMat A_;  // symmetric, both triangles
+  SpMat A_;  // symmetric, both triangles, column-major: slot (row, col) lies in column col
   std::vector<int> diag_;
   std::vector<std::array<int, 16>> slots_;
+  std::vector<int> first_column_;           // column ranges, one per part
+  std::vector<std::vector<int>> touching_;  // per part, the quads with a vertex in it, ascending
 };
 
 // E_beta(p, delta) of L0Round, for the current operator coefficients.
@@ -206,7 +254,9 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
                                          const detail::MeshOrder&) {
       return l0_denoise(V2, F2, t2, options, progress);
     });
+  detail::Timer clock;
   L0Result result;
+  StageProfile& profile = result.profile;
   result.V = V;
   L0Report* report = &result.report;
   const int n = static_cast<int>(V.rows());
@@ -234,6 +284,10 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   if (quads.empty()) return result;
 
   SystemMatrix system(n, quads);
+  // Corner 4 k + r: vertex quads[k].v[r].
+  const Lists corners = group_by(n, static_cast<int>(4 * quads.size()), [&](int key) {
+    return quads[static_cast<size_t>(key >> 2)].v[static_cast<size_t>(key & 3)];
+  });
   detail::SpdSolver solver(
       {options.solver, options.cg_tolerance, options.cg_max_iterations, "l0_denoise position system"});
 
@@ -242,12 +296,15 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   Vectors delta(m, 3);
   double beta = options.beta_min;
   double a = options.regularizer * gamma;
+  profile.add_seconds("setup", clock.lap());
   for (int round = 0; round < total; ++round, beta *= options.beta_rate, a *= 0.5) {
     if (!options.fixed_operator && round > 0) compute_coefficients(P, quads, coef);
+    profile.add_seconds("coefficients", clock.lap());
 
     // Threshold step: delta minimises beta |Dp - delta|^2 + lambda |delta|_0 edge by edge.
     const double threshold = lambda / beta;
     int nonzero = 0;
+#pragma omp parallel for schedule(static) reduction(+ : nonzero)
     for (long k = 0; k < m; ++k) {
       const Row3 d = apply(coef[k], quads[k], P);
       const bool keep = d.squaredNorm() >= threshold;
@@ -255,14 +312,28 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
       nonzero += keep ? 1 : 0;
     }
 
-    // Position step: (I + a R^T R + beta D^T D) p = p* + beta D^T delta, three right-hand sides.
-    Vertices rhs = P0;
-    for (long k = 0; k < m; ++k) {
-      if (delta.row(k).isZero()) continue;
-      for (int r = 0; r < 4; ++r) rhs.row(quads[k].v[r]) += beta * coef[k][r] * delta.row(k);
+    // Position step: (I + a R^T R + beta D^T D) p = p* + beta D^T delta, three right-hand sides;
+    // each vertex gathers its quads' terms in quad order (the order of a scatter over the quads).
+    Vertices rhs(n, 3);
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < n; ++v) {
+      Row3 b = P0.row(v);
+      for (int t = corners.offsets[v]; t < corners.offsets[v + 1]; ++t) {
+        const int k = corners.keys[t] >> 2, r = corners.keys[t] & 3;
+        if (delta.row(k).isZero()) continue;
+        b += beta * coef[k][r] * delta.row(k);
+      }
+      rhs.row(v) = b;
     }
+    profile.add_seconds("threshold", clock.lap());
     Vertices next = P;
-    const int iterations = solver.solve(system.assemble(coef, a, beta), rhs, next).cg_iterations;
+    const SpMat& A = system.assemble(coef, a, beta);
+    profile.add_seconds("assembly", clock.lap());
+    const detail::SpdSolveReport solved = solver.solve(A, rhs, next);
+    const int iterations = solved.cg_iterations;
+    profile.add_count("cg iterations", iterations);
+    profile.add_count("factorisations", solved.factorised ? 1 : 0);
+    profile.add_seconds("solve", clock.lap());
     if (!next.allFinite())
       throw InvalidMeshError("l0_denoise: non-finite positions in round " +
                              std::to_string(round + 1));
@@ -286,6 +357,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     P = std::move(next);
     result.iterations = round + 1;
     result.residual = residual;
+    profile.add_seconds("record", clock.lap());
     if (progress) progress(Progress{"positions", round + 1, total, residual});
   }
   result.V = (P * lbar).rowwise() + centre;

@@ -13,7 +13,9 @@
 #include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/vertex_update.h"
+#include "neighborhoods_detail.h"
 #include "reorder.h"
+#include "timer.h"
 #include "vertex_update_detail.h"
 
 namespace meshdenoise {
@@ -75,6 +77,9 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                                          const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
+  detail::Timer clock;
+  PositionResult result;
+  StageProfile& profile = result.profile;
   const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V0.rows());
   // Connectivity never changes: the growth steps (vertex rings that never cross a boundary or
   // non-manifold edge) and the fairing rings are built once.
@@ -88,13 +93,15 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);
   std::vector<std::vector<double>> distances(threads);
+  // Per face, the faces its last growth examined in order: h if it was within R, ~h if not.
+  std::vector<std::vector<int>> examined(static_cast<size_t>(nf));
 
   Vertices V = V0, faired(V0.rows(), 3);
-  PositionResult result;
   std::vector<Vec3> C(nf), N(nf), filtered(nf);
-  std::vector<double> A(nf);
+  std::vector<double> A(nf), distance_terms;
   Vectors targets(nf, 3);
   double factor = o.fairing;
+  profile.add_seconds("rings", clock.lap());
   for (int it = 0; it < o.iterations; ++it) {
     // Centroids, unit normals and areas: the expressions of face_centroids, face_normals and
     // face_areas, in one parallel pass.
@@ -108,9 +115,14 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       A[f] = 0.5 * len;
     }
     // The radius follows the current mesh (its unit is scale-free), and neighbourhoods are grown
-    // afresh on the current centroids: early vertex steps move them by up to the noise level,
+    // afresh on the current centroids (or read off the per-face lists below, which give the same
+    // discs): early vertex steps move them by up to the noise level,
     // a sizeable part of a radius of about two centroid spacings.
-    const double R = o.radius * mean_centroid_distance(V, F, topo), R2 = R * R;
+    // mean_centroid_distance(V, F, topo), from the centroids at hand.
+    const double unit = detail::mean_adjacent_distance([&](int f) { return C[f]; }, nf, topo,
+                                                       distance_terms);
+    const double R = o.radius * (unit > 0 ? unit : centroid_distance_fallback(V, F)), R2 = R * R;
+    profile.add_seconds("geometry", clock.lap());
 
 #pragma omp parallel
     {
@@ -130,27 +142,53 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
         const Vec3 cf = C[f];
         int* que = queue.data();
         double* dist2 = d2.data();
-        int* was = seen.data();
-        size_t nq = 1, ns = 1;
+        size_t nq = 1;
         que[0] = f;
         dist2[0] = 0.0;
-        was[0] = f;
-        mark[f] = 1;
-        for (size_t q = 0; q < nq; ++q) {
-          const int g = que[q];
-          for (int p = rings.offsets[g]; p < rings.offsets[g + 1]; ++p) {
-            const int h = rings.faces[p];
-            if (mark[h]) continue;
-            mark[h] = 1;
-            was[ns++] = h;
+        // The growth is decided by which faces it examines and which of those lie within R:
+        // if every face the last growth from f examined is inside (or outside) again, today's
+        // growth examines the same faces in the same order and accepts the same ones, so the
+        // queue is the accepted entries of the list, in order. Only otherwise grow afresh.
+        std::vector<int>& list = examined[static_cast<size_t>(f)];
+        // Branch-free: the entries' sides are unpredictable; a mismatch is checked once at the end.
+        bool same = it > 0;
+        if (same) {
+          bool differs = false;
+          for (const int e : list) {
+            const int h = e ^ (e >> 31);  // e >= 0 ? e : ~e
             const double dh = (C[h] - cf).squaredNorm();
-            if (dh <= R2) {
-              que[nq] = h;
-              dist2[nq++] = dh;
+            const bool inside = e >= 0;
+            differs |= (dh <= R2) != inside;
+            que[nq] = h;
+            dist2[nq] = dh;
+            nq += inside ? 1 : 0;
+          }
+          same = !differs;
+        }
+        if (!same) {
+          int* was = seen.data();
+          size_t ns = 0;
+          nq = 1;
+          mark[f] = 1;
+          for (size_t q = 0; q < nq; ++q) {
+            const int g = que[q];
+            for (int p = rings.offsets[g]; p < rings.offsets[g + 1]; ++p) {
+              const int h = rings.faces[p];
+              if (mark[h]) continue;
+              mark[h] = 1;
+              const double dh = (C[h] - cf).squaredNorm();
+              const bool inside = dh <= R2;
+              was[ns++] = inside ? h : ~h;
+              if (inside) {
+                que[nq] = h;
+                dist2[nq++] = dh;
+              }
             }
           }
+          mark[f] = 0;
+          for (size_t k = 0; k < ns; ++k) mark[was[k] >= 0 ? was[k] : ~was[k]] = 0;
+          list.assign(was, was + ns);  // exact size: the lists hold about 37 #F ints on bunny
         }
-        for (size_t k = 0; k < ns; ++k) mark[was[k]] = 0;
         // Spatial sigma: the mean centroid distance within this neighbourhood (centre excluded).
         double mean_dist = 0;
         for (size_t q = 1; q < nq; ++q) mean_dist += std::sqrt(dist2[q]);
@@ -170,6 +208,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       }
     }
 
+    profile.add_seconds("filter", clock.lap());
     double change = 0, area_sum = 0;
     for (int f = 0; f < nf; ++f) {
       targets.row(f) = filtered[f].transpose();
@@ -177,6 +216,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       area_sum += A[f];
     }
     V = detail::update_vertices_as_given(V, F, topo, targets, sun).V;
+    profile.add_seconds("vertex step", clock.lap());
 
     // Isotropic fairing towards the edge-length-weighted one-ring barycentre (Jacobi).
     if (factor > 0) {
@@ -196,6 +236,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
       }
       V.swap(faired);
     }
+    profile.add_seconds("fairing", clock.lap());
     factor *= o.fairing_decay;
     result.iterations = it + 1;
     result.residual = change / std::max(area_sum, 1e-300);
