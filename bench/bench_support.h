@@ -46,35 +46,9 @@ inline TriMesh read_clean(const std::string& data, const std::string& name) {
 /// The faces reached first by a breadth-first walk over shared vertices from face #F/2,
 /// reindexed (the corpus's patches: NAME@N).
 inline TriMesh patch(const TriMesh& m, int faces) {
-  const int nf = static_cast<int>(m.F.rows()), nv = static_cast<int>(m.V.rows());
+  const int nf = static_cast<int>(m.F.rows());
   if (faces >= nf) return m;
-  std::vector<std::vector<int>> vf(static_cast<size_t>(nv));
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(m.F(f, k))].push_back(f);
-  std::vector<char> seen(static_cast<size_t>(nf), 0);
-  std::vector<int> order{nf / 2};
-  seen[static_cast<size_t>(nf / 2)] = 1;
-  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
-    for (int k = 0; k < 3; ++k)
-      for (int g : vf[static_cast<size_t>(m.F(order[i], k))])
-        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
-          seen[static_cast<size_t>(g)] = 1;
-          order.push_back(g);
-        }
-  std::vector<int> index(static_cast<size_t>(nv), -1);
-  TriMesh out;
-  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
-  int next = 0;
-  for (size_t i = 0; i < order.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      int& j = index[static_cast<size_t>(m.F(order[i], k))];
-      if (j < 0) j = next++;
-      out.F(static_cast<Eigen::Index>(i), k) = j;
-    }
-  out.V.resize(next, 3);
-  for (int v = 0; v < nv; ++v)
-    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = m.V.row(v);
-  return out;
+  return connected_patch(m.V, m.F, build_topology(m.F, static_cast<int>(m.V.rows())), nf / 2, faces);
 }
 
 /// A corpus mesh by name: a clean mesh's file stem in DATA/clean, or gen-cube, gen-icosphere,

@@ -8,6 +8,8 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+#include "meshdenoise/topology.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -16,50 +18,17 @@ void SelectOptions::validate() const { check_parameters(*this, "select"); }
 
 namespace {
 
-// The faces reached first by a breadth-first walk over shared vertices from `seed`, reindexed.
-// vf: the faces of each vertex.
-TriMesh grow_patch(const VerticesRef& V, const FacesRef& F,
-                   const std::vector<std::vector<int>>& vf, int seed, int faces) {
-  const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V.rows());
-  std::vector<char> seen(static_cast<size_t>(nf), 0);
-  std::vector<int> order{seed};
-  seen[static_cast<size_t>(seed)] = 1;
-  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
-    for (int k = 0; k < 3; ++k)
-      for (int g : vf[static_cast<size_t>(F(order[i], k))])
-        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
-          seen[static_cast<size_t>(g)] = 1;
-          order.push_back(g);
-        }
-  std::vector<int> index(static_cast<size_t>(nv), -1);
-  TriMesh out;
-  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
-  int next = 0;
-  for (size_t i = 0; i < order.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      int& j = index[static_cast<size_t>(F(order[i], k))];
-      if (j < 0) j = next++;
-      out.F(static_cast<Eigen::Index>(i), k) = j;
-    }
-  out.V.resize(next, 3);
-  for (int v = 0; v < nv; ++v)
-    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = V.row(v);
-  return out;
-}
-
 std::vector<TriMesh> patches_of(const VerticesRef& V, const FacesRef& F, const SelectOptions& o) {
   const int nf = static_cast<int>(F.rows());
   if (o.patches == 0) return {};
   if (static_cast<long long>(o.patches) * o.patch_faces >= nf)
     return {TriMesh{Vertices(V), Faces(F)}};
-  std::vector<std::vector<int>> vf(static_cast<size_t>(V.rows()));
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) vf[static_cast<size_t>(F(f, k))].push_back(f);
+  const Topology topo = build_topology(F, static_cast<int>(V.rows()));
   std::vector<TriMesh> out;
   for (int p = 0; p < o.patches; ++p) {
     // Evenly spaced seed faces; a patch that stops short (a small component) is dropped.
     const int seed = static_cast<int>((2LL * p + 1) * nf / (2LL * o.patches));
-    TriMesh m = grow_patch(V, F, vf, seed, o.patch_faces);
+    TriMesh m = connected_patch(V, F, topo, seed, o.patch_faces);
     if (2 * m.F.rows() >= o.patch_faces) out.push_back(std::move(m));
   }
   return out;

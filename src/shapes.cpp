@@ -294,4 +294,39 @@ TriMesh cad_part(int resolution) {
   return b.mesh();
 }
 
+TriMesh connected_patch(const VerticesRef& V, const FacesRef& F, const Topology& topo, int seed,
+                        int faces) {
+  const int nf = static_cast<int>(F.rows()), nv = static_cast<int>(V.rows());
+  check_topology(topo, V, F, "connected_patch");
+  if (seed < 0 || seed >= nf) throw InvalidParameterError("connected_patch: no face " + std::to_string(seed));
+  std::vector<char> seen(static_cast<size_t>(nf), 0);
+  std::vector<int> order{seed};
+  seen[static_cast<size_t>(seed)] = 1;
+  for (size_t i = 0; i < order.size() && static_cast<int>(order.size()) < faces; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(order[i], k);
+      for (int j = topo.vertex_face_offsets[v]; j < topo.vertex_face_offsets[v + 1]; ++j) {
+        const int g = topo.vertex_faces[static_cast<size_t>(j)];
+        if (!seen[static_cast<size_t>(g)] && static_cast<int>(order.size()) < faces) {
+          seen[static_cast<size_t>(g)] = 1;
+          order.push_back(g);
+        }
+      }
+    }
+  std::vector<int> index(static_cast<size_t>(nv), -1);
+  TriMesh out;
+  out.F.resize(static_cast<Eigen::Index>(order.size()), 3);
+  int next = 0;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& j = index[static_cast<size_t>(F(order[i], k))];
+      if (j < 0) j = next++;
+      out.F(static_cast<Eigen::Index>(i), k) = j;
+    }
+  out.V.resize(next, 3);
+  for (int v = 0; v < nv; ++v)
+    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = V.row(v);
+  return out;
+}
+
 }  // namespace meshdenoise

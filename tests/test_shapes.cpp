@@ -201,3 +201,28 @@ TEST(Shapes, Validation) {
     EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos);
   }
 }
+
+TEST(Shapes, ConnectedPatchWalksSharedVerticesFromTheSeed) {
+  const TriMesh m = cube(3);  // 108 faces, one component
+  const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const TriMesh p = connected_patch(m.V, m.F, topo, 5, 20);
+  ASSERT_EQ(p.F.rows(), 20);
+  // The seed comes first, its vertices numbered 0, 1, 2 at their original positions.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(p.F(0, k), k);
+    EXPECT_EQ(p.V.row(k), m.V.row(m.F(5, k)));
+  }
+  // Every later face shares a vertex with an earlier one; every vertex is used.
+  std::vector<char> used(static_cast<size_t>(p.V.rows()), 0);
+  for (int k = 0; k < 3; ++k) used[static_cast<size_t>(p.F(0, k))] = 1;
+  for (Eigen::Index f = 1; f < p.F.rows(); ++f) {
+    bool shares = false;
+    for (int k = 0; k < 3; ++k) shares = shares || used[static_cast<size_t>(p.F(f, k))];
+    EXPECT_TRUE(shares) << f;
+    for (int k = 0; k < 3; ++k) used[static_cast<size_t>(p.F(f, k))] = 1;
+  }
+  EXPECT_EQ(std::count(used.begin(), used.end(), 1), p.V.rows());
+  // Asking for more than the component gives the whole of it.
+  EXPECT_EQ(connected_patch(m.V, m.F, topo, 0, 1000).F.rows(), m.F.rows());
+  EXPECT_THROW(connected_patch(m.V, m.F, topo, 108, 5), InvalidParameterError);
+}

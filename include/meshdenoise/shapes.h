@@ -4,6 +4,7 @@
 #pragma once
 
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/topology.h"
 
 namespace meshdenoise {
 
@@ -37,5 +38,11 @@ TriMesh cad_part(int resolution = 40);
 /// (a, ab, ca), (b, bc, ab), (c, ca, bc), (bc, ca, ab). #V + #E vertices, 4 #F faces; the surface
 /// and the winding are unchanged. Throws InvalidMeshError for an invalid mesh.
 TriMesh subdivide_midpoint(const TriMesh& mesh);
+
+/// The first `faces` faces (fewer in a smaller component) reached by a breadth-first walk over
+/// shared vertices from face `seed`, in that order, with their vertices reindexed by first use.
+/// topo: build_topology(F, #V). For trying settings on part of a large mesh.
+TriMesh connected_patch(const VerticesRef& V, const FacesRef& F, const Topology& topo, int seed,
+                        int faces);
 
 }  // namespace meshdenoise
