@@ -1,9 +1,11 @@
 #include "meshdenoise/mesh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_set>
+#include <utility>
+#include <vector>
 
 #include "meshdenoise/errors.h"
 
@@ -62,16 +64,52 @@ Vectors vertex_normals(const VerticesRef& V, const FacesRef& F) {
   return N;
 }
 
+// Each unique edge counted once, at its first occurrence in face order, and summed in that order
+// (the sum's bits do not depend on how the duplicates are found). Occurrences are grouped by their
+// smaller vertex (counting sort, so each group is in occurrence order), and a short sort per
+// vertex finds the first one of each edge: no hash set, which took 0.5 s at 1.1M faces.
 double mean_edge_length(const VerticesRef& V, const FacesRef& F) {
-  std::unordered_set<long long> seen;
-  seen.reserve(static_cast<size_t>(F.rows()) * 2);
+  const Eigen::Index nf = F.rows();
+  const size_t n = static_cast<size_t>(nf) * 3;
+  const int nv = static_cast<int>(V.rows());
+  auto ends = [&](size_t o, int& i, int& j) {
+    const Eigen::Index f = static_cast<Eigen::Index>(o / 3);
+    const int k = static_cast<int>(o % 3);
+    i = F(f, k);
+    j = F(f, (k + 1) % 3);
+    if (i > j) std::swap(i, j);
+  };
+  std::vector<int> offsets(static_cast<size_t>(nv) + 1, 0);
+  for (size_t o = 0; o < n; ++o) {
+    int i, j;
+    ends(o, i, j);
+    if (i != j) ++offsets[static_cast<size_t>(i) + 1];
+  }
+  for (int v = 0; v < nv; ++v) offsets[static_cast<size_t>(v) + 1] += offsets[static_cast<size_t>(v)];
+  std::vector<std::pair<int, int>> group(static_cast<size_t>(offsets.back()));  // (j, occurrence)
+  {
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (size_t o = 0; o < n; ++o) {
+      int i, j;
+      ends(o, i, j);
+      if (i != j) group[static_cast<size_t>(fill[static_cast<size_t>(i)]++)] = {j, static_cast<int>(o)};
+    }
+  }
+  std::vector<char> first(n, 0);
+#pragma omp parallel for schedule(static)
+  for (int v = 0; v < nv; ++v) {
+    const auto b = group.begin() + offsets[static_cast<size_t>(v)];
+    const auto e = group.begin() + offsets[static_cast<size_t>(v) + 1];
+    std::sort(b, e);  // by (j, occurrence): the first of each j is that edge's first occurrence
+    for (auto it = b; it != e; ++it)
+      if (it == b || it->first != (it - 1)->first) first[static_cast<size_t>(it->second)] = 1;
+  }
   double sum = 0;
   long long count = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      long long i = F(f, k), j = F(f, (k + 1) % 3);
-      if (i > j) std::swap(i, j);
-      if (i == j || !seen.insert(i * (1LL << 32) + j).second) continue;
+  for (size_t o = 0; o < n; ++o)
+    if (first[o]) {
+      int i, j;
+      ends(o, i, j);
       sum += (V.row(i) - V.row(j)).norm();
       ++count;
     }

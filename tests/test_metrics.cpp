@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -8,6 +10,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 
 using namespace meshdenoise;
@@ -127,4 +130,27 @@ TEST(Metrics, FandiskNoisyReferenceValues) {
   const double l = mean_edge_length(clean.V, clean.F);
   EXPECT_GT(v.ev2, 0.1 * l);
   EXPECT_LT(v.ev2, 0.35 * l);
+}
+
+// Each unique edge once, summed in the order of first occurrence: exact on a hand-built square,
+// and the same bits as a set-based reference on a larger mesh.
+TEST(Metrics, MeanEdgeLengthCountsEachEdgeOnceInFaceOrder) {
+  Vertices V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  Faces F(4, 3);
+  F << 0, 1, 2, 0, 2, 3, 2, 1, 0, 1, 1, 0;  // the third repeats the first reversed; the fourth is degenerate
+  EXPECT_DOUBLE_EQ(mean_edge_length(V, F), (4 + std::sqrt(2.0)) / 5);
+  const TriMesh m = icosphere(3);
+  NoiseOptions o;
+  o.level = 0.3;
+  const Vertices W = add_noise(m.V, m.F, o);
+  std::set<std::pair<int, int>> seen;
+  double sum = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      int i = m.F(f, k), j = m.F(f, (k + 1) % 3);
+      if (i > j) std::swap(i, j);
+      if (i != j && seen.insert({i, j}).second) sum += (W.row(i) - W.row(j)).norm();
+    }
+  EXPECT_EQ(mean_edge_length(W, m.F), sum / static_cast<double>(seen.size()));
 }
