@@ -3,13 +3,11 @@
 // noisy pairs and on seeded noise added to clean meshes. None of these meshes is in the auto
 // corpus (bench/auto_corpus). One CSV line per (input, setting) on stdout.
 //   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
-// SPEC: pair:NAME-LEVEL (DATA_DIR/pairs/NAME-LEVEL) or noise:MESH:LEVEL:SEED (normal-direction
-// Gaussian noise on DATA_DIR/clean/MESH.*). TEXT: "auto", "auto name=v ...", "rule" (the fitted
-// rule without the trial on patches, select_aso_options), "preset=cad", "preset=smooth", or
-// "name=v name=v" on top of the method's defaults; "name*=f" multiplies a real parameter of the
+// SPEC: as bench_support::load_input (pair:NAME-LEVEL, noise:MESH:LEVEL:SEED, ...).
+// TEXT: "auto", "auto name=v ...", "rule" (the fitted rule without the trial on patches,
+// select_aso_options), "preset=cad", "preset=smooth", or "name=v name=v" on top of the method's defaults; "name*=f" multiplies a real parameter of the
 // setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice).
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -23,45 +21,7 @@
 #include "meshdenoise/noise.h"
 
 using namespace meshdenoise;
-namespace fs = std::filesystem;
-using bench_support::read_clean;
 using bench_support::split;
-
-namespace {
-
-struct Input {
-  std::string mesh, kind;  // kind: "pair" or "noise"
-  double level = 0;
-  int seed = 0;
-  TriMesh clean, noisy;
-};
-
-Input load(const std::string& data, const std::string& spec) {
-  const auto parts = split(spec, ':');
-  Input in;
-  if (parts.at(0) == "pair") {
-    const auto dash = parts.at(1).rfind('-');
-    in.mesh = parts[1].substr(0, dash);
-    in.level = std::stod(parts[1].substr(dash + 1));
-    in.kind = "pair";
-    const fs::path dir = fs::path(data) / "pairs" / parts[1];
-    in.clean = read_mesh((dir / "clean.obj").string());
-    in.noisy = read_mesh((dir / "noisy.obj").string());
-  } else {
-    in.mesh = parts.at(1);
-    in.level = std::stod(parts.at(2));
-    in.seed = std::stoi(parts.at(3));
-    in.kind = "noise";
-    in.clean = read_clean(data, in.mesh);
-    NoiseOptions o;
-    o.level = in.level;
-    o.seed = static_cast<std::uint64_t>(in.seed);
-    in.noisy = TriMesh{add_noise(in.clean.V, in.clean.F, o), in.clean.F};
-  }
-  return in;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -84,7 +44,7 @@ int main(int argc, char** argv) {
   std::printf("mesh,input,level,seed,faces,noise_level,feature_score,method,setting,chosen,msae,"
               "flipped,seconds,msae_input\n");
   for (const auto& spec : specs) {
-    const Input in = load(data, spec);
+    const bench_support::Input in = bench_support::load_input(data, spec);
     const AutoChoice auto_choice = choose_options(in.noisy.V, in.noisy.F, method);
     const double msae_input = normal_error(in.noisy.V, in.clean.V, in.clean.F).msae;
     for (const auto& text : settings) {

@@ -3,13 +3,10 @@
 // (rad^2) on the whole input against the clean mesh (--truth: of the candidates named). One CSV line per (input, candidate).
 //   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--stand-in rule|rule-and-smooth|every]
 //               [--truth LABEL,...]
-// SPEC: pair:NAME-LEVEL, noise:MESH:LEVEL:SEED (as auto_eval), or
-// corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as auto_corpus: NAME@N, gen-...), or
-// subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first, bench_scaling's recipe).
+// SPEC: as bench_support::load_input (pair:, noise:, corpus:, subdiv:).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,44 +19,7 @@
 #include "meshdenoise/select_options.h"
 
 using namespace meshdenoise;
-namespace fs = std::filesystem;
 using bench_support::split;
-
-namespace {
-
-struct Input {
-  TriMesh clean, noisy;
-};
-
-Input load(const std::string& data, const std::string& spec) {
-  const auto p = split(spec, ':');
-  Input in;
-  if (p.at(0) == "pair") {
-    const fs::path dir = fs::path(data) / "pairs" / p.at(1);
-    in.clean = read_mesh((dir / "clean.obj").string());
-    in.noisy = read_mesh((dir / "noisy.obj").string());
-    return in;
-  }
-  NoiseOptions o;
-  o.level = std::stod(p.at(2));
-  if (p[0] == "noise") {
-    in.clean = bench_support::read_clean(data, p.at(1));
-    o.seed = std::stoull(p.at(3));
-  } else if (p[0] == "subdiv") {  // bench_scaling's recipe: midpoint-subdivided, then noise
-    in.clean = bench_support::read_clean(data, p.at(1));
-    for (int k = std::stoi(p.at(3)); k > 0; --k) in.clean = subdivide_midpoint(in.clean);
-    o.seed = std::stoull(p.at(4));
-  } else {
-    in.clean = bench_support::load_corpus_mesh(data, p.at(1));
-    o.direction = p.at(3) == "random" ? NoiseDirection::Random : NoiseDirection::Normal;
-    o.fraction = std::stod(p.at(4));
-    o.seed = std::stoull(p.at(5));
-  }
-  in.noisy = TriMesh{add_noise(in.clean.V, in.clean.F, o), in.clean.F};
-  return in;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -86,7 +46,7 @@ int main(int argc, char** argv) {
               "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in,"
               "estimate_seconds\n");
   for (const auto& spec : specs) {
-    const Input in = load(data, spec);
+    const bench_support::Input in = bench_support::load_input(data, spec);
     const auto t0 = std::chrono::steady_clock::now();
     const MeshEstimate e = estimate(in.noisy.V, in.noisy.F);
     const double estimate_seconds =

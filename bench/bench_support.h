@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "meshdenoise/io.h"
+#include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 
 namespace meshdenoise::bench_support {
@@ -63,6 +64,55 @@ inline TriMesh load_corpus_mesh(const std::string& data, const std::string& name
   if (name == "gen-cad_part") return cad_part(20);
   if (name == "gen-plane") return plane_grid(40);
   return read_clean(data, name);
+}
+
+/// A held-out or corpus input of auto_eval and auto_select, from its spec:
+/// pair:NAME-LEVEL (DATA/pairs/NAME-LEVEL), noise:MESH:LEVEL:SEED (normal-direction noise on
+/// DATA/clean/MESH.*), corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as
+/// load_corpus_mesh) or subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first,
+/// bench_scaling's recipe).
+struct Input {
+  std::string mesh, kind;  // kind: the spec's first field
+  double level = 0;
+  int seed = 0;
+  TriMesh clean, noisy;
+};
+
+inline Input load_input(const std::string& data, const std::string& spec) {
+  const auto p = split(spec, ':');
+  Input in;
+  in.kind = p.at(0);
+  if (in.kind == "pair") {
+    const auto dash = p.at(1).rfind('-');
+    in.mesh = p[1].substr(0, dash);
+    in.level = std::stod(p[1].substr(dash + 1));
+    const std::filesystem::path dir = std::filesystem::path(data) / "pairs" / p[1];
+    in.clean = read_mesh((dir / "clean.obj").string());
+    in.noisy = read_mesh((dir / "noisy.obj").string());
+    return in;
+  }
+  in.mesh = p.at(1);
+  in.level = std::stod(p.at(2));
+  NoiseOptions o;
+  o.level = in.level;
+  if (in.kind == "noise") {
+    in.clean = read_clean(data, in.mesh);
+    in.seed = std::stoi(p.at(3));
+  } else if (in.kind == "subdiv") {
+    in.clean = read_clean(data, in.mesh);
+    for (int k = std::stoi(p.at(3)); k > 0; --k) in.clean = subdivide_midpoint(in.clean);
+    in.seed = std::stoi(p.at(4));
+  } else if (in.kind == "corpus") {
+    in.clean = load_corpus_mesh(data, in.mesh);
+    o.direction = p.at(3) == "random" ? NoiseDirection::Random : NoiseDirection::Normal;
+    o.fraction = std::stod(p.at(4));
+    in.seed = std::stoi(p.at(5));
+  } else {
+    throw std::runtime_error("unknown input kind in '" + spec + "'");
+  }
+  o.seed = static_cast<std::uint64_t>(in.seed);
+  in.noisy = TriMesh{add_noise(in.clean.V, in.clean.F, o), in.clean.F};
+  return in;
 }
 
 }  // namespace meshdenoise::bench_support
