@@ -137,6 +137,10 @@ double phase(const CaseResult& r, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The parent stays on one thread: libgomp's thread pool does not survive fork(), so a child
+  // whose parent had started worker threads hangs in its first parallel region of more than one
+  // thread (CHOLMOD's supernodal factorisation opens such regions whatever the child's count).
+  omp_set_num_threads(1);
   std::string data = MESHDENOISE_DATA_DIR, preset = "smooth";
   double max_faces = 1.2e6;
   std::vector<int> threads = {1, 2};

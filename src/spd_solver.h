@@ -15,11 +15,10 @@
 // nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
-// Cholesky: CHOLMOD's simplicial LDL^T; the symbolic analysis is done once per solver object,
-// since callers keep the pattern fixed.
+// Cholesky: CholmodFactor (supernodal factor where it pays, simplicial solves); the symbolic
+// analysis is done once per solver object, since callers keep the pattern fixed.
 #pragma once
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <omp.h>
@@ -34,6 +33,7 @@
 
 #include "meshdenoise/errors.h"
 #include "meshdenoise/linear_solver.h"
+#include "cholmod_factor.h"
 
 namespace meshdenoise::detail {
 
@@ -51,7 +51,7 @@ struct SpdSolveReport {
 
 class SpdSolver {
  public:
-  explicit SpdSolver(SpdSolverOptions options) : options_(options) {}
+  explicit SpdSolver(SpdSolverOptions options) : options_(options), factor_(options.who) {}
 
   /// For solvers whose accuracy follows an outer iteration (ASO's N-step).
   void set_cg_tolerance(double tolerance) { options_.cg_tolerance = tolerance; }
@@ -68,7 +68,7 @@ class SpdSolver {
       if (converged && X.allFinite()) return report;
     }
     factorize(A);
-    X = ldlt_.solve(Eigen::MatrixXd(B));
+    X = factor_.solve(Eigen::MatrixXd(B));
     report.factorised = true;
     return report;
   }
@@ -78,17 +78,11 @@ class SpdSolver {
   template <class Mat>
   void factorize(const Mat& A) {
     colmajor_ = A;
-    if (!analysed_) {
-      ldlt_.analyzePattern(colmajor_);
-      analysed_ = true;
-    }
-    ldlt_.factorize(colmajor_);
-    if (ldlt_.info() != Eigen::Success)
-      throw InvalidMeshError(std::string(options_.who) + ": the system could not be factorised");
+    factor_.factorize(colmajor_);
   }
 
   /// A^-1 B with the factorisation of the last factorize().
-  Eigen::MatrixXd solve_factored(const Eigen::MatrixXd& B) const { return ldlt_.solve(B); }
+  Eigen::MatrixXd solve_factored(const Eigen::MatrixXd& B) const { return factor_.solve(B); }
 
  private:
   static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
@@ -352,8 +346,7 @@ class SpdSolver {
   std::vector<Group> groups_;  // CG work arrays, kept across solves
   Eigen::VectorXd inv_diag_;
   Eigen::SparseMatrix<double> colmajor_;
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
-  bool analysed_ = false;
+  CholmodFactor factor_;
 };
 
 }  // namespace meshdenoise::detail

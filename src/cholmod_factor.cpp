@@ -1,0 +1,100 @@
+#include "cholmod_factor.h"
+
+#include <cholmod.h>
+
+#include <new>
+#include <stdexcept>
+
+#include "meshdenoise/errors.h"
+
+namespace meshdenoise::detail {
+
+struct CholmodFactor::State {
+  cholmod_common common{};
+  cholmod_factor* symbolic = nullptr;  // the analysis, kept for refactorisations
+  cholmod_factor* numeric = nullptr;   // simplicial LDL^T of the last factorize()
+
+  State() {
+    cholmod_start(&common);
+    common.print = 0;  // the library never prints; failures are reported by exceptions
+  }
+  ~State() {
+    cholmod_free_factor(&numeric, &common);
+    cholmod_free_factor(&symbolic, &common);
+    cholmod_finish(&common);
+  }
+};
+
+namespace {
+
+// A view of A's storage (no copy); stype -1: symmetric, lower triangle read.
+cholmod_sparse view(const Eigen::SparseMatrix<double>& A) {
+  cholmod_sparse S{};
+  S.nrow = static_cast<size_t>(A.rows());
+  S.ncol = static_cast<size_t>(A.cols());
+  S.nzmax = static_cast<size_t>(A.nonZeros());
+  S.p = const_cast<int*>(A.outerIndexPtr());
+  S.i = const_cast<int*>(A.innerIndexPtr());
+  S.x = const_cast<double*>(A.valuePtr());
+  S.stype = -1;
+  S.itype = CHOLMOD_INT;
+  S.xtype = CHOLMOD_REAL;
+  S.dtype = CHOLMOD_DOUBLE;
+  S.sorted = 1;
+  S.packed = 1;
+  return S;
+}
+
+}  // namespace
+
+CholmodFactor::CholmodFactor(std::string who) : state_(std::make_unique<State>()), who_(std::move(who)) {}
+
+CholmodFactor::~CholmodFactor() = default;
+
+void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!A.isCompressed()) throw std::logic_error("CholmodFactor: the matrix must be compressed");
+  cholmod_common& c = state_->common;
+  cholmod_sparse S = view(A);
+  if (!state_->symbolic) {
+    c.nmethods = 1;
+    c.method[0].ordering = A.rows() >= kMetisRows ? CHOLMOD_METIS : CHOLMOD_AMD;
+    c.postorder = 1;
+    c.supernodal = CHOLMOD_AUTO;
+    state_->symbolic = cholmod_analyze(&S, &c);
+    if (!state_->symbolic) {
+      if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
+      throw InvalidMeshError(who_ + ": the system could not be analysed");
+    }
+  }
+  cholmod_free_factor(&state_->numeric, &c);
+  state_->numeric = cholmod_copy_factor(state_->symbolic, &c);
+  if (!state_->numeric) throw std::bad_alloc();
+  cholmod_factorize(&S, state_->numeric, &c);
+  if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
+  if (c.status != CHOLMOD_OK || state_->numeric->minor < state_->numeric->n)
+    throw InvalidMeshError(who_ + ": the system could not be factorised");
+  if (state_->numeric->is_super &&
+      !cholmod_change_factor(CHOLMOD_REAL, /*to_ll=*/0, /*to_super=*/0, /*to_packed=*/1,
+                             /*to_monotonic=*/1, state_->numeric, &c))
+    throw std::bad_alloc();
+}
+
+Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
+  if (!state_->numeric) throw std::logic_error("CholmodFactor: solve before factorize");
+  cholmod_common& c = state_->common;
+  cholmod_dense D{};
+  D.nrow = static_cast<size_t>(B.rows());
+  D.ncol = static_cast<size_t>(B.cols());
+  D.nzmax = D.nrow * D.ncol;
+  D.d = D.nrow;
+  D.x = const_cast<double*>(B.data());
+  D.xtype = CHOLMOD_REAL;
+  D.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, state_->numeric, &D, &c);
+  if (!X) throw std::bad_alloc();
+  Eigen::MatrixXd result = Eigen::Map<const Eigen::MatrixXd>(static_cast<double*>(X->x), B.rows(), B.cols());
+  cholmod_free_dense(&X, &c);
+  return result;
+}
+
+}  // namespace meshdenoise::detail
