@@ -78,13 +78,16 @@ FaceRing face_ring(const FacesRef& F, const Eigen::VectorXd& A, const Topology& 
 // width sigma on |n_f - n_g|). The normals must be consistently oriented. The Gaussian
 // exp((n_f . n_g - 1) / sigma^2) is tabulated over the dot product: exp() was a third of the
 // estimate's time; linear interpolation on 4096 steps is within 1e-5 of it.
-Vectors smooth_face_normals(Vectors M, const FaceRing& ring, int iterations, double sigma) {
+// Row-major: a neighbour's normal is one cache line instead of three (the ring gathers were
+// 37 % of the estimate at 1.1M faces); the same operations, the same bits.
+using RowNormals = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+RowNormals smooth_face_normals(RowNormals M, const FaceRing& ring, int iterations, double sigma) {
   const int nf = static_cast<int>(M.rows());
   constexpr int steps = 4096;
   std::vector<double> table(steps + 2);
   for (int k = 0; k <= steps + 1; ++k)
     table[static_cast<size_t>(k)] = std::exp((2.0 * k / steps - 2) / (sigma * sigma));
-  Vectors next(nf, 3);
+  RowNormals next(nf, 3);
   for (int it = 0; it < iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < nf; ++f) {
@@ -305,8 +308,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   orient_consistently(V, Fo, topo);
   const Eigen::VectorXd A = face_areas(V, Fo);
   const FaceRing face_rings = face_ring(Fo, A, topo);
-  const Vectors M = smooth_face_normals(face_normals(V, Fo), face_rings,
-                                        options.smoothing_iterations, options.smoothing_sigma);
+  const RowNormals M = smooth_face_normals(face_normals(V, Fo), face_rings,
+                                           options.smoothing_iterations, options.smoothing_sigma);
   const Vectors frame = smooth_vertex_normals(vertex_normals(V, Fo), topo, kFramePasses);
   const double cos_side = std::cos(options.feature_angle_deg * kPi / 180);
   const double cos_same = std::cos(0.5 * options.feature_angle_deg * kPi / 180);
@@ -480,8 +483,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   // noise so that noise does not read as features: kFeaturePasses more passes at width
   // smoothing_sigma up to level 0.2, growing linearly to 1.5 x at level 0.5 and beyond.
   const double widen = 1 + 0.5 * std::clamp((out.noise_level - 0.2) / 0.3, 0.0, 1.0);
-  const Vectors Mf = smooth_face_normals(M, face_rings, kFeaturePasses,
-                                         widen * options.smoothing_sigma);
+  const RowNormals Mf = smooth_face_normals(M, face_rings, kFeaturePasses,
+                                            widen * options.smoothing_sigma);
   int interior = 0, sharp = 0;
   for (int e = 0; e < topo.num_edges(); ++e) {
     if (topo.edge_valence(e) != 2) continue;
