@@ -91,7 +91,7 @@ void MethodArguments::add_to(CLI::App* app, bool with_auto) {
     for (const PresetInfo& p : m.presets)
       if (std::find(presets.begin(), presets.end(), p.name) == presets.end()) presets.emplace_back(p.name);
   }
-  app->add_option("--method", method_, "Denoising method (see 'meshdenoise methods')")
+  method_option_ = app->add_option("--method", method_, "Denoising method (see 'meshdenoise methods')")
       ->check(CLI::IsMember(names))->group("Method");
   preset_ = presets.empty() ? "" : presets.front();
   std::string help =
@@ -128,6 +128,11 @@ void MethodArguments::add_to(CLI::App* app, bool with_auto) {
     }
     given_[s.name] = opt->group(group);
   }
+}
+
+bool MethodArguments::method_pinned() const {
+  if (method_option_ && method_option_->count() > 0) return true;
+  return std::any_of(given_.begin(), given_.end(), [](const auto& g) { return g.second->count() > 0; });
 }
 
 std::string MethodArguments::preset() const {

@@ -31,11 +31,15 @@ class MethodArguments {
   std::string preset() const;
   /// True when the parameters are to come from choose_options().
   bool is_auto() const { return preset_ == "auto"; }
+  /// True when --method or a method parameter was given: auto then keeps the method instead of
+  /// switching to another one where it wins (SelectMethods::All).
+  bool method_pinned() const;
 
  private:
   std::string method_ = "aso";
   std::string preset_;
   CLI::Option* preset_option_ = nullptr;
+  CLI::Option* method_option_ = nullptr;
   std::map<std::string, std::string> values_;  // value parameters, by name
   std::map<std::string, bool> flags_;          // flag parameters, by name
   std::map<std::string, CLI::Option*> given_;  // every parameter option, by name

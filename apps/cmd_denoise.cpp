@@ -73,7 +73,9 @@ Command register_denoise(CLI::App& parent) {
     double seconds_auto = 0;
     if (a.method.is_auto()) {
       const auto t0 = std::chrono::steady_clock::now();
-      choice = choose_options(mesh.V, mesh.F, a.method.method());
+      SelectOptions select;  // the library's default: auto may switch method where another wins
+      if (a.method.method_pinned()) select.methods = SelectMethods::Aso;
+      choice = choose_options(mesh.V, mesh.F, a.method.method(), select);
       seconds_auto = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       options = a.method.build(choice->options);
     }

@@ -1,7 +1,8 @@
 // Experiments behind the auto preset's selection stage (select_aso_options, docs/methods/auto.md):
 // for each input, every candidate's scores (no ground truth) and, with --truth, its MSAE
-// (rad^2) on the whole input against the clean mesh (--truth: of the candidates named). One CSV line per (input, candidate).
+// (rad^2) on the whole input against the clean mesh (--truth: of the candidates named, or all). One CSV line per (input, candidate).
 //   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--stand-in rule|rule-and-smooth|every]
+//               [--methods aso|all]
 //               [--truth LABEL,...]
 // SPEC: as bench_support::load_input (pair:, noise:, corpus:, subdiv:).
 #include <algorithm>
@@ -36,13 +37,14 @@ int main(int argc, char** argv) {
     else if (k == "--patches") so.patches = std::stoi(v);
     else if (k == "--patch-faces") so.patch_faces = std::stoi(v);
     else if (k == "--stand-in") so.stand_in = *enum_from_name<SelectStandIn>(v);
+    else if (k == "--methods") so.methods = *enum_from_name<SelectMethods>(v);
     else if (k == "--truth") truth = split(v, ',');
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
     }
   }
-  std::printf("input,faces,noise_level,feature_score,candidate,alpha,sigma,renoise_msae,"
+  std::printf("input,faces,noise_level,feature_score,candidate,method,p1,p2,renoise_msae,"
               "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in,"
               "estimate_seconds\n");
   for (const auto& spec : specs) {
@@ -55,15 +57,23 @@ int main(int argc, char** argv) {
     const Selection s = select_aso_options(in.noisy.V, in.noisy.F, e, rule, so);
     for (const SelectCandidate& c : s.candidates) {
       double msae = -1;
-      if (std::find(truth.begin(), truth.end(), c.label) != truth.end()) msae = normal_error(denoise(in.noisy, c.options).V, in.clean.V, in.clean.F).msae;
+      const bool all = truth.size() == 1 && truth[0] == "all";
+      if (all || std::find(truth.begin(), truth.end(), c.label) != truth.end())
+        msae = normal_error(denoise(in.noisy, c.options).V, in.clean.V, in.clean.F).msae;
+      // The two main parameters: alpha, sigma (aso); sigma-s, radius (rhm); lambda, sigma-s.
+      double p1 = 0, p2 = 0;
+      if (const auto* a = std::get_if<AsoOptions>(&c.options)) p1 = a->alpha, p2 = a->sigma;
+      if (const auto* r = std::get_if<RhmOptions>(&c.options)) p1 = r->sigma_s, p2 = r->radius;
+      if (const auto* b = std::get_if<BnfGlobalOptions>(&c.options)) p1 = b->lambda, p2 = b->sigma_s;
       std::string by;  // "label=msae;..." over the stand-ins
       for (size_t k = 0; k < s.stand_ins.size(); ++k)
         by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
               std::to_string(c.renoise[k]);
-      std::printf("%s,%d,%.5f,%.5f,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f\n",
+      std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f\n",
                   spec.c_str(),
                   static_cast<int>(in.noisy.F.rows()), e.noise_level, e.feature_score,
-                  c.label.c_str(), c.options.alpha, c.options.sigma, c.renoise_msae,
+                  c.label.c_str(), std::string(method_name(c.options)).c_str(), p1, p2,
+                  c.renoise_msae,
                   c.correlation, c.score, &c == &s.candidates[static_cast<size_t>(s.chosen)],
                   msae, s.seconds, s.faces, by.c_str(), estimate_seconds);
       std::fflush(stdout);

@@ -49,6 +49,20 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
   return std::clamp(std::exp(r.c0 + r.cx * x + r.cf * f + r.cxf * x * f), r.lo, r.hi);
 }
 
+// The main parameters of a trial candidate, for the reason line.
+std::string describe(const MethodOptions& options) {
+  char buf[96];
+  if (const auto* a = std::get_if<AsoOptions>(&options))
+    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g", a->alpha, a->sigma);
+  else if (const auto* r = std::get_if<RhmOptions>(&options))
+    std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
+  else if (const auto* b = std::get_if<BnfGlobalOptions>(&options))
+    std::snprintf(buf, sizeof buf, "bnf-global: lambda %.3g, sigma-s %.3g", b->lambda, b->sigma_s);
+  else
+    std::snprintf(buf, sizeof buf, "%s", std::string(method_name(options)).c_str());
+  return buf;
+}
+
 }  // namespace
 
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
@@ -109,11 +123,22 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                 select.correlation_weight);
   c.reason += buf;
   for (const SelectCandidate& t : s.candidates) {
-    std::snprintf(buf, sizeof buf, " %s (alpha %.3g, sigma %.3g) %.3g%s", t.label.c_str(),
-                  t.options.alpha, t.options.sigma, t.score, &t == &s.candidates.back() ? "" : ",");
+    std::snprintf(buf, sizeof buf, " %s (%s) %.3g%s", t.label.c_str(), describe(t.options).c_str(),
+                  t.score, &t == &s.candidates.back() ? "" : ",");
     c.reason += buf;
   }
   c.reason += " -> " + won.label;
+  if (!std::holds_alternative<AsoOptions>(won.options)) {
+    // A method-level switch: say so, and against which of ASO's candidates it won.
+    const SelectCandidate* best_aso = nullptr;
+    for (const SelectCandidate& t : s.candidates)
+      if (std::holds_alternative<AsoOptions>(t.options) && (!best_aso || t.score < best_aso->score))
+        best_aso = &t;
+    std::snprintf(buf, sizeof buf, " (method %s instead of aso: score %.3g below ASO's best, %s, %.3g)",
+                  std::string(method_name(won.options)).c_str(), won.score,
+                  best_aso->label.c_str(), best_aso->score);
+    c.reason += buf;
+  }
   c.options = won.options;
   return c;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/metrics.h"
@@ -49,6 +50,27 @@ double residual_correlation(const TriMesh& P, const Vertices& D) {
   return den > 0 ? num / den : 0.0;
 }
 
+// RHM's candidates under SelectMethods::All: sigma-s, the width of the Tukey weight on normal
+// differences, either grows with the estimated noise level (normal differences across edges grow
+// with it) or sits at 1.0; above 1.0 RHM collapses (kept noise turns into features). The three
+// cover RHM's grid optimum on the corpus patches within 1.02x on average (1.22x at worst), the
+// two scaled-only pairs tried there within 1.07-1.18x (docs/results/auto/methods/).
+struct RhmCandidate {
+  const char* label;
+  double sigma_s_per_level, sigma_s_lo, sigma_s_hi, radius;
+};
+constexpr RhmCandidate kRhmCandidates[] = {
+    {"rhm", 1.75, 0.35, 1.0, 2.0},
+    {"rhm-strong", 0, 1.0, 1.0, 2.0},
+    {"rhm-wide", 0, 1.0, 1.0, 3.0},
+};
+
+// Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
+MethodOptions exact(MethodOptions x) {
+  if (AsoOptions* a = std::get_if<AsoOptions>(&x)) a->cg_tolerance = 0;
+  return x;
+}
+
 }  // namespace
 
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
@@ -62,13 +84,24 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   AsoOptions rule_sharp = rule, rule_smooth = rule;
   rule_sharp.sigma = cad.sigma;
   rule_smooth.sigma = smooth.sigma;
-  for (const auto& [label, options] : {std::pair{"rule", rule}, {"rule-sharp", rule_sharp},
-                                       {"rule-smooth", rule_smooth}, {"cad", cad},
-                                       {"smooth", smooth}}) {
+  auto add = [&s](const char* label, const MethodOptions& options) {
     SelectCandidate c;
     c.label = label;
     c.options = options;
     s.candidates.push_back(std::move(c));
+  };
+  for (const auto& [label, options] : {std::pair{"rule", rule}, {"rule-sharp", rule_sharp},
+                                       {"rule-smooth", rule_smooth}, {"cad", cad},
+                                       {"smooth", smooth}})
+    add(label, options);
+  if (o.methods == SelectMethods::All && e.samples > 0) {
+    for (const RhmCandidate& r : kRhmCandidates) {
+      RhmOptions x;
+      x.sigma_s = std::clamp(r.sigma_s_per_level * e.noise_level, r.sigma_s_lo, r.sigma_s_hi);
+      x.radius = r.radius;
+      add(r.label, x);
+    }
+    add("bnf-global", choose_options(e, "bnf-global").options);
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
@@ -76,19 +109,16 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   const size_t n = s.candidates.size();
   switch (o.stand_in) {
     case SelectStandIn::Rule: s.stand_ins = {0}; break;
-    case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, static_cast<int>(n) - 1}; break;
+    case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, 4}; break;  // 4: preset smooth
     case SelectStandIn::Every:
       for (size_t i = 0; i < n; ++i) s.stand_ins.push_back(static_cast<int>(i));
       break;
+    case SelectStandIn::Aso: s.stand_ins = {0, 1, 2, 3, 4}; break;
   }
   for (SelectCandidate& c : s.candidates) c.renoise.assign(s.stand_ins.size(), 0.0);
-  // The trial solves every N-step to 1e-6 (cg_tolerance 0): candidates differ by a few percent,
-  // and the inexact default moves single runs by as much (docs/methods/aso.md, "Solver
+  // The trial solves every N-step to 1e-6 (cg_tolerance 0, exact()): candidates differ by a few
+  // percent, and the inexact default moves single runs by as much (docs/methods/aso.md, "Solver
   // accuracy"); the patches are small, so this costs little. The chosen options keep the default.
-  auto exact = [](AsoOptions x) {
-    x.cg_tolerance = 0;
-    return x;
-  };
   for (size_t p = 0; p < patches.size(); ++p) {
     const TriMesh& P = patches[p];
     s.faces += static_cast<int>(P.F.rows());

@@ -48,10 +48,11 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   EXPECT_EQ(a.estimate.feature_score, e.feature_score);
   const AutoChoice b = choose_options(e, "aso");  // the rule alone
   ASSERT_GT(a.selection.patches, 0) << a.reason;
-  const AsoOptions& rule = a.selection.candidates.front().options;
+  const auto& rule = std::get<AsoOptions>(a.selection.candidates.front().options);
   EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
-  const AsoOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
+  const auto& won =
+      std::get<AsoOptions>(a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options);
   EXPECT_EQ(param(a.options, "alpha"), won.alpha);
   EXPECT_EQ(param(a.options, "sigma"), won.sigma);
   EXPECT_EQ(param(a.options, "penalty"), won.penalty);

@@ -35,6 +35,10 @@ TriMesh bumpy_sphere(int subdivisions) {
   return m;
 }
 
+const AsoOptions& aso(const Selection& s, size_t i) {
+  return std::get<AsoOptions>(s.candidates.at(i).options);
+}
+
 const SelectCandidate& chosen(const Selection& s) {
   return s.candidates.at(static_cast<size_t>(s.chosen));
 }
@@ -61,7 +65,7 @@ TEST(SelectOptions, ACadShapeGetsASmallSigmaAndASmoothShapeALargeOne) {
     const TriMesh in = noisy(c.clean, c.level, 5);
     const AutoChoice a = choose_options(in.V, in.F, "aso");
     ASSERT_GT(a.selection.patches, 0) << a.reason;
-    const AsoOptions& o = chosen(a.selection).options;
+    const auto& o = std::get<AsoOptions>(chosen(a.selection).options);
     EXPECT_EQ(std::get<AsoOptions>(a.options).sigma, o.sigma);
     if (c.cad) EXPECT_LE(o.sigma, 0.8) << a.reason;
     else EXPECT_GE(o.sigma, 1.3) << a.reason;
@@ -94,12 +98,12 @@ TEST(SelectOptions, DeterministicAndBoundedByThePatches) {
     EXPECT_GT(a.candidates[i].renoise_msae, 0);
   }
   // The candidates: the rule, its alpha with each preset's sigma, the presets.
-  EXPECT_EQ(a.candidates[0].options.alpha, rule.alpha);
-  EXPECT_EQ(a.candidates[0].options.sigma, rule.sigma);
-  EXPECT_EQ(a.candidates[1].options.alpha, rule.alpha);
-  EXPECT_EQ(a.candidates[1].options.sigma, AsoOptions::preset("cad").sigma);
-  EXPECT_EQ(a.candidates[2].options.sigma, AsoOptions::preset("smooth").sigma);
-  EXPECT_EQ(a.candidates[4].options.penalty, AsoOptions::preset("smooth").penalty);
+  EXPECT_EQ(aso(a, 0).alpha, rule.alpha);
+  EXPECT_EQ(aso(a, 0).sigma, rule.sigma);
+  EXPECT_EQ(aso(a, 1).alpha, rule.alpha);
+  EXPECT_EQ(aso(a, 1).sigma, AsoOptions::preset("cad").sigma);
+  EXPECT_EQ(aso(a, 2).sigma, AsoOptions::preset("smooth").sigma);
+  EXPECT_EQ(aso(a, 4).penalty, AsoOptions::preset("smooth").penalty);
   // Another seed re-noises differently (the scores move), the same mesh gives the same patches.
   o.seed = 7;
   const Selection c = select_aso_options(in.V, in.F, e, rule, o);

@@ -13,6 +13,7 @@
 #include "meshdenoise/enum_names.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/methods.h"
 #include "meshdenoise/parameters.h"
 
 namespace meshdenoise {
@@ -22,15 +23,28 @@ enum class SelectStandIn {
   Rule,           ///< the rule's result
   RuleAndSmooth,  ///< the rule's and preset smooth's, the scores combined
   Every,          ///< every candidate's, the scores combined
+  Aso,            ///< ASO's five candidates' (with other methods' candidates: theirs are not)
 };
 
 template <>
 struct EnumNames<SelectStandIn> {
-  static constexpr std::array<std::string_view, 3> names{"rule", "rule-and-smooth", "every"};
+  static constexpr std::array<std::string_view, 4> names{"rule", "rule-and-smooth", "every", "aso"};
+};
+
+/// Which methods' candidates the trial runs.
+enum class SelectMethods {
+  Aso,  ///< ASO's five parameter sets
+  All,  ///< those, and RHM at three settings and bnf-global at its rule's (method-level choice)
+};
+
+template <>
+struct EnumNames<SelectMethods> {
+  static constexpr std::array<std::string_view, 2> names{"aso", "all"};
 };
 
 struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
+  SelectMethods methods = SelectMethods::Aso;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -46,8 +60,13 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
   static const std::vector<Parameter<O>> table{
       parameter(&O::stand_in, {.name = "select-stand-in",
                                .doc = "whose result stands for the clean patch: rule, "
-                                      "rule-and-smooth or every candidate's (scores combined "
-                                      "by the geometric mean of each one's ratio to its best)"}),
+                                      "rule-and-smooth, every candidate's or aso (the five ASO "
+                                      "candidates'); several: scores combined by the geometric "
+                                      "mean of each one's ratio to its best"}),
+      parameter(&O::methods, {.name = "select-methods",
+                              .doc = "candidates tried: aso (ASO's five parameter sets) or all "
+                                     "(those, RHM at three settings and bnf-global at its rule's, "
+                                     "so auto may switch method)"}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -69,8 +88,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  std::string label;   ///< rule, rule-sharp, rule-smooth, cad or smooth
-  AsoOptions options;  ///< what it runs
+  std::string label;      ///< rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-wide, bnf-global
+  MethodOptions options;  ///< what it runs (ASO's options for the first five)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
   double score = 0;

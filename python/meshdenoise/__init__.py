@@ -117,22 +117,25 @@ class VerticesResult:
 ProgressCallable = Callable[[str, int, int, float], Any]
 
 
-def _resolve_auto(V, F, method, preset, params):
+def _resolve_auto(V, F, method, preset, params, may_switch):
     """preset "auto" (every method): the parameters choose_options() gives for the mesh's
-    estimates, under the caller's own keywords. Returns (preset, params, auto record or None)."""
+    estimates, under the caller's own keywords. With may_switch and no keyword given, auto may
+    end with another method than `method` where it wins on the mesh (as the CLI with no method
+    option). Returns (method, preset, params, auto record or None)."""
     if preset != "auto":
-        return preset, params, None
-    c = _core.choose_options(V, F, method)
+        return method, preset, params, None
+    given_any = any(v is not None for v in params.values())
+    c = _core.choose_options(V, F, method, may_switch and not given_any)
     # The caller's keywords win, under either spelling (lambda_ or lambda).
     given = {k.rstrip("_") for k, v in params.items() if v is not None}
     merged = {k: v for k, v in c["parameters"].items() if k not in given}
     merged.update(params)
-    return None, merged, {"noise_level": c["noise_level"],
-                          "feature_score": c["feature_score"], "reason": c["reason"]}
+    return c["method"], None, merged, {"noise_level": c["noise_level"],
+                                       "feature_score": c["feature_score"], "reason": c["reason"]}
 
 
 def denoise(V, F, method="aso", preset="auto", progress=None, **params) -> Result:
-    core_preset, params, auto = _resolve_auto(V, F, method, preset, params)
+    method, core_preset, params, auto = _resolve_auto(V, F, method, preset, params, True)
     d = _core.denoise(V, F, method, core_preset, params, progress)
     if auto is not None:
         d["preset"] = "auto"
@@ -140,7 +143,8 @@ def denoise(V, F, method="aso", preset="auto", progress=None, **params) -> Resul
 
 
 def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -> NormalsResult:
-    core_preset, params, _ = _resolve_auto(V, F, method, preset, params)
+    # Normals only: auto keeps the method (it could switch to one without a normal stage).
+    method, core_preset, params, _ = _resolve_auto(V, F, method, preset, params, False)
     return NormalsResult(**_core.filter_normals(V, F, method, core_preset, params, progress))
 
 

@@ -1,5 +1,6 @@
-// md.denoise(preset="auto"): a choose_options() result as Python values. Returns {"parameters":
-// {snake_name: value} of the fields auto set (those that differ from the defaults), "reason":
+// md.denoise(preset="auto"): a choose_options() result as Python values. Returns {"method": the
+// method chosen (another than the one asked for where the trial switched), "parameters":
+// {snake_name: value} of the fields auto set (those that differ from its defaults), "reason":
 // str, "noise_level", "feature_score" (None when the mesh was too small to measure)}; md.denoise
 // passes the parameters as keywords under the caller's own.
 #include <pybind11/pybind11.h>
@@ -15,7 +16,9 @@ namespace py = pybind11;
 
 namespace meshdenoise {
 
-py::dict auto_choice_dict(const AutoChoice& c, const std::string& method) {
+py::dict auto_choice_dict(const AutoChoice& c) {
+  // The method auto ended with: the one asked for, or another where the trial switched.
+  const std::string method(method_name(c.options));
   const MethodOptions defaults = method_defaults(method);
   py::dict chosen;
   for (const ParameterInfo& p : method_info(method).parameters) {
@@ -28,6 +31,7 @@ py::dict auto_choice_dict(const AutoChoice& c, const std::string& method) {
   }
   const bool measured = c.estimate.samples > 0;
   py::dict out;
+  out["method"] = method;
   out["parameters"] = chosen;
   out["reason"] = c.reason;
   out["noise_level"] = measured ? py::object(py::float_(c.estimate.noise_level)) : py::none();

@@ -1050,18 +1050,22 @@ py::tuple py_shape(const std::string& name, int n) {
 }  // namespace
 
 namespace meshdenoise {
-py::dict auto_choice_dict(const AutoChoice& c, const std::string& method);  // auto_binding.cpp
+py::dict auto_choice_dict(const AutoChoice& c);  // auto_binding.cpp
 }  // namespace meshdenoise
 
 namespace {
 
 // md.denoise(preset="auto"): the library's choose_options (estimate, the rule, for ASO the trial
-// on patches; the defaults for a mesh too small to measure), as the CLI calls it.
-py::dict py_choose_options(const py::handle& Vobj, const py::handle& Fobj, const std::string& method) {
+// on patches; the defaults for a mesh too small to measure), as the CLI calls it. With
+// may_switch false the method stays (SelectMethods::Aso), as the CLI's with a method parameter.
+py::dict py_choose_options(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
+                           bool may_switch) {
   const VerticesView V = to_vertices(Vobj, "V");
   const FacesView F = to_faces(Fobj, "F");
-  const AutoChoice c = without_gil([&] { return choose_options(V, F, method); });
-  return meshdenoise::auto_choice_dict(c, method);
+  SelectOptions select;
+  if (!may_switch) select.methods = SelectMethods::Aso;
+  const AutoChoice c = without_gil([&] { return choose_options(V, F, method, select); });
+  return meshdenoise::auto_choice_dict(c);
 }
 
 }  // namespace
@@ -1070,6 +1074,7 @@ PYBIND11_MODULE(_meshdenoise, m) {
   m.doc() = "Compiled core of the meshdenoise package; use `import meshdenoise`.";
   register_exceptions(m);
   m.def("choose_options", &py_choose_options, py::arg("V"), py::arg("F"), py::arg("method"),
+        py::arg("may_switch"),
         "The auto preset's parameters for the mesh (choose_options).");
   bind_attributes(m);
   m.def("methods", &methods_list, "Every method with its presets and parameter tables.");
