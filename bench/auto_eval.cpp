@@ -71,8 +71,10 @@ int main(int argc, char** argv) {
       }
       // The main parameters actually used, for the report.
       std::string chosen;
-      for (const char* p : {"alpha", "sigma", "lambda", "sigma-s", "iterations"})
-        if (find_parameter(method_info(method), p)) {
+      // (auto may have switched method: the method run is o's.)
+      const std::string ran(method_name(o));
+      for (const char* p : {"alpha", "sigma", "lambda", "sigma-s", "radius", "iterations"})
+        if (find_parameter(method_info(ran), p)) {
           const ParameterValue v = get_parameter(o, p);
           if (const double* d = std::get_if<double>(&v)) {
             char buf[48];
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
       std::printf("%s,%s,%g,%d,%d,%.5f,%.5f,%s,%s,%s,%.6g,%d,%.3f,%.6g\n", in.mesh.c_str(),
                   in.kind.c_str(), in.level, in.seed, static_cast<int>(in.clean.F.rows()),
                   auto_choice.estimate.noise_level, auto_choice.estimate.feature_score,
-                  method.c_str(), text.c_str(), chosen.c_str(), err.msae, err.flipped, r.seconds,
+                  ran.c_str(), text.c_str(), chosen.c_str(), err.msae, err.flipped, r.seconds,
                   msae_input);
       std::fflush(stdout);
     }

@@ -2,7 +2,7 @@
 // for each input, every candidate's scores (no ground truth) and, with --truth, its MSAE
 // (rad^2) on the whole input against the clean mesh (--truth: of the candidates named, or all). One CSV line per (input, candidate).
 //   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--stand-in rule|rule-and-smooth|every]
-//               [--methods aso|all]
+//               [--methods aso|aso-and-rhm]
 //               [--truth LABEL,...]
 // SPEC: as bench_support::load_input (pair:, noise:, corpus:, subdiv:).
 #include <algorithm>
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   }
   std::printf("input,faces,noise_level,feature_score,candidate,method,p1,p2,renoise_msae,"
               "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in,"
-              "estimate_seconds\n");
+              "estimate_seconds,method_score,aso_chosen\n");
   for (const auto& spec : specs) {
     const bench_support::Input in = bench_support::load_input(data, spec);
     const auto t0 = std::chrono::steady_clock::now();
@@ -66,16 +66,17 @@ int main(int argc, char** argv) {
       if (const auto* r = std::get_if<RhmOptions>(&c.options)) p1 = r->sigma_s, p2 = r->radius;
       if (const auto* b = std::get_if<BnfGlobalOptions>(&c.options)) p1 = b->lambda, p2 = b->sigma_s;
       std::string by;  // "label=msae;..." over the stand-ins
-      for (size_t k = 0; k < s.stand_ins.size(); ++k)
+      for (size_t k = 0; k < c.renoise.size(); ++k)  // stage 1: ASO's candidates only
         by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
               std::to_string(c.renoise[k]);
-      std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f\n",
+      std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f,%.6g,%d\n",
                   spec.c_str(),
                   static_cast<int>(in.noisy.F.rows()), e.noise_level, e.feature_score,
                   c.label.c_str(), std::string(method_name(c.options)).c_str(), p1, p2,
                   c.renoise_msae,
                   c.correlation, c.score, &c == &s.candidates[static_cast<size_t>(s.chosen)],
-                  msae, s.seconds, s.faces, by.c_str(), estimate_seconds);
+                  msae, s.seconds, s.faces, by.c_str(), estimate_seconds, c.method_score,
+                  &c == &s.candidates[static_cast<size_t>(s.aso_chosen)]);
       std::fflush(stdout);
     }
   }

@@ -56,8 +56,6 @@ std::string describe(const MethodOptions& options) {
     std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g", a->alpha, a->sigma);
   else if (const auto* r = std::get_if<RhmOptions>(&options))
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
-  else if (const auto* b = std::get_if<BnfGlobalOptions>(&options))
-    std::snprintf(buf, sizeof buf, "bnf-global: lambda %.3g, sigma-s %.3g", b->lambda, b->sigma_s);
   else
     std::snprintf(buf, sizeof buf, "%s", std::string(method_name(options)).c_str());
   return buf;
@@ -115,29 +113,48 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     return c;
   }
   const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
-  char buf[160];
+  char buf[256];
   // No seconds here: the reason is the same on every run (the CLI's JSON has them apart).
   std::snprintf(buf, sizeof buf, "; tried on %d patches (%d faces), score = re-noised MSAE "
                 "against the %s result / the best one's x exp(%g x residual correlation):",
                 s.patches, s.faces, std::string(enum_name(select.stand_in)).c_str(),
                 select.correlation_weight);
   c.reason += buf;
-  for (const SelectCandidate& t : s.candidates) {
+  const size_t n_aso = static_cast<size_t>(std::count_if(
+      s.candidates.begin(), s.candidates.end(),
+      [](const SelectCandidate& t) { return std::holds_alternative<AsoOptions>(t.options); }));
+  const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
+  for (size_t i = 0; i < n_aso; ++i) {
+    const SelectCandidate& t = s.candidates[i];
     std::snprintf(buf, sizeof buf, " %s (%s) %.3g%s", t.label.c_str(), describe(t.options).c_str(),
-                  t.score, &t == &s.candidates.back() ? "" : ",");
+                  t.score, i + 1 == n_aso ? "" : ",");
     c.reason += buf;
   }
-  c.reason += " -> " + won.label;
-  if (!std::holds_alternative<AsoOptions>(won.options)) {
-    // A method-level switch: say so, and against which of ASO's candidates it won.
-    const SelectCandidate* best_aso = nullptr;
-    for (const SelectCandidate& t : s.candidates)
-      if (std::holds_alternative<AsoOptions>(t.options) && (!best_aso || t.score < best_aso->score))
-        best_aso = &t;
-    std::snprintf(buf, sizeof buf, " (method %s instead of aso: score %.3g below ASO's best, %s, %.3g)",
-                  std::string(method_name(won.options)).c_str(), won.score,
-                  best_aso->label.c_str(), best_aso->score);
+  c.reason += " -> " + aso_won.label;
+  if (select.methods == SelectMethods::AsoAndRhm && s.candidates.size() == n_aso) {
+    std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): aso kept",
+                  select.method_min_noise);
     c.reason += buf;
+  }
+  if (s.candidates.size() > n_aso) {
+    std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
+                  "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
+                  n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);
+    c.reason += buf;
+    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+      const SelectCandidate& t = s.candidates[i];
+      std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
+                    t.method_score);
+      c.reason += buf;
+    }
+    if (&won == &aso_won) {
+      c.reason += " -> " + won.label + " (aso kept)";
+    } else {
+      std::snprintf(buf, sizeof buf, " -> %s (method %s instead of aso: it re-denoises the "
+                    "patches closer to ASO's own results than ASO's winner does)", won.label.c_str(),
+                    std::string(method_name(won.options)).c_str());
+      c.reason += buf;
+    }
   }
   c.options = won.options;
   return c;

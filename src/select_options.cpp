@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/metrics.h"
@@ -50,11 +49,11 @@ double residual_correlation(const TriMesh& P, const Vertices& D) {
   return den > 0 ? num / den : 0.0;
 }
 
-// RHM's candidates under SelectMethods::All: sigma-s, the width of the Tukey weight on normal
-// differences, either grows with the estimated noise level (normal differences across edges grow
-// with it) or sits at 1.0; above 1.0 RHM collapses (kept noise turns into features). The three
-// cover RHM's grid optimum on the corpus patches within 1.02x on average (1.22x at worst), the
-// two scaled-only pairs tried there within 1.07-1.18x (docs/results/auto/methods/).
+// RHM's candidates under SelectMethods::AsoAndRhm: sigma-s, the width of the Tukey weight on
+// normal differences, either grows with the estimated noise level (normal differences across
+// edges grow with it) or sits at 1.0; above 1.0 RHM collapses (kept noise turns into features).
+// The three cover RHM's grid optimum on 24 corpus inputs within 1.02x on average (1.22x at
+// worst); two noise-scaled ones tried there, within 1.07-1.18x (docs/results/auto/methods/).
 struct RhmCandidate {
   const char* label;
   double sigma_s_per_level, sigma_s_lo, sigma_s_hi, radius;
@@ -64,11 +63,28 @@ constexpr RhmCandidate kRhmCandidates[] = {
     {"rhm-strong", 0, 1.0, 1.0, 2.0},
     {"rhm-wide", 0, 1.0, 1.0, 3.0},
 };
+constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 
 // Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
 MethodOptions exact(MethodOptions x) {
   if (AsoOptions* a = std::get_if<AsoOptions>(&x)) a->cg_tolerance = 0;
   return x;
+}
+
+// exp(mean over stand-ins k of log(r[i][k] / min_j r[j][k]) + w x correlation[i]) for each i.
+std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
+                                 const std::vector<double>& correlation, double w) {
+  const size_t m = r.front().size();
+  std::vector<double> best(m, std::numeric_limits<double>::infinity()), out;
+  for (const auto& ri : r)
+    for (size_t k = 0; k < m; ++k) best[k] = std::min(best[k], ri[k]);
+  for (size_t i = 0; i < r.size(); ++i) {
+    double log_ratio = 0;
+    for (size_t k = 0; k < m; ++k)
+      log_ratio += std::log(std::max(r[i][k], 1e-300) / std::max(best[k], 1e-300));
+    out.push_back(std::exp(log_ratio / static_cast<double>(m) + w * correlation[i]));
+  }
+  return out;
 }
 
 }  // namespace
@@ -94,14 +110,14 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
                                        {"rule-smooth", rule_smooth}, {"cad", cad},
                                        {"smooth", smooth}})
     add(label, options);
-  if (o.methods == SelectMethods::All && e.samples > 0) {
+  if (o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
+      e.noise_level >= o.method_min_noise) {
     for (const RhmCandidate& r : kRhmCandidates) {
       RhmOptions x;
       x.sigma_s = std::clamp(r.sigma_s_per_level * e.noise_level, r.sigma_s_lo, r.sigma_s_hi);
       x.radius = r.radius;
       add(r.label, x);
     }
-    add("bnf-global", choose_options(e, "bnf-global").options);
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
@@ -110,49 +126,81 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   switch (o.stand_in) {
     case SelectStandIn::Rule: s.stand_ins = {0}; break;
     case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, 4}; break;  // 4: preset smooth
-    case SelectStandIn::Every:
-      for (size_t i = 0; i < n; ++i) s.stand_ins.push_back(static_cast<int>(i));
-      break;
-    case SelectStandIn::Aso: s.stand_ins = {0, 1, 2, 3, 4}; break;
+    case SelectStandIn::Every: s.stand_ins = {0, 1, 2, 3, 4}; break;
   }
-  for (SelectCandidate& c : s.candidates) c.renoise.assign(s.stand_ins.size(), 0.0);
   // The trial solves every N-step to 1e-6 (cg_tolerance 0, exact()): candidates differ by a few
   // percent, and the inexact default moves single runs by as much (docs/methods/aso.md, "Solver
   // accuracy"); the patches are small, so this costs little. The chosen options keep the default.
+  // D[p][i]: candidate i's result on patch p; R[p][k]: ASO candidate k's result re-noised (the
+  // same seeded noise for every candidate); memo[p][i][k]: candidate i's MSAE against D[p][k]
+  // from R[p][k], each computed once.
+  std::vector<std::vector<Vertices>> D(patches.size());
+  std::vector<std::vector<TriMesh>> R(patches.size());
+  std::vector<std::vector<std::vector<double>>> memo(patches.size());
   for (size_t p = 0; p < patches.size(); ++p) {
     const TriMesh& P = patches[p];
     s.faces += static_cast<int>(P.F.rows());
-    std::vector<Vertices> D(n);
     for (size_t i = 0; i < n; ++i) {
-      D[i] = denoise(P, exact(s.candidates[i].options)).V;
-      s.candidates[i].correlation += scale * residual_correlation(P, D[i]);
+      D[p].push_back(denoise(P, exact(s.candidates[i].options)).V);
+      s.candidates[i].correlation += scale * residual_correlation(P, D[p][i]);
     }
-    NoiseOptions no;  // the same noise for every candidate
+    NoiseOptions no;
     no.level = e.noise_level;
     no.seed = static_cast<std::uint64_t>(o.seed) + p;
-    for (size_t k = 0; k < s.stand_ins.size(); ++k) {
-      const Vertices& D0 = D[static_cast<size_t>(s.stand_ins[k])];
-      const TriMesh renoised{add_noise(D0, P.F, no), P.F};
-      for (SelectCandidate& c : s.candidates)
-        c.renoise[k] += scale * normal_error(denoise(renoised, exact(c.options)).V, D0, P.F).msae;
+    for (size_t k = 0; k < kAsoCandidates; ++k) R[p].push_back({add_noise(D[p][k], P.F, no), P.F});
+    memo[p].assign(n, std::vector<double>(kAsoCandidates, -1.0));
+  }
+  auto renoise = [&](size_t i, size_t k) {  // mean over the patches
+    double sum = 0;
+    for (size_t p = 0; p < patches.size(); ++p) {
+      double& m = memo[p][i][k];
+      if (m < 0) m = normal_error(denoise(R[p][k], exact(s.candidates[i].options)).V, D[p][k],
+                                  patches[p].F).msae;
+      sum += scale * m;
     }
-  }
+    return sum;
+  };
   s.patches = static_cast<int>(patches.size());
-  // Each stand-in's scores as ratios to its best, combined by the geometric mean.
-  std::vector<double> best(s.stand_ins.size(), std::numeric_limits<double>::infinity());
-  for (const SelectCandidate& c : s.candidates)
-    for (size_t k = 0; k < best.size(); ++k) best[k] = std::min(best[k], c.renoise[k]);
-  for (SelectCandidate& c : s.candidates) {
+  // Stage 1, among ASO's candidates: each stand-in's re-noise MSAEs as ratios to its best,
+  // combined by the geometric mean, x exp(w x correlation).
+  std::vector<std::vector<double>> r1(kAsoCandidates);
+  std::vector<double> c1;
+  for (size_t i = 0; i < kAsoCandidates; ++i) {
+    SelectCandidate& c = s.candidates[i];
+    for (int k : s.stand_ins) c.renoise.push_back(renoise(i, static_cast<size_t>(k)));
     c.renoise_msae = c.renoise.front();
-    double log_ratio = 0;
-    for (size_t k = 0; k < best.size(); ++k)
-      log_ratio += std::log(std::max(c.renoise[k], 1e-300) / std::max(best[k], 1e-300));
-    c.score = std::exp(log_ratio / static_cast<double>(best.size()) +
-                       o.correlation_weight * c.correlation);
+    r1[i] = c.renoise;
+    c1.push_back(c.correlation);
   }
-  for (size_t i = 1; i < n; ++i)
-    if (s.candidates[i].score < s.candidates[static_cast<size_t>(s.chosen)].score)
-      s.chosen = static_cast<int>(i);
+  const std::vector<double> score1 = ratio_scores(r1, c1, o.correlation_weight);
+  for (size_t i = 0; i < kAsoCandidates; ++i) {
+    s.candidates[i].score = score1[i];
+    if (score1[i] < score1[static_cast<size_t>(s.chosen)]) s.chosen = static_cast<int>(i);
+  }
+  s.aso_chosen = s.chosen;
+  if (n > kAsoCandidates) {
+    // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
+    // against all five ASO results (sharp and smooth regimes both), so that no stand-in is the
+    // output of the method being judged alone.
+    std::vector<size_t> contenders{static_cast<size_t>(s.chosen)};
+    for (size_t i = kAsoCandidates; i < n; ++i) contenders.push_back(i);
+    std::vector<std::vector<double>> r2;
+    std::vector<double> c2;
+    for (size_t i : contenders) {
+      SelectCandidate& c = s.candidates[i];
+      for (size_t k = 0; k < kAsoCandidates; ++k) c.method_renoise.push_back(renoise(i, k));
+      if (i >= kAsoCandidates) c.renoise_msae = c.method_renoise.front();
+      r2.push_back(c.method_renoise);
+      c2.push_back(c.correlation);
+    }
+    const std::vector<double> score2 = ratio_scores(r2, c2, o.correlation_weight);
+    size_t best = 0;
+    for (size_t j = 0; j < contenders.size(); ++j) {
+      s.candidates[contenders[j]].method_score = score2[j];
+      if (score2[j] < score2[best]) best = j;
+    }
+    s.chosen = static_cast<int>(contenders[best]);
+  }
   s.seconds = clock.seconds();
   return s;
 }

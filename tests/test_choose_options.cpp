@@ -51,11 +51,11 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   const auto& rule = std::get<AsoOptions>(a.selection.candidates.front().options);
   EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
-  const auto& won =
-      std::get<AsoOptions>(a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options);
-  EXPECT_EQ(param(a.options, "alpha"), won.alpha);
-  EXPECT_EQ(param(a.options, "sigma"), won.sigma);
-  EXPECT_EQ(param(a.options, "penalty"), won.penalty);
+  // The result is the winner's options, field by field (ASO's or, where it switched, RHM's).
+  const MethodOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
+  ASSERT_EQ(method_name(a.options), method_name(won));
+  for (const ParameterInfo& p : method_info(method_name(won)).parameters)
+    EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
   EXPECT_EQ(a.reason.rfind(b.reason, 0), 0u) << a.reason;  // the rule's line, then the trial
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;

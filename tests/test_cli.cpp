@@ -394,7 +394,6 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
                   "reoriented_faces", "output", "preset", "parameters", "estimate",
                   "auto_reason", "seconds_auto"});
   EXPECT_GE(num(d, "seconds_auto"), 0.0);
-  EXPECT_EQ(d["method"].string, "aso");
   EXPECT_EQ(d["preset"].string, "auto");
   EXPECT_EQ(d["output"].string, path("out.obj"));
   EXPECT_EQ(num(d, "vertices"), 6 * 36 + 2);
@@ -404,15 +403,34 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   EXPECT_EQ(num(d, "reoriented_faces"), 0);
   // Preset auto: what choose_options() gives for the file's mesh, and the estimates it used.
   const meshdenoise::TriMesh noisy = meshdenoise::read_mesh(path("noisy.obj"));
+  // With no method option auto may switch method (this cube of flat faces goes to
+  // RHM at noise 0.3); the JSON names the method run and has its parameters.
   const meshdenoise::AutoChoice c = meshdenoise::choose_options(noisy.V, noisy.F, "aso");
-  EXPECT_EQ(num(d, "alpha"), std::get<double>(meshdenoise::get_parameter(c.options, "alpha")));
-  EXPECT_EQ(num(d, "sigma"), std::get<double>(meshdenoise::get_parameter(c.options, "sigma")));
-  EXPECT_EQ(num(d, "penalty"), std::get<double>(meshdenoise::get_parameter(c.options, "penalty")));
+  const std::string method(meshdenoise::method_name(c.options));
+  EXPECT_EQ(method, "rhm") << c.reason;
+  EXPECT_EQ(d["method"].string, method);
+  for (const auto& p : meshdenoise::method_info(method).parameters) {
+    const meshdenoise::ParameterValue v = meshdenoise::get_parameter(c.options, p.name);
+    if (const double* x = std::get_if<double>(&v))
+      EXPECT_EQ(num(d["parameters"], meshdenoise::snake_name(p.name)), *x) << p.name;
+  }
   EXPECT_NEAR(num(d["estimate"], "noise_level"), c.estimate.noise_level, 1e-12);
   EXPECT_NEAR(num(d["estimate"], "feature_score"), c.estimate.feature_score, 1e-12);
   EXPECT_EQ(d["auto_reason"].string, c.reason);
-  EXPECT_GT(num(d, "alpha_bbox"), num(d, "alpha"));  // bbox diagonal >> mean edge length
+  EXPECT_NE(c.reason.find("method level"), std::string::npos) << c.reason;
   ASSERT_TRUE(fs::exists(path("out.obj")));
+  // --method (or any method option) pins the method: ASO's trial only, ASO's result.
+  meshdenoise::SelectOptions aso_only;
+  aso_only.methods = meshdenoise::SelectMethods::Aso;
+  const meshdenoise::AutoChoice ca = meshdenoise::choose_options(noisy.V, noisy.F, "aso", aso_only);
+  const Json pinned = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("pinned.obj") +
+                               " --method aso --json");
+  EXPECT_EQ(pinned["method"].string, "aso");
+  EXPECT_EQ(pinned["auto_reason"].string, ca.reason);
+  EXPECT_EQ(ca.reason.find("method level"), std::string::npos) << ca.reason;
+  EXPECT_EQ(num(pinned, "alpha"), std::get<double>(meshdenoise::get_parameter(ca.options, "alpha")));
+  EXPECT_EQ(num(pinned, "sigma"), std::get<double>(meshdenoise::get_parameter(ca.options, "sigma")));
+  EXPECT_GT(num(pinned, "alpha_bbox"), num(pinned, "alpha"));  // bbox diagonal >> mean edge length
 
   const Json after = run_json("eval " + qpath("out.obj") + " --reference " + qpath("cube.obj") +
                               " --json");

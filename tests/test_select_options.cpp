@@ -61,9 +61,11 @@ TEST(SelectOptions, ACadShapeGetsASmallSigmaAndASmoothShapeALargeOne) {
     bool cad;
   };
   const Case cases[] = {{cad_part(24), 0.3, true}, {bumpy_sphere(4), 0.15, false}};
+  SelectOptions aso_only;  // the ASO stage; the method level is tested below
+  aso_only.methods = SelectMethods::Aso;
   for (const Case& c : cases) {
     const TriMesh in = noisy(c.clean, c.level, 5);
-    const AutoChoice a = choose_options(in.V, in.F, "aso");
+    const AutoChoice a = choose_options(in.V, in.F, "aso", aso_only);
     ASSERT_GT(a.selection.patches, 0) << a.reason;
     const auto& o = std::get<AsoOptions>(chosen(a.selection).options);
     EXPECT_EQ(std::get<AsoOptions>(a.options).sigma, o.sigma);
@@ -168,6 +170,7 @@ TEST(SelectOptions, StandInsCombineAsRatiosToTheirBest) {
   const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
   SelectOptions o;
   o.correlation_weight = 0;
+  o.methods = SelectMethods::Aso;
   const Selection one = select_aso_options(in.V, in.F, e, rule, o);
   o.stand_in = SelectStandIn::RuleAndSmooth;
   const Selection two = select_aso_options(in.V, in.F, e, rule, o);
@@ -175,7 +178,7 @@ TEST(SelectOptions, StandInsCombineAsRatiosToTheirBest) {
   const Selection all = select_aso_options(in.V, in.F, e, rule, o);
   EXPECT_EQ(one.stand_ins, (std::vector<int>{0}));
   EXPECT_EQ(two.stand_ins, (std::vector<int>{0, 4}));
-  EXPECT_EQ(all.stand_ins.size(), all.candidates.size());
+  EXPECT_EQ(all.stand_ins, (std::vector<int>{0, 1, 2, 3, 4}));
   double best1 = 1e300, best2a = 1e300, best2b = 1e300;
   for (size_t i = 0; i < one.candidates.size(); ++i) {
     // The rule's stand-in gives the same numbers whatever else is computed.
@@ -192,4 +195,71 @@ TEST(SelectOptions, StandInsCombineAsRatiosToTheirBest) {
     EXPECT_NEAR(c.score, std::sqrt(c.renoise[0] / best2a * (c.renoise[1] / best2b)), 1e-12);
   }
   EXPECT_EQ(one.candidates[static_cast<size_t>(one.chosen)].score, 1.0);  // its own best
+}
+
+TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
+  // A cube of flat faces and sharp edges at noise 0.4 is RHM's case: its Tukey weight at
+  // sigma-s 0.7-1 averages the noise of each flat face away and keeps the edges. (The method
+  // level also switches where it should not: a bumpy sphere at noise 0.35 gets RHM at 1.4x ASO's
+  // MSAE; docs/methods/auto.md.)
+  const TriMesh clean = cube(24);
+  const TriMesh in = noisy(clean, 0.4, 3);
+  const AutoChoice a = choose_options(in.V, in.F, "aso");
+  const Selection& s = a.selection;
+  ASSERT_GT(s.patches, 0) << a.reason;
+  ASSERT_EQ(s.candidates.size(), 8u);  // ASO's five, RHM's three
+  EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
+  EXPECT_TRUE(std::holds_alternative<RhmOptions>(chosen(s).options)) << a.reason;
+  const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
+  EXPECT_TRUE(std::holds_alternative<AsoOptions>(aso_won.options));
+  // The contenders, and only they, have a method-level score; the winner's is the smallest.
+  for (size_t i = 0; i < s.candidates.size(); ++i) {
+    const bool contender = i >= 5 || static_cast<int>(i) == s.aso_chosen;
+    EXPECT_EQ(s.candidates[i].method_renoise.size(), contender ? 5u : 0u);
+    if (contender) EXPECT_GE(s.candidates[i].method_score, chosen(s).method_score);
+  }
+  // The switch pays on the ground truth, and the reason names it.
+  const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
+  const double aso = normal_error(denoise(in, aso_won.options).V, clean.V, clean.F).msae;
+  EXPECT_LT(got, 0.8 * aso) << a.reason;
+  EXPECT_NE(a.reason.find("-> " + chosen(s).label + " (method rhm instead of aso"),
+            std::string::npos) << a.reason;
+}
+
+TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
+  const TriMesh in = noisy(cube(24), 0.15, 3);
+  const AutoChoice a = choose_options(in.V, in.F, "aso");
+  ASSERT_GT(a.selection.patches, 0) << a.reason;
+  ASSERT_LT(a.estimate.noise_level, SelectOptions{}.method_min_noise);
+  EXPECT_EQ(a.selection.candidates.size(), 5u);
+  EXPECT_TRUE(std::holds_alternative<AsoOptions>(a.options));
+  EXPECT_NE(a.reason.find("method level not tried"), std::string::npos) << a.reason;
+  SelectOptions low;  // the threshold is the only thing that kept RHM out
+  low.method_min_noise = 0;
+  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 8u);
+}
+
+TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
+  const TriMesh in = noisy(cube(16), 0.4, 2);
+  const MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  const Selection a = select_aso_options(in.V, in.F, e, rule);
+  const Selection b = select_aso_options(in.V, in.F, e, rule);
+  SelectOptions aso_only;
+  aso_only.methods = SelectMethods::Aso;
+  const Selection c = select_aso_options(in.V, in.F, e, rule, aso_only);
+  ASSERT_EQ(a.candidates.size(), 8u);
+  ASSERT_EQ(c.candidates.size(), 5u);
+  EXPECT_EQ(a.chosen, b.chosen);
+  EXPECT_EQ(a.aso_chosen, c.chosen);  // stage 1 is the ASO-only selection
+  EXPECT_EQ(c.aso_chosen, c.chosen);
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    EXPECT_EQ(a.candidates[i].method_score, b.candidates[i].method_score);  // bitwise
+    if (i < 5) EXPECT_EQ(a.candidates[i].score, c.candidates[i].score);     // bitwise
+  }
+  // RHM's sigma-s follows the estimated noise level up to 1, the other two sit at 1.
+  EXPECT_DOUBLE_EQ(std::get<RhmOptions>(a.candidates[5].options).sigma_s,
+                   std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[6].options).sigma_s, 1.0);
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[7].options).radius, 3.0);
 }

@@ -22,29 +22,29 @@ namespace meshdenoise {
 enum class SelectStandIn {
   Rule,           ///< the rule's result
   RuleAndSmooth,  ///< the rule's and preset smooth's, the scores combined
-  Every,          ///< every candidate's, the scores combined
-  Aso,            ///< ASO's five candidates' (with other methods' candidates: theirs are not)
+  Every,          ///< every ASO candidate's, the scores combined
 };
 
 template <>
 struct EnumNames<SelectStandIn> {
-  static constexpr std::array<std::string_view, 4> names{"rule", "rule-and-smooth", "every", "aso"};
+  static constexpr std::array<std::string_view, 3> names{"rule", "rule-and-smooth", "every"};
 };
 
 /// Which methods' candidates the trial runs.
 enum class SelectMethods {
-  Aso,  ///< ASO's five parameter sets
-  All,  ///< those, and RHM at three settings and bnf-global at its rule's (method-level choice)
+  Aso,        ///< ASO's five parameter sets: auto stays with ASO
+  AsoAndRhm,  ///< those, then ASO's winner against RHM at three settings (method-level choice)
 };
 
 template <>
 struct EnumNames<SelectMethods> {
-  static constexpr std::array<std::string_view, 2> names{"aso", "all"};
+  static constexpr std::array<std::string_view, 2> names{"aso", "aso-and-rhm"};
 };
 
 struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
-  SelectMethods methods = SelectMethods::Aso;
+  SelectMethods methods = SelectMethods::AsoAndRhm;
+  double method_min_noise = 0.25;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -59,14 +59,21 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
   using O = SelectOptions;
   static const std::vector<Parameter<O>> table{
       parameter(&O::stand_in, {.name = "select-stand-in",
-                               .doc = "whose result stands for the clean patch: rule, "
-                                      "rule-and-smooth, every candidate's or aso (the five ASO "
-                                      "candidates'); several: scores combined by the geometric "
-                                      "mean of each one's ratio to its best"}),
+                               .doc = "whose result stands for the clean patch among ASO's "
+                                      "candidates: rule, rule-and-smooth or every candidate's "
+                                      "(scores combined by the geometric mean of each one's "
+                                      "ratio to its best)"}),
       parameter(&O::methods, {.name = "select-methods",
-                              .doc = "candidates tried: aso (ASO's five parameter sets) or all "
-                                     "(those, RHM at three settings and bnf-global at its rule's, "
-                                     "so auto may switch method)"}),
+                              .doc = "candidates tried: aso (ASO's five parameter sets) or "
+                                     "aso-and-rhm (then ASO's winner against RHM at three "
+                                     "settings: auto may switch method)"}),
+      parameter(&O::method_min_noise,
+                {.name = "select-method-min-noise",
+                 .doc = "estimated noise level below which the method level is not tried (ASO "
+                        "kept): at 0.2 on held-out CAD meshes it picked RHM at sigma-s 1 for "
+                        "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
+                 .unit = "mean edge lengths",
+                 .range = closed(0, 10)}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -88,19 +95,25 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  std::string label;      ///< rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-wide, bnf-global
-  MethodOptions options;  ///< what it runs (ASO's options for the first five)
+  std::string label;      ///< rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide
+  MethodOptions options;  ///< what it runs (ASO's options for the first five, RHM's after)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
   double score = 0;
-  double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in, mean over patches
-  std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins)
+  double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in (the rule's result), mean over patches
+  std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins); ASO's only
   double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
+  /// Stage 2 (SelectMethods::AsoAndRhm), for ASO's winner and RHM's candidates only (0 and
+  /// empty for the rest): the re-noise MSAEs against each of the five ASO candidates' results,
+  /// and the score from them as `score` is from `renoise`; the smallest wins.
+  std::vector<double> method_renoise;
+  double method_score = 0;
 };
 
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
+  int aso_chosen = 0;  ///< the winner of stage 1, among ASO's candidates (chosen unless RHM won)
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
@@ -117,8 +130,13 @@ struct Selection {
 /// stand-in is multiplied by exp(w x correlation), the correlation across edges of the normal
 /// displacement the candidate removes from the real patch (white for noise, positive where it
 /// removes or adds structure: lost features, staircasing). `e` is estimate(V, F).
-/// Deterministic (fixed seeds, patches from face indices). Cost: 5 + 5 x (stand-ins) ASO runs
-/// per patch of patch_faces faces (10 with the default), whatever the mesh size.
+/// With options.methods AsoAndRhm (the default) and e.noise_level at least
+/// options.method_min_noise a second stage follows: the winner among ASO's
+/// five against RHM at three settings (sigma-s from e.noise_level), each scored the same way
+/// against all five ASO candidates' results; `chosen` may then be an RHM candidate.
+/// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
+/// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
+/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1).
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.

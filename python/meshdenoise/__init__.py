@@ -134,8 +134,11 @@ def _resolve_auto(V, F, method, preset, params, may_switch):
                                        "feature_score": c["feature_score"], "reason": c["reason"]}
 
 
-def denoise(V, F, method="aso", preset="auto", progress=None, **params) -> Result:
-    method, core_preset, params, auto = _resolve_auto(V, F, method, preset, params, True)
+def denoise(V, F, method=None, preset="auto", progress=None, **params) -> Result:
+    # method None: ASO, which auto may leave for another method (the CLI without --method).
+    may_switch = method is None
+    method, core_preset, params, auto = _resolve_auto(V, F, method or "aso", preset, params,
+                                                      may_switch)
     d = _core.denoise(V, F, method, core_preset, params, progress)
     if auto is not None:
         d["preset"] = "auto"

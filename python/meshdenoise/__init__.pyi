@@ -92,7 +92,7 @@ Faces = npt.NDArray[Any]
 def denoise(
     V: Vertices,
     F: Faces,
-    method: Literal['aso'] = 'aso',
+    method: Optional[Literal['aso']] = None,
     preset: Optional[Literal['auto', 'cad', 'smooth']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
@@ -116,7 +116,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -180,7 +183,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -229,7 +235,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -281,7 +290,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -339,7 +351,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -394,7 +409,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`

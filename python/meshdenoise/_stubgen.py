@@ -150,6 +150,8 @@ def _keywords(parameters):
 def _overload(function, m, head, result, first):
     method = f"method: Literal[{m['name']!r}] = {m['name']!r}" if first else \
         f"method: Literal[{m['name']!r}]"
+    if first and function == "denoise":  # None: ASO, and auto may switch method
+        method = f"method: Optional[Literal[{m['name']!r}]] = None"
     # "auto" (the default) applies to every method; None gives the method's defaults.
     presets = ["auto"] + [p["name"] for p in m["presets"]]
     preset = "preset: Optional[Literal[" + ", ".join(repr(p) for p in presets) + "]] = 'auto'"

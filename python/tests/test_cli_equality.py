@@ -97,3 +97,20 @@ def test_auto_is_the_default_and_reports_its_estimates(tmp_path, noisy):
     # l0 with auto removes noise that its defaults leave (the rule sets lambda).
     assert md.denoise(V, F, method="l0").parameters["lambda"] != \
         md.denoise(V, F, method="l0", preset=None).parameters["lambda"]
+
+
+def test_no_method_may_switch_as_the_cli_without_method(tmp_path):
+    # A noisy cube of flat faces: with no method (CLI: no --method) auto leaves ASO for RHM, both
+    # front ends alike; method="aso" (--method aso) keeps ASO.
+    c = md.shape("cube", 8)
+    V = md.add_noise(c.V, c.F, level=0.4, seed=2)
+    src, out = tmp_path / "in.obj", tmp_path / "out.obj"
+    md.write(src, V, c.F)
+    j = json.loads(run_cli("denoise", src, "-o", out, "--json").stdout)
+    r = md.denoise(*md.read(src))
+    assert r.method == j["method"] == "rhm", r.auto["reason"]
+    assert "method rhm instead of aso" in r.auto["reason"] and r.auto["reason"] == j["auto_reason"]
+    assert np.array_equal(md.read(out).V, r.V)
+    assert r.parameters == j["parameters"]
+    pinned = md.denoise(*md.read(src), method="aso")
+    assert pinned.method == "aso" and "method level" not in pinned.auto["reason"]

@@ -24,7 +24,7 @@ def test_inconsistent_winding_is_handled_like_denoise(noisy):
     V, F = noisy
     F = F.copy()
     F[::7] = F[::7, ::-1]  # flip every seventh face
-    whole = md.denoise(V, F)
+    whole = md.denoise(V, F, method="aso")  # filter_normals is ASO's stage: no method switch
     assert whole.reoriented_faces > 0
     n = md.filter_normals(V, F)
     assert n.reoriented_faces == whole.reoriented_faces

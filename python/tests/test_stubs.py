@@ -25,7 +25,10 @@ def test_stub_parses_and_has_every_methods_keywords():
     for node in tree.body:
         if isinstance(node, ast.FunctionDef) and node.name in ("denoise", "filter_normals"):
             method = next(a for a in node.args.args if a.arg == "method")
-            name = ast.literal_eval(method.annotation.slice)
+            ann = method.annotation  # Literal['x'], or Optional[Literal['aso']] (None: may switch)
+            if isinstance(ann.slice, ast.Subscript):
+                ann = ann.slice
+            name = ast.literal_eval(ann.slice)
             overloads.setdefault(node.name, {})[name] = [a.arg for a in node.args.kwonlyargs]
     for m in md.methods():
         keywords = [p["keyword"] for p in m["parameters"]]

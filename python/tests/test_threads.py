@@ -106,7 +106,7 @@ def test_cancel_in_vertex_stage_and_other_functions(noisy):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        md.denoise(V, F, progress=stop_in_vertices)
+        md.denoise(V, F, method="aso", progress=stop_in_vertices)  # a vertex stage: ASO
     with pytest.raises(Stop):
         md.filter_normals(V, F, progress=lambda *a: (_ for _ in ()).throw(Stop()))
     n = md.filter_normals(V, F).normals
