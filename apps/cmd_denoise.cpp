@@ -2,7 +2,8 @@
 // The method options come from the library's parameter tables (cli_parameters.h); options that
 // do not apply to the chosen method are a usage error rather than silently ignored; explicit
 // options override the preset. The default preset, auto, chooses the parameters from the mesh
-// (choose_options), after reading it; the arguments are checked before that.
+// (choose_options), after reading it, and may switch ASO for RHM unless the method is pinned by
+// --method or a method option; the arguments are checked before that.
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -32,8 +33,9 @@ Command register_denoise(CLI::App& parent) {
   CLI::App* sub = parent.add_subcommand(
       "denoise",
       "Denoise a mesh. Default: ASO with preset auto (parameters chosen from the mesh's "
-      "estimated noise level and feature score). Options that do not apply to the chosen "
-      "method are an error; explicit options override the preset.");
+      "estimated noise level and feature score; with no --method and no method option, auto "
+      "may run RHM instead where it does better, and --json's method says so). Options that do "
+      "not apply to the chosen method are an error; explicit options override the preset.");
   sub->add_option("input", st->input, "Noisy input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("-o,--output", st->output, "Denoised output mesh; format by extension")
       ->required();

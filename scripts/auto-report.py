@@ -27,7 +27,10 @@ def f3(x):
 
 
 def candidate(kv, rule_row):
-    """Which of select_aso_options' candidates auto's alpha, sigma (and penalty) are."""
+    """Which of select_aso_options' candidates auto's parameters are."""
+    if "alpha" not in kv:  # the method level's RHM (sigma-s 1.75 x level or 1; radius 3: wide)
+        return "rhm-wide" if float(kv["radius"]) == 3 else \
+            ("rhm-strong" if float(kv["sigma-s"]) == 1 else "rhm")
     a, s = float(kv["alpha"]), float(kv["sigma"])
     if rule_row:
         rk = dict(t.split("=") for t in rule_row["chosen"].split())
@@ -63,7 +66,9 @@ def main():
       "comparable). The rule was fitted by `bash scripts/fit-auto.sh` on a corpus that contains "
       "none of these meshes (docs/methods/auto.md), so every number below is held out: the "
       "leave-one-mesh-out evaluation for the meshes of Table 1 and the shared pairs. The "
-      "leave-one-mesh-out table of the corpus meshes themselves is in [corpus/fit.md](corpus/fit.md).")
+      "leave-one-mesh-out table of the corpus meshes themselves is in [corpus/fit.md](corpus/fit.md). "
+      "The method level (ASO or RHM), auto before and after it per input, and how it was chosen: "
+      "[method-level/](method-level/README.md).")
     w("")
     w("MSAE x 1e-3 rad^2 (mean squared angle between result and ground-truth face normals). "
       "auto: `meshdenoise denoise IN -o OUT` with no flags; cad / smooth: `--preset cad` / "
@@ -73,10 +78,13 @@ def main():
       "`meshdenoise info`'s noise_level; score: its feature_score; rule: the fitted rule alone "
       "(auto before the trial on patches, `auto_eval --setting rule`); chosen: the candidate "
       "auto's trial on patches picked (select_aso_options: rule, rule-sharp / rule-smooth = the "
-      "rule's alpha with cad's / smooth's sigma, cad, smooth). Targets: auto <= 1.05 x "
+      "rule's alpha with cad's / smooth's sigma, cad, smooth; from estimated noise 0.25 up, the "
+      "method level then puts the winner against RHM: rhm = sigma-s 1.75 x noise level, "
+      "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3; auto parameters then are "
+      "RHM's). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
-    w("| input | true | est. | score | rule | chosen | auto alpha, sigma | auto | cad | smooth | "
+    w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "
       "tuned (alpha, sigma) | rule / min(cad, smooth) | auto / min(cad, smooth) | auto / tuned |")
     w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     n_pre = n_pre_ok = n_tun = n_tun_ok = 0
@@ -110,7 +118,12 @@ def main():
             ratios_rule.append(rr)
             n_rule_ok += rr <= 1.05
         kv = dict(t.split("=") for t in a["chosen"].split()) if a else {}
-        chosen = f"{float(kv['alpha']):.3g}, {float(kv['sigma']):.3g}" if a else "–"
+        if not a:
+            chosen = "–"
+        elif "alpha" in kv:
+            chosen = f"{float(kv['alpha']):.3g}, {float(kv['sigma']):.3g}"
+        else:
+            chosen = f"rhm: sigma-s {float(kv['sigma-s']):.3g}, radius {float(kv['radius']):.3g}"
         cand = candidate(kv, ru) if a else "–"
         tch = (t["setting"].replace("alpha=", "").replace(" sigma=", ", ").replace("preset=", "")
                if t else "")
@@ -143,7 +156,8 @@ def main():
         w("Face normal error against the ground truth (`meshdenoise render --error-against`, "
           "0-20 degrees) of the two inputs where auto and the better preset differ most: gargoyle at "
           "noise 0.4, where auto (cad chosen) loses most to smooth, and bunny at noise 0.7, where "
-          "auto (the rule's alpha with sigma 3) wins most over cad (seed 1 both).")
+          "auto (the rule's alpha with sigma 3) wins most over cad (seed 1 both); rendered at "
+          "ecb4120, before the method level (not rerun).")
         w("")
         for f in sheets:
             w(f"![{f}](sheets/{f})")
@@ -173,7 +187,9 @@ def main():
     if spread:
         w("## How the result changes around the auto choice")
         w("")
-        w("The auto choice (alpha, sigma) and its 8 neighbours, alpha and sigma each x 0.8, 1 or "
+        w("Measured at ecb4120, before the method level (not rerun: on the inputs where auto "
+          "now picks RHM these are the neighbours of the ASO choice it replaced). "
+          "The auto choice (alpha, sigma) and its 8 neighbours, alpha and sigma each x 0.8, 1 or "
           "1.25 (`auto_eval --setting \"auto alpha*=FA sigma*=FS\"`); MSAE x 1e-3 rad^2. worst / "
           "auto: the largest neighbour over the auto result (1.00 = flat); flipped: faces whose "
           "normal is more than 90 degrees from the ground truth, at auto and the most among the "
