@@ -48,13 +48,14 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   EXPECT_EQ(a.estimate.feature_score, e.feature_score);
   const AutoChoice b = choose_options(e, "aso");  // the rule alone
   ASSERT_GT(a.selection.patches, 0) << a.reason;
-  const AsoOptions& rule = a.selection.candidates.front().options;
+  const auto& rule = std::get<AsoOptions>(a.selection.candidates.front().options);
   EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
-  const AsoOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
-  EXPECT_EQ(param(a.options, "alpha"), won.alpha);
-  EXPECT_EQ(param(a.options, "sigma"), won.sigma);
-  EXPECT_EQ(param(a.options, "penalty"), won.penalty);
+  // The result is the winner's options, field by field (ASO's or, where it switched, RHM's).
+  const MethodOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
+  ASSERT_EQ(method_name(a.options), method_name(won));
+  for (const ParameterInfo& p : method_info(method_name(won)).parameters)
+    EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
   EXPECT_EQ(a.reason.rfind(b.reason, 0), 0u) << a.reason;  // the rule's line, then the trial
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
