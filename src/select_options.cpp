@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <utility>
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
@@ -71,6 +73,25 @@ MethodOptions exact(MethodOptions x) {
   return x;
 }
 
+// Runs job(j) for j in [0, count) over the threads, one job at a time each (the trial's runs are
+// small: parallel inside them, the threads would meet every few microseconds). Every library
+// result is the same for any number of threads, so the jobs' results do not depend on the
+// split. The first exception of a job is rethrown after all have finished.
+template <class Job>
+void run_jobs(size_t count, const Job& job) {
+  std::exception_ptr error;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (size_t j = 0; j < count; ++j) {
+    try {
+      job(j);
+    } catch (...) {
+#pragma omp critical(meshdenoise_select_error)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
 // exp(mean over stand-ins k of log(r[i][k] / min_j r[j][k]) + w x correlation[i]) for each i.
 std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
                                  const std::vector<double>& correlation, double w) {
@@ -134,30 +155,42 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   // D[p][i]: candidate i's result on patch p; R[p][k]: ASO candidate k's result re-noised (the
   // same seeded noise for every candidate); memo[p][i][k]: candidate i's MSAE against D[p][k]
   // from R[p][k], each computed once.
-  std::vector<std::vector<Vertices>> D(patches.size());
-  std::vector<std::vector<TriMesh>> R(patches.size());
-  std::vector<std::vector<std::vector<double>>> memo(patches.size());
-  for (size_t p = 0; p < patches.size(); ++p) {
+  const size_t np = patches.size();
+  std::vector<std::vector<Vertices>> D(np, std::vector<Vertices>(n));
+  std::vector<std::vector<double>> correlation(np, std::vector<double>(n, 0.0));
+  run_jobs(np * n, [&](size_t j) {
+    const size_t p = j / n, i = j % n;
+    D[p][i] = denoise(patches[p], exact(s.candidates[i].options)).V;
+    correlation[p][i] = residual_correlation(patches[p], D[p][i]);
+  });
+  std::vector<std::vector<TriMesh>> R(np);
+  std::vector<std::vector<std::vector<double>>> memo(np);
+  for (size_t p = 0; p < np; ++p) {
     const TriMesh& P = patches[p];
     s.faces += static_cast<int>(P.F.rows());
-    for (size_t i = 0; i < n; ++i) {
-      D[p].push_back(denoise(P, exact(s.candidates[i].options)).V);
-      s.candidates[i].correlation += scale * residual_correlation(P, D[p][i]);
-    }
+    for (size_t i = 0; i < n; ++i) s.candidates[i].correlation += scale * correlation[p][i];
     NoiseOptions no;
     no.level = e.noise_level;
     no.seed = static_cast<std::uint64_t>(o.seed) + p;
     for (size_t k = 0; k < kAsoCandidates; ++k) R[p].push_back({add_noise(D[p][k], P.F, no), P.F});
     memo[p].assign(n, std::vector<double>(kAsoCandidates, -1.0));
   }
-  auto renoise = [&](size_t i, size_t k) {  // mean over the patches
+  // Fills memo for the (candidate, stand-in) pairs, all patches, as parallel jobs.
+  auto compute = [&](const std::vector<std::pair<size_t, size_t>>& pairs) {
+    std::vector<std::pair<size_t, size_t>> todo;  // (p, index into pairs), not yet computed
+    for (size_t p = 0; p < np; ++p)
+      for (size_t q = 0; q < pairs.size(); ++q)
+        if (memo[p][pairs[q].first][pairs[q].second] < 0) todo.emplace_back(p, q);
+    run_jobs(todo.size(), [&](size_t j) {
+      const auto [p, q] = todo[j];
+      const auto [i, k] = pairs[q];
+      memo[p][i][k] = normal_error(denoise(R[p][k], exact(s.candidates[i].options)).V, D[p][k],
+                                   patches[p].F).msae;
+    });
+  };
+  auto renoise = [&](size_t i, size_t k) {  // mean over the patches, in patch order
     double sum = 0;
-    for (size_t p = 0; p < patches.size(); ++p) {
-      double& m = memo[p][i][k];
-      if (m < 0) m = normal_error(denoise(R[p][k], exact(s.candidates[i].options)).V, D[p][k],
-                                  patches[p].F).msae;
-      sum += scale * m;
-    }
+    for (size_t p = 0; p < np; ++p) sum += scale * memo[p][i][k];
     return sum;
   };
   s.patches = static_cast<int>(patches.size());
@@ -165,6 +198,10 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   // combined by the geometric mean, x exp(w x correlation).
   std::vector<std::vector<double>> r1(kAsoCandidates);
   std::vector<double> c1;
+  std::vector<std::pair<size_t, size_t>> pairs1;
+  for (size_t i = 0; i < kAsoCandidates; ++i)
+    for (int k : s.stand_ins) pairs1.emplace_back(i, static_cast<size_t>(k));
+  compute(pairs1);
   for (size_t i = 0; i < kAsoCandidates; ++i) {
     SelectCandidate& c = s.candidates[i];
     for (int k : s.stand_ins) c.renoise.push_back(renoise(i, static_cast<size_t>(k)));
@@ -186,6 +223,10 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     for (size_t i = kAsoCandidates; i < n; ++i) contenders.push_back(i);
     std::vector<std::vector<double>> r2;
     std::vector<double> c2;
+    std::vector<std::pair<size_t, size_t>> pairs2;
+    for (size_t i : contenders)
+      for (size_t k = 0; k < kAsoCandidates; ++k) pairs2.emplace_back(i, k);
+    compute(pairs2);
     for (size_t i : contenders) {
       SelectCandidate& c = s.candidates[i];
       for (size_t k = 0; k < kAsoCandidates; ++k) c.method_renoise.push_back(renoise(i, k));

@@ -1,6 +1,7 @@
 // Thread-count independence: the parallel loops of RHM (neighbourhood growth and its per-face
 // cache, fairing), L0 (coefficients, threshold, gathered right-hand side and matrix values, CG)
-// and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two.
+// and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two; so
+// does the auto trial, whose runs are spread over the threads.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -8,9 +9,11 @@
 #include <utility>
 
 #include "meshdenoise/bilateral.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/l0.h"
 #include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/rhm.h"
+#include "meshdenoise/select_options.h"
 #include "meshdenoise/shapes.h"
 #include "test_support.h"
 
@@ -82,4 +85,26 @@ TEST(Threads, RingsAndLengthUnitSameOnAnyCount) {
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
   EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+}
+
+TEST(Threads, AutoTrialSameScoresAndChoice) {
+  const TriMesh in = test::with_noise(cube(12), 3, 0.4);  // 1728 faces: both stages run
+  const MeshEstimate e = estimate(in.V, in.F);
+  ASSERT_GE(e.noise_level, SelectOptions{}.method_min_noise);
+  SelectOptions o;
+  o.patch_faces = 500;
+  o.patches = 2;
+  const auto [one, two] = on_one_and_two([&] {
+    const Selection s = select_aso_options(in.V, in.F, e, AsoOptions{}, o);
+    std::vector<double> scores;
+    for (const SelectCandidate& c : s.candidates) {
+      scores.push_back(c.score);
+      scores.push_back(c.method_score);
+      scores.push_back(c.correlation);
+    }
+    return std::make_pair(s.chosen, scores);
+  });
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_EQ(one.second.size(), 24u);  // eight candidates: the method level ran
 }
