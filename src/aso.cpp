@@ -99,8 +99,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   system.set_weights(Nin, sigma);
   // Inexact N-steps: solve to a residual proportional to how far the normals still move
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
-  constexpr double kCgFloor = 1e-6, kCgCeiling = 1e-3;
-  detail::SpdSolver solver({o.solver, kCgFloor, 2000, "ASO N-step"});
+  detail::SpdSolver solver({o.solver, AsoOptions::kCgFloor, 2000, "ASO N-step"});
 
   // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.
@@ -134,7 +133,8 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
       return area(t) / area_sum * d;
     });
     profile.add_seconds("normalise", clock.lap());
-    solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), kCgFloor, kCgCeiling));
+    solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), AsoOptions::kCgFloor,
+                                           AsoOptions::kCgCeiling));
 
     // P-step: shrinkage of W = D N - lambda / r with threshold 1/r; then the multiplier, and Y
     // for the next N-step. Rows of face t are contiguous.

@@ -40,6 +40,10 @@ struct AsoOptions {
   double cg_tolerance = 0.01;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
+  /// The relative residual at which each CG solve of the normal step stops lies in
+  /// [kCgFloor, kCgCeiling] (cg_tolerance says where).
+  static constexpr double kCgFloor = 1e-6, kCgCeiling = 1e-3;
+
   static const std::vector<Parameter<AsoOptions>>& parameters();
   /// Named starting points: "cad" (sharp features, the default) and "smooth" (organic shapes,
   /// scans). docs/methods/aso.md says how they were chosen.
@@ -52,6 +56,12 @@ struct AsoOptions {
 
 inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
   static const std::vector<Parameter<AsoOptions>> table = [] {
+    // Built from the constants, so the range is written once.
+    static const std::string cg_doc =
+        "c: each CG solve of the normal step stops at relative residual c x the RMS change of "
+        "the normals in the previous iteration, within [" + format_number(kCgFloor) + ", " +
+        format_number(kCgCeiling) + "] (" + format_number(kCgFloor) + " for the first); 0 solves "
+        "every step to " + format_number(kCgFloor) + "; only with solver cg";
     using O = AsoOptions;
     std::vector<Parameter<O>> t{
         parameter(&O::alpha, {.name = "alpha", .symbol = "α",
@@ -82,12 +92,7 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                    .doc = "regulariser: ASO's second-order operator, or the section 4.3 "
                           "ablations"}),
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
-        parameter(&O::cg_tolerance,
-                  {.name = "cg-tolerance",
-                   .doc = "c: each CG solve of the normal step stops at relative residual c x the "
-                          "RMS change of the normals in the previous iteration, within [1e-6, 1e-3] "
-                          "(1e-6 for the first); 0 solves every step to 1e-6; only with solver cg",
-                   .range = closed(0, 1)}),
+        parameter(&O::cg_tolerance, {.name = "cg-tolerance", .doc = cg_doc, .range = closed(0, 1)}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

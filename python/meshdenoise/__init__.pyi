@@ -153,7 +153,7 @@ def denoise(
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
-          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -318,7 +318,7 @@ def denoise(
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
-          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
@@ -491,7 +491,7 @@ def filter_normals(
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
-          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -614,7 +614,7 @@ def filter_normals(
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
-          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+          c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       vertex_update : str, default 'sun', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
