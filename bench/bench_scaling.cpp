@@ -9,9 +9,11 @@
 // Prints one markdown table: per-stage seconds from DenoiseResult::profile, total, ALM
 // iterations, user CPU seconds, peak memory.
 //   bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] [--preset smooth|cad]
-//                 [--repeat R] [--phases]
+//                 [--set NAME=VALUE]... [--repeat R] [--phases]
 // --max-faces caps the largest size (default 1.2e6: 70K, 280K, 1.1M; 5e6 adds 4.4M);
-// --repeat runs each case R times and keeps the fastest; --phases prints every profile entry.
+// --set changes one ASO parameter (e.g. cg-preconditioner=jacobi); --repeat runs each case R
+// times and keeps the fastest; --phases prints every profile entry. MSAE (rad^2) is that of the
+// result against the subdivided clean mesh.
 #include <omp.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -29,6 +31,8 @@
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/methods.h"
+#include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
@@ -52,7 +56,7 @@ double cpu_user_seconds() {
 struct CaseResult {
   long faces = 0, vertices = 0;
   int iterations = 0;
-  double seconds = 0, user = 0, peak_mib = 0;
+  double seconds = 0, user = 0, peak_mib = 0, msae = 0;
   std::vector<std::pair<std::string, double>> phases;
 };
 
@@ -60,7 +64,7 @@ std::string serialise(const CaseResult& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.faces << ' ' << r.vertices << ' ' << r.iterations << ' ' << r.seconds << ' ' << r.user
-    << ' ' << r.peak_mib << ' ' << r.phases.size();
+    << ' ' << r.peak_mib << ' ' << r.msae << ' ' << r.phases.size();
   for (auto [name, sec] : r.phases) {
     for (char& c : name) c = c == ' ' ? '_' : c;  // the format is space-separated
     s << ' ' << name << ' ' << sec;
@@ -72,7 +76,7 @@ CaseResult parse(const std::string& text) {
   std::istringstream s(text);
   CaseResult r;
   size_t n = 0;
-  s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> n;
+  s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> r.msae >> n;
   for (size_t i = 0; i < n; ++i) {
     std::string name;
     double sec = 0;
@@ -82,7 +86,7 @@ CaseResult parse(const std::string& text) {
   return r;
 }
 
-CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
+CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const AsoOptions& o) {
   reset_hwm();
   const double user0 = cpu_user_seconds();
   const DenoiseResult d = denoise(mesh, o);
@@ -93,6 +97,7 @@ CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
   r.vertices = static_cast<long>(mesh.V.rows());
   r.iterations = d.iterations;
   r.seconds = d.seconds;
+  r.msae = normal_error(d.V, clean, mesh.F).msae;
 #ifndef BENCH_SCALING_NO_PROFILE
   for (const auto& [name, sec] : d.profile.seconds) r.phases.emplace_back(name, sec);
   for (const auto& [name, n] : d.profile.counts)
@@ -104,14 +109,14 @@ CaseResult run_case(const TriMesh& mesh, const AsoOptions& o) {
 }
 
 // Runs f() in a forked child and returns what it printed; the child's memory is its own.
-CaseResult in_child(const TriMesh& mesh, const AsoOptions& o, int threads) {
+CaseResult in_child(const TriMesh& mesh, const Vertices& clean, const AsoOptions& o, int threads) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
     omp_set_num_threads(threads);
-    const std::string text = serialise(run_case(mesh, o)) + "\n";
+    const std::string text = serialise(run_case(mesh, clean, o)) + "\n";
     const ssize_t written = write(fd[1], text.data(), text.size());
     _exit(written == static_cast<ssize_t>(text.size()) ? 0 : 1);
   }
@@ -142,6 +147,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads = {1, 2};
   int repeat = 1;
   bool all_phases = false;
+  std::vector<std::string> settings;  // --set NAME=VALUE
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -153,13 +159,14 @@ int main(int argc, char** argv) {
     else if (a == "--preset") preset = next();
     else if (a == "--repeat") repeat = std::max(1, std::stoi(next()));
     else if (a == "--phases") all_phases = true;
+    else if (a == "--set") settings.push_back(next());
     else if (a == "--threads") {
       threads.clear();
       std::stringstream s(next());
       for (std::string t; std::getline(s, t, ',');) threads.push_back(std::stoi(t));
     } else {
       std::cerr << "usage: bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] "
-                   "[--preset smooth|cad] [--repeat R] [--phases]\n";
+                   "[--preset smooth|cad] [--set NAME=VALUE]... [--repeat R] [--phases]\n";
       return 2;
     }
   }
@@ -173,14 +180,26 @@ int main(int argc, char** argv) {
     base = cad_part(96);
     source = "cad_part(96) (no data folder at " + data + ")";
   }
-  const AsoOptions o = AsoOptions::preset(preset);
+  MethodOptions options = method_defaults("aso", preset);
+  std::string set_text;
+  for (const std::string& kv : settings) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) {
+      std::cerr << "bench_scaling: --set expects NAME=VALUE, got '" << kv << "'\n";
+      return 2;
+    }
+    set_parameter_text(options, kv.substr(0, eq), kv.substr(eq + 1));
+    set_text += " " + kv;
+  }
+  validate(options);
+  const AsoOptions o = std::get<AsoOptions>(options);
   std::cout << "# bench_scaling: " << source << ", s midpoint subdivisions, add_noise level 0.3 "
-            << "normal seed 1, ASO preset " << preset << "\n";
+            << "normal seed 1, ASO preset " << preset << set_text << "\n";
   std::cout << "| faces | threads | iters | topology | operator | assembly | solve | shrinkage "
                "| weights | normals | vertex factor | vertex iterations | vertices | total s | "
-               "user s | peak MiB | us/face |\n"
+               "user s | peak MiB | us/face | MSAE |\n"
             << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-               "---:|\n";
+               "---:|---:|\n";
   TriMesh m = base;
   for (int s = 0; static_cast<double>(m.F.rows()) <= max_faces; ++s) {
     NoiseOptions n;
@@ -190,21 +209,21 @@ int main(int argc, char** argv) {
     for (int t : threads) {
       CaseResult best;
       for (int k = 0; k < repeat; ++k) {
-        const CaseResult r = in_child(noisy, o, t);
+        const CaseResult r = in_child(noisy, m.V, o, t);
         if (k == 0 || r.seconds < best.seconds) best = r;
       }
       const CaseResult& r = best;
       char line[1024];
       std::snprintf(line, sizeof line,
                     "| %ld | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
-                    "%.3f | %.3f | %.3f | %.2f | %.0f | %.2f |",
+                    "%.3f | %.3f | %.3f | %.2f | %.0f | %.2f | %.6g |",
                     r.faces, t, r.iterations, phase(r, "topology") + phase(r, "reorder"),
                     phase(r, "normals/operator"), phase(r, "normals/assembly"),
                     phase(r, "normals/solve"), phase(r, "normals/shrinkage"),
                     phase(r, "normals/weights"), phase(r, "normals"),
                     phase(r, "vertices/factor"), phase(r, "vertices/iterations"),
                     phase(r, "vertices"), r.seconds, r.user, r.peak_mib,
-                    1e6 * r.seconds / static_cast<double>(r.faces));
+                    1e6 * r.seconds / static_cast<double>(r.faces), r.msae);
       std::cout << line << std::endl;
       if (all_phases) {
         for (const auto& [name, sec] : r.phases) std::cout << "|   " << name << " " << sec << "\n";

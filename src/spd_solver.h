@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "incomplete_cholesky.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/linear_solver.h"
 
@@ -42,6 +43,12 @@ struct SpdSolverOptions {
   double cg_tolerance = 1e-6;  ///< per column: |b - A x| <= tolerance |b|
   int cg_max_iterations = 2000;
   const char* who = "linear solve";  ///< names the system in errors
+  /// Incomplete Cholesky needs A as Eigen::SparseMatrix<double, RowMajor, int>; Automatic
+  /// chooses it from kIcholRows rows on.
+  CgPreconditioner preconditioner = CgPreconditioner::Jacobi;
+  /// Incomplete Cholesky: refactorised on every this-many-th CG solve (1: every solve); the
+  /// factor of a slightly older A is still a good preconditioner, and CG stays exact with it.
+  int refactor_interval = 1;
 };
 
 struct SpdSolveReport {
@@ -93,6 +100,10 @@ class SpdSolver {
  private:
   static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
   static constexpr Eigen::Index kRowParallelRows = 150000;  // see solve_cg
+  // CgPreconditioner::Automatic: incomplete Cholesky from here on. On ASO's N-step (one thread)
+  // it took the CG from 0.33 to 0.36 s at 70K rows, from 6.0 to 3.3 s at 278K, 32.7 to 18.1 s at
+  // 1.1M (docs/results/performance.md).
+  static constexpr Eigen::Index kIcholRows = 150000;
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B
@@ -108,14 +119,28 @@ class SpdSolver {
     if (!A.isCompressed()) throw std::logic_error("SpdSolver: CG needs a compressed matrix");
     const Eigen::Index n = A.rows();
     const int cols = static_cast<int>(B.cols());
-    // Inverse diagonal, 1 where it is zero (as Eigen's DiagonalPreconditioner).
-    inv_diag_.resize(n);
+    constexpr bool ichol_type = std::is_same_v<Mat, IncompleteCholesky::Matrix>;
+    const bool ichol = options_.preconditioner == CgPreconditioner::IncompleteCholesky ||
+                       (ichol_type && options_.preconditioner == CgPreconditioner::Automatic &&
+                        n >= kIcholRows);
+    if (ichol) {
+      if constexpr (ichol_type) {
+        if (!ichol_.analysed()) ichol_.analyse(A);
+        if (solves_ % std::max(1, options_.refactor_interval) == 0) ichol_.factorise(A);
+        ++solves_;
+      } else {
+        throw std::logic_error("SpdSolver: incomplete Cholesky needs a row-major int matrix");
+      }
+    } else {
+      // Inverse diagonal, 1 where it is zero (as Eigen's DiagonalPreconditioner).
+      inv_diag_.resize(n);
 #pragma omp parallel for schedule(static)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double d = 0;
-      for (auto k = A.outerIndexPtr()[i]; k < A.outerIndexPtr()[i + 1]; ++k)
-        if (A.innerIndexPtr()[k] == i) d = A.valuePtr()[k];
-      inv_diag_(i) = d != 0 ? 1.0 / d : 1.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double d = 0;
+        for (auto k = A.outerIndexPtr()[i]; k < A.outerIndexPtr()[i + 1]; ++k)
+          if (A.innerIndexPtr()[k] == i) d = A.valuePtr()[k];
+        inv_diag_(i) = d != 0 ? 1.0 / d : 1.0;
+      }
     }
     // Large systems: one group, its passes over the rows in parallel (the threads then share
     // each read of A, which at this size comes from memory, and a pass is long enough that a
@@ -162,9 +187,9 @@ class SpdSolver {
         G.b = G.b_copy.data();
         G.x = G.x_copy.data();
       }
-      if (G.count == 1) cg_group<1>(A, G, row_parallel);
-      else if (G.count == 2) cg_group<2>(A, G, row_parallel);
-      else cg_group<3>(A, G, row_parallel);
+      if (G.count == 1) cg_group<1>(A, G, row_parallel, ichol);
+      else if (G.count == 2) cg_group<2>(A, G, row_parallel, ichol);
+      else cg_group<3>(A, G, row_parallel, ichol);
     };
     if (groups == 1) {
       run_group(0);
@@ -206,8 +231,10 @@ class SpdSolver {
   // parallel when `parallel`. Per column the operations and their order are those of a
   // single-column solve, and sums go block by block, so neither the grouping nor the threads
   // change a result.
+  // With `ichol` the preconditioner is the incomplete Cholesky factor: z = (L L^T)^-1 r in its
+  // own pass after the residual's, instead of the diagonal folded into the other passes.
   template <int NC, class Mat>
-  void cg_group(const Mat& A, Group& G, bool parallel) const {
+  void cg_group(const Mat& A, Group& G, bool parallel, bool ichol) const {
     using StorageIndex = typename Mat::StorageIndex;
     const Eigen::Index n = A.rows();
     const StorageIndex* __restrict outer = A.outerIndexPtr();
@@ -221,6 +248,8 @@ class SpdSolver {
     double* __restrict r = G.r.data();
     double* __restrict p = G.p.data();
     double* __restrict q = G.q.data();
+    // z = M^-1 r (incomplete Cholesky) lives in q, which is dead from the residual update on
+    double* const z = q;
     const double* __restrict b = G.b;
     const double* __restrict dinv = inv_diag_.data();
     std::vector<double>& partial = G.partial;
@@ -263,6 +292,13 @@ class SpdSolver {
       on[c] = active[c] ? 1.0 : 0.0;
     }
     // p = M^-1 r, abs_new = r . p; a column not active keeps p = 0 and alpha = 0.
+    if (ichol) {
+      const std::array<double, NC> rz = ichol_.solve<NC>(r, z, parallel);
+#pragma omp parallel for schedule(static) if (parallel)
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (int c = 0; c < NC; ++c) p[NC * i + c] = on[c] * z[NC * i + c];
+      for (int c = 0; c < NC; ++c) abs_new[c] = rz[static_cast<size_t>(c)];
+    } else {
     sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
       double rz[NC] = {};
       for (Eigen::Index i = begin; i < end; ++i)
@@ -274,6 +310,7 @@ class SpdSolver {
       for (int c = 0; c < NC; ++c) out[c] = rz[c];
     });
     for (int c = 0; c < NC; ++c) abs_new[c] = sums[static_cast<size_t>(c)];
+    }
     auto any_active = [&] {
       bool any = false;
       for (int c = 0; c < NC; ++c) any = any || active[c];
@@ -300,11 +337,11 @@ class SpdSolver {
       });
       for (int c = 0; c < NC; ++c)
         alpha[c] = active[c] ? abs_new[c] / sums[static_cast<size_t>(c)] : 0.0;
-      // r -= alpha q; |r|^2, r . M^-1 r
+      // r -= alpha q; |r|^2, r . M^-1 r (Jacobi; incomplete Cholesky takes it from its solve)
       sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
         double rr[NC] = {}, rz[NC] = {};
         for (Eigen::Index i = begin; i < end; ++i) {
-          const double d = dinv[i];
+          const double d = ichol ? 0.0 : dinv[i];
           for (int c = 0; c < NC; ++c) {
             const double ri = r[NC * i + c] - alpha[c] * q[NC * i + c];
             r[NC * i + c] = ri;
@@ -324,19 +361,35 @@ class SpdSolver {
           on[c] = 0;
           beta[c] = 0;
           G.iterations[c] = count;
-          continue;
         }
+      }
+      if (ichol && any_active()) {
+        const std::array<double, NC> rz = ichol_.solve<NC>(r, z, parallel);
+        for (int c = 0; c < NC; ++c) sums[static_cast<size_t>(NC + c)] = rz[static_cast<size_t>(c)];
+      }
+      for (int c = 0; c < NC; ++c) {
+        if (!active[c]) continue;
         beta[c] = sums[static_cast<size_t>(NC + c)] / abs_new[c];
         abs_new[c] = sums[static_cast<size_t>(NC + c)];
       }
       // x += alpha p; p = M^-1 r + beta p
+      if (ichol) {
 #pragma omp parallel for schedule(static) if (parallel)
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double d = dinv[i];
-        for (int c = 0; c < NC; ++c) {
-          const double pi = p[NC * i + c];
-          x[NC * i + c] += alpha[c] * pi;
-          p[NC * i + c] = on[c] * (d * r[NC * i + c]) + beta[c] * pi;
+        for (Eigen::Index i = 0; i < n; ++i)
+          for (int c = 0; c < NC; ++c) {
+            const double pi = p[NC * i + c];
+            x[NC * i + c] += alpha[c] * pi;
+            p[NC * i + c] = on[c] * z[NC * i + c] + beta[c] * pi;
+          }
+      } else {
+#pragma omp parallel for schedule(static) if (parallel)
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const double d = dinv[i];
+          for (int c = 0; c < NC; ++c) {
+            const double pi = p[NC * i + c];
+            x[NC * i + c] += alpha[c] * pi;
+            p[NC * i + c] = on[c] * (d * r[NC * i + c]) + beta[c] * pi;
+          }
         }
       }
       ++count;
@@ -351,6 +404,8 @@ class SpdSolver {
   SpdSolverOptions options_;
   std::vector<Group> groups_;  // CG work arrays, kept across solves
   Eigen::VectorXd inv_diag_;
+  IncompleteCholesky ichol_;
+  long solves_ = 0;  // CG solves with incomplete Cholesky, for refactor_interval
   Eigen::SparseMatrix<double> colmajor_;
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   bool analysed_ = false;

@@ -9,6 +9,7 @@ set(MESHDENOISE_TEST_LIBS_test_bench_manifest meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_progress_line meshdenoise_toolkit)
 set(MESHDENOISE_TEST_LIBS_test_bench_peers meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_threads OpenMP::OpenMP_CXX)  # omp_set_num_threads
+set(MESHDENOISE_TEST_LIBS_test_spd_solver OpenMP::OpenMP_CXX ${CHOLMOD_LIBRARY})  # private SpdSolver
 
 # One executable per test file: test_foo.cpp -> test_foo.
 file(GLOB MESHDENOISE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -30,6 +31,8 @@ foreach(src ${MESHDENOISE_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+target_include_directories(test_spd_solver PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 # find_package(meshdenoise) + meshdenoise::meshdenoise from an installed tree.
 add_test(NAME InstallAndConsume

@@ -104,21 +104,26 @@ TEST(Aso, SameInputSameOutput) {
   EXPECT_EQ(a.V, b.V);
 }
 
-// CG agrees with the factorisation to its accuracy, and closer when asked: after 10 iterations
-// the normals differ by 2.2e-3 at the default and by 3.2e-6 with every solve to 1e-6.
+// CG agrees with the factorisation to its accuracy, and closer when asked, with either
+// preconditioner: after 10 iterations the normals differ by 2.2e-3 (Jacobi) / 2.0e-3 (incomplete
+// Cholesky) at the default and by 3.2e-6 / 6.1e-7 with every solve to 1e-6.
 TEST(Aso, CholeskyAndConjugateGradientsAgree) {
   const TriMesh m = noisy_cube();
   AsoOptions o = AsoOptions::preset("cad");
   o.iterations = 10;
   o.solver = LinearSolver::Cholesky;
   const DenoiseResult chol = denoise(m, o);
-  o.solver = LinearSolver::ConjugateGradient;
-  const double d_default = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
-  o.cg_tolerance = 0;
-  const double d_tight = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
-  EXPECT_LT(d_default, 1e-2);
-  EXPECT_LT(d_tight, 1e-4);
-  EXPECT_LT(d_tight, d_default);
+  for (const CgPreconditioner pre : {CgPreconditioner::Jacobi, CgPreconditioner::IncompleteCholesky}) {
+    o.solver = LinearSolver::ConjugateGradient;
+    o.cg_preconditioner = pre;
+    o.cg_tolerance = AsoOptions{}.cg_tolerance;
+    const double d_default = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
+    o.cg_tolerance = 0;
+    const double d_tight = (denoise(m, o).normals - chol.normals).rowwise().norm().maxCoeff();
+    EXPECT_LT(d_default, 1e-2);
+    EXPECT_LT(d_tight, 1e-4);
+    EXPECT_LT(d_tight, d_default);
+  }
 }
 
 TEST(Aso, FixedWeightsDifferFromDynamic) {

@@ -1,4 +1,5 @@
-// Thread-count independence: the parallel loops of RHM (neighbourhood growth and its per-face
+// Thread-count independence: ASO's N-step with the incomplete Cholesky CG (factorisation and
+// sweeps over 8 parts above 32768 faces), the parallel loops of RHM (neighbourhood growth and its per-face
 // cache, fairing), L0 (coefficients, threshold, gathered right-hand side and matrix values, CG)
 // and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two.
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <tuple>
 #include <utility>
 
+#include "meshdenoise/aso.h"
 #include "meshdenoise/bilateral.h"
 #include "meshdenoise/l0.h"
 #include "meshdenoise/neighborhoods.h"
@@ -82,4 +84,17 @@ TEST(Threads, RingsAndLengthUnitSameOnAnyCount) {
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
   EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+}
+
+// 81920 faces: the incomplete Cholesky of the N-step (chosen: auto would take Jacobi below 150K
+// faces) over 8 parts and its interface, with the CG's columns over the threads.
+TEST(Threads, AsoIncompleteCholeskySameBits) {
+  static const TriMesh m = test::with_noise(icosphere(6), 5, 0.3);
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  AsoOptions o = AsoOptions::preset("smooth");
+  o.iterations = 4;
+  o.cg_preconditioner = CgPreconditioner::IncompleteCholesky;
+  const auto [one, two] =
+      on_one_and_two([&] { return aso_filter_normals(m.V, m.F, t, o).normals; });
+  EXPECT_TRUE(one == two);
 }

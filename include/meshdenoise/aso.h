@@ -38,6 +38,7 @@ struct AsoOptions {
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
+  CgPreconditioner cg_preconditioner = CgPreconditioner::Automatic;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
   static const std::vector<Parameter<AsoOptions>>& parameters();
@@ -88,6 +89,12 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                           "RMS change of the normals in the previous iteration, within [1e-6, 1e-3] "
                           "(1e-6 for the first); 0 solves every step to 1e-6; only with solver cg",
                    .range = closed(0, 1)}),
+        parameter(&O::cg_preconditioner,
+                  {.name = "cg-preconditioner",
+                   .doc = "preconditioner of the normal step's CG: ichol (incomplete Cholesky: "
+                          "about 4x fewer iterations, each about twice the memory traffic), jacobi "
+                          "(the diagonal, as earlier versions), or auto: ichol from 150K faces on, "
+                          "jacobi below; only with solver cg"}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

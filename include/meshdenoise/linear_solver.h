@@ -21,4 +21,21 @@ struct EnumNames<LinearSolver> {
   static constexpr std::array<std::string_view, 2> names{"cg", "cholesky"};
 };
 
+/// Preconditioner of the conjugate gradients (where a method lets one choose).
+enum class CgPreconditioner {
+  /// Incomplete Cholesky for systems of 150K rows or more, Jacobi below (where its cheaper passes,
+  /// partly in cache, are as fast, and results stay those of earlier versions).
+  Automatic,
+  /// Zero fill-in incomplete Cholesky on the matrix's own pattern, refreshed as its values change:
+  /// about 4x fewer iterations than Jacobi on ASO's N-step, each about 1.8x the memory traffic.
+  IncompleteCholesky,
+  /// The inverse diagonal.
+  Jacobi,
+};
+
+template <>
+struct EnumNames<CgPreconditioner> {
+  static constexpr std::array<std::string_view, 3> names{"auto", "ichol", "jacobi"};
+};
+
 }  // namespace meshdenoise

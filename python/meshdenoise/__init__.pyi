@@ -106,6 +106,7 @@ def denoise(
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
+    cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -151,6 +152,8 @@ def denoise(
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
           c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+      cg_preconditioner : str, default 'auto', one of 'auto', 'ichol', 'jacobi'
+          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150K faces on, jacobi below; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -440,6 +443,7 @@ def filter_normals(
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
+    cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
@@ -474,6 +478,8 @@ def filter_normals(
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
           c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 1e-3] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
+      cg_preconditioner : str, default 'auto', one of 'auto', 'ichol', 'jacobi'
+          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150K faces on, jacobi below; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]

@@ -1,0 +1,154 @@
+#include "incomplete_cholesky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace meshdenoise::detail {
+
+int IncompleteCholesky::parts_for(Eigen::Index n) {
+  // 8 parts (balanced on 1, 2, 4 or 8 threads) once each holds a few thousand rows; the
+  // interface, swept on one thread, is then a few percent of the rows on mesh-like patterns.
+  return n >= 8 * 4096 ? 8 : 1;
+}
+
+void IncompleteCholesky::analyse(const Matrix& A) {
+  if (!A.isCompressed()) throw std::logic_error("IncompleteCholesky: needs a compressed matrix");
+  n_ = static_cast<int>(A.rows());
+  const int parts = parts_for(n_);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  auto part = [&](int i) {
+    return static_cast<int>(static_cast<long long>(i) * parts / std::max(n_, 1));
+  };
+  std::vector<char> interface(static_cast<size_t>(n_), 0);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n_; ++i)
+    for (int e = outer[i]; e < outer[i + 1]; ++e)
+      if (part(inner[e]) != part(i)) interface[static_cast<size_t>(i)] = 1;
+  perm_.clear();
+  perm_.reserve(static_cast<size_t>(n_));
+  part_start_.assign(static_cast<size_t>(parts) + 2, 0);
+  for (int i = 0, p = 0; p <= parts; ++p) {  // rows of part p are contiguous
+    part_start_[static_cast<size_t>(p)] = static_cast<int>(perm_.size());
+    for (; p < parts && i < n_ && part(i) == p; ++i)
+      if (!interface[static_cast<size_t>(i)]) perm_.push_back(i);
+  }
+  for (int i = 0; i < n_; ++i)
+    if (interface[static_cast<size_t>(i)]) perm_.push_back(i);
+  part_start_[static_cast<size_t>(parts) + 1] = n_;
+  pos_.assign(static_cast<size_t>(n_), 0);
+  for (int k = 0; k < n_; ++k) pos_[static_cast<size_t>(perm_[static_cast<size_t>(k)])] = k;
+
+  // L's rows: the entries of A's row that come earlier in the order, sorted by position.
+  outer_.assign(static_cast<size_t>(n_) + 1, 0);
+  diag_from_.assign(static_cast<size_t>(n_), -1);
+  for (int k = 0; k < n_; ++k) {
+    const int i = perm_[static_cast<size_t>(k)];
+    int count = 0;
+    for (int e = outer[i]; e < outer[i + 1]; ++e) {
+      if (inner[e] == i) diag_from_[static_cast<size_t>(k)] = e;
+      if (pos_[static_cast<size_t>(inner[e])] < k) ++count;
+    }
+    if (diag_from_[static_cast<size_t>(k)] < 0)
+      throw std::logic_error("IncompleteCholesky: the pattern needs every diagonal entry");
+    outer_[static_cast<size_t>(k) + 1] = outer_[static_cast<size_t>(k)] + count;
+  }
+  col_.resize(static_cast<size_t>(outer_.back()));
+  from_.resize(col_.size());
+  value_.assign(col_.size(), 0.0f);
+  inv_diag_.assign(static_cast<size_t>(n_), 1.0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n_; ++k) {
+    const int i = perm_[static_cast<size_t>(k)];
+    int out = outer_[static_cast<size_t>(k)];
+    for (int e = outer[i]; e < outer[i + 1]; ++e)
+      if (pos_[static_cast<size_t>(inner[e])] < k) {
+        col_[static_cast<size_t>(out)] = inner[e];
+        from_[static_cast<size_t>(out)] = e;
+        ++out;
+      }
+    const int b = outer_[static_cast<size_t>(k)];
+    for (int x = b + 1; x < out; ++x)  // insertion sort by position (rows are short)
+      for (int y = x; y > b && pos_[static_cast<size_t>(col_[static_cast<size_t>(y - 1)])] >
+                                   pos_[static_cast<size_t>(col_[static_cast<size_t>(y)])];
+           --y) {
+        std::swap(col_[static_cast<size_t>(y - 1)], col_[static_cast<size_t>(y)]);
+        std::swap(from_[static_cast<size_t>(y - 1)], from_[static_cast<size_t>(y)]);
+      }
+  }
+  // The pairs (entry of row k, entry of row j) of every entry (k, j): columns that both rows have.
+  // mark holds, per row of A, its entry in the current row k (-1 when none).
+  std::vector<int> mark(static_cast<size_t>(n_), -1);
+  pair_start_.assign(col_.size() + 1, 0);
+  pairs_.clear();
+  for (int k = 0; k < n_; ++k) {
+    const int eb = outer_[static_cast<size_t>(k)], ee = outer_[static_cast<size_t>(k) + 1];
+    for (int e = eb; e < ee; ++e) mark[static_cast<size_t>(col_[static_cast<size_t>(e)])] = e;
+    for (int e = eb; e < ee; ++e) {
+      const int kj = pos_[static_cast<size_t>(col_[static_cast<size_t>(e)])];
+      for (int f = outer_[static_cast<size_t>(kj)]; f < outer_[static_cast<size_t>(kj) + 1]; ++f) {
+        const int m = mark[static_cast<size_t>(col_[static_cast<size_t>(f)])];
+        if (m < 0) continue;
+        pairs_.push_back(m);
+        pairs_.push_back(f);
+      }
+      pair_start_[static_cast<size_t>(e) + 1] = static_cast<int>(pairs_.size() / 2);
+    }
+    for (int e = eb; e < ee; ++e) mark[static_cast<size_t>(col_[static_cast<size_t>(e)])] = -1;
+  }
+  analysed_ = true;
+}
+
+// Up-looking: L(k, j) = (A(k, j) - sum_m L(k, m) L(j, m)) / L(j, j) over the entries m of row j
+// that row k also has (they come before j, so they are done), then the pivot; the pairs of
+// entries are listed at analyse(), so a refresh is one pass of multiply-adds.
+bool IncompleteCholesky::factorise_rows(const Matrix& A, double shift, int begin, int end) {
+  const double* a = A.valuePtr();
+  for (int k = begin; k < end; ++k) {
+    double square = 0;
+    for (int e = outer_[static_cast<size_t>(k)]; e < outer_[static_cast<size_t>(k) + 1]; ++e) {
+      double s = a[from_[static_cast<size_t>(e)]];
+      for (int t = pair_start_[static_cast<size_t>(e)]; t < pair_start_[static_cast<size_t>(e) + 1]; ++t)
+        s -= static_cast<double>(value_[static_cast<size_t>(pairs_[2 * static_cast<size_t>(t)])]) *
+             static_cast<double>(value_[static_cast<size_t>(pairs_[2 * static_cast<size_t>(t) + 1])]);
+      const float v = static_cast<float>(
+          s * inv_diag_[static_cast<size_t>(pos_[static_cast<size_t>(col_[static_cast<size_t>(e)])])]);
+      value_[static_cast<size_t>(e)] = v;
+      square += static_cast<double>(v) * static_cast<double>(v);
+    }
+    const double akk = a[diag_from_[static_cast<size_t>(k)]] * (1.0 + shift);
+    const double pivot = akk - square;
+    if (!(pivot > 1e-12 * akk)) return false;  // also catches NaN and akk <= 0
+    inv_diag_[static_cast<size_t>(k)] = 1.0 / std::sqrt(pivot);
+  }
+  return true;
+}
+
+double IncompleteCholesky::factorise(const Matrix& A) {
+  const int parts = static_cast<int>(part_start_.size()) - 2;
+  double shift = 0;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    int failed = 0;
+#pragma omp parallel for schedule(static) reduction(+ : failed)
+    for (int p = 0; p < parts; ++p)
+      failed += factorise_rows(A, shift, part_start_[static_cast<size_t>(p)],
+                               part_start_[static_cast<size_t>(p) + 1]) ? 0 : 1;
+    if (failed == 0 && factorise_rows(A, shift, part_start_[static_cast<size_t>(parts)], n_))
+      return shift;
+    shift = shift == 0 ? 1e-3 : 2 * shift;
+  }
+  // Not positive even with a shift of 1e9 diag(A): no factor; the preconditioner is then the
+  // diagonal (Jacobi), and CG's own failure, if any, leads to the Cholesky fallback.
+  std::fill(value_.begin(), value_.end(), 0.0f);
+  const double* a = A.valuePtr();
+  for (int k = 0; k < n_; ++k) {
+    const double d = a[diag_from_[static_cast<size_t>(k)]];
+    inv_diag_[static_cast<size_t>(k)] = d > 0 ? 1.0 / std::sqrt(d) : 1.0;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace meshdenoise::detail

@@ -1,0 +1,149 @@
+// The CG of SpdSolver with the incomplete Cholesky preconditioner (src/incomplete_cholesky.h):
+// exact where IC(0) has no fill to drop, the breakdown shift, agreement with a factorisation to
+// the CG tolerance, and the same bits on one and two threads, and per column in any grouping, on
+// both CG paths (columns over the threads below 150K rows, row-parallel passes above).
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <vector>
+
+#include "../src/incomplete_cholesky.h"
+#include "../src/spd_solver.h"
+
+using namespace meshdenoise;
+using namespace meshdenoise::detail;
+using Matrix = IncompleteCholesky::Matrix;
+using Block3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+namespace {
+
+// I + 2D grid Laplacian with diagonal couplings (9-point, mesh-like: about 9 entries a row),
+// side x side rows; values vary along the rows so no two rows are alike.
+Matrix grid_matrix(int side) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [side](int x, int y) { return y * side + x; };
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      double diag = 1.0 + 0.1 * std::sin(0.37 * id(x, y));
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if ((dx == 0 && dy == 0) || u < 0 || v < 0 || u >= side || v >= side) continue;
+          const int a = id(x, y), b = id(u, v);
+          const double w = 0.5 + 0.25 * std::cos(0.11 * (std::min(a, b) + 3 * std::max(a, b)));
+          t.emplace_back(a, b, -w);
+          diag += w;
+        }
+      t.emplace_back(id(x, y), id(x, y), diag);
+    }
+  Matrix A(side * side, side * side);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+Block3 rhs(Eigen::Index n) {
+  Block3 B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) B(i, c) = std::sin(0.01 * static_cast<double>(i) * (c + 1)) + c;
+  return B;
+}
+
+SpdSolverOptions ichol_options(double tolerance) {
+  SpdSolverOptions o;
+  o.cg_tolerance = tolerance;
+  o.preconditioner = CgPreconditioner::IncompleteCholesky;
+  return o;
+}
+
+template <class Fn>
+auto on_threads(int threads, Fn&& f) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  auto result = f();
+  omp_set_num_threads(before);
+  return result;
+}
+
+}  // namespace
+
+// Tridiagonal in the natural order (one part below 32768 rows): L L^T = A, exactly but for the
+// single-precision storage of L.
+TEST(IncompleteCholesky, ExactOnATridiagonalMatrix) {
+  const int n = 50;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 2.5 + 0.01 * i);
+    if (i > 0) t.emplace_back(i, i - 1, -1.0);
+    if (i + 1 < n) t.emplace_back(i, i + 1, -1.0);
+  }
+  Matrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  IncompleteCholesky ic;
+  ic.analyse(A);
+  EXPECT_EQ(ic.factorise(A), 0.0);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1, 2), z(n);
+  const double rz = ic.solve<1>(b.data(), z.data(), false)[0];
+  EXPECT_LT((A * z - b).norm(), 1e-6 * b.norm());
+  EXPECT_NEAR(rz, b.dot(z), 1e-12 * std::abs(rz));
+}
+
+// An SPD matrix on which IC(0) breaks down (last pivot -5): the factorisation shifts the diagonal,
+// and CG with that preconditioner still reaches its tolerance.
+TEST(IncompleteCholesky, ShiftsWhenAPivotIsNotPositive) {
+  Eigen::Matrix4d dense;
+  dense << 3, -2, 0, 2, -2, 3, -2, 0, 0, -2, 3, -2, 2, 0, -2, 3;
+  const Matrix A = dense.sparseView();
+  IncompleteCholesky ic;
+  ic.analyse(A);
+  EXPECT_GT(ic.factorise(A), 0.0);
+  SpdSolver solver(ichol_options(1e-10));
+  const Eigen::Vector4d b(1, 2, 3, 4);
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  const SpdSolveReport report = solver.solve(A, b, x);
+  EXPECT_FALSE(report.factorised);
+  EXPECT_LT((dense * x - b).norm(), 1e-9 * b.norm());
+}
+
+// Both CG paths (160K rows: row-parallel passes; 40K rows: columns over the threads; both use
+// 8 parts): the true residual meets the tolerance, the solution agrees with a factorisation to
+// the bound that tolerance gives, fewer iterations than Jacobi, the same bits on one and two
+// threads, and each column alone gives the bits it gives in the group of three.
+TEST(IncompleteCholesky, ConjugateGradientsAgreeWithCholeskyAndAcrossThreads) {
+  for (const int side : {400, 200}) {
+    const Matrix A = grid_matrix(side);
+    const Block3 B = rhs(A.rows());
+    const double tol = 1e-8;
+    auto run = [&](SpdSolverOptions o) {
+      SpdSolver solver(o);
+      Block3 X = Block3::Zero(A.rows(), 3);
+      const SpdSolveReport report = solver.solve(A, B, X);
+      EXPECT_FALSE(report.factorised);
+      return std::make_pair(X, report.cg_iterations);
+    };
+    const auto [one, its_one] = on_threads(1, [&] { return run(ichol_options(tol)); });
+    const auto [two, its_two] = on_threads(2, [&] { return run(ichol_options(tol)); });
+    EXPECT_EQ(its_one, its_two);
+    EXPECT_TRUE(one == two) << side;  // bitwise
+    SpdSolverOptions jacobi;
+    jacobi.cg_tolerance = tol;
+    EXPECT_LT(2 * its_one, on_threads(1, [&] { return run(jacobi); }).second);
+
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> exact(A);
+    const Eigen::MatrixXd reference = exact.solve(Eigen::MatrixXd(B));
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LT((A * one.col(c) - B.col(c)).norm(), 1.01 * tol * B.col(c).norm());
+      // |x - x*| <= |A^-1| |r|, and |A^-1| <= 1 / 0.9 (A - 0.9 I is positive semidefinite)
+      EXPECT_LT((one.col(c) - reference.col(c)).norm(), 1.13 * tol * B.col(c).norm());
+      SpdSolver alone(ichol_options(tol));
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+      const Eigen::VectorXd b = B.col(c);
+      on_threads(2, [&] { return alone.solve(A, b, x); });
+      EXPECT_TRUE(x == one.col(c)) << side << " column " << c;  // bitwise
+    }
+  }
+}
