@@ -49,6 +49,18 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
   return std::clamp(std::exp(r.c0 + r.cx * x + r.cf * f + r.cxf * x * f), r.lo, r.hi);
 }
 
+// The main parameters of a trial candidate, for the reason line.
+std::string describe(const MethodOptions& options) {
+  char buf[96];
+  if (const auto* a = std::get_if<AsoOptions>(&options))
+    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g", a->alpha, a->sigma);
+  else if (const auto* r = std::get_if<RhmOptions>(&options))
+    std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
+  else
+    std::snprintf(buf, sizeof buf, "%s", std::string(method_name(options)).c_str());
+  return buf;
+}
+
 }  // namespace
 
 AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
@@ -101,19 +113,49 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     return c;
   }
   const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
-  char buf[160];
+  char buf[256];
   // No seconds here: the reason is the same on every run (the CLI's JSON has them apart).
   std::snprintf(buf, sizeof buf, "; tried on %d patches (%d faces), score = re-noised MSAE "
                 "against the %s result / the best one's x exp(%g x residual correlation):",
                 s.patches, s.faces, std::string(enum_name(select.stand_in)).c_str(),
                 select.correlation_weight);
   c.reason += buf;
-  for (const SelectCandidate& t : s.candidates) {
-    std::snprintf(buf, sizeof buf, " %s (alpha %.3g, sigma %.3g) %.3g%s", t.label.c_str(),
-                  t.options.alpha, t.options.sigma, t.score, &t == &s.candidates.back() ? "" : ",");
+  const size_t n_aso = static_cast<size_t>(std::count_if(
+      s.candidates.begin(), s.candidates.end(),
+      [](const SelectCandidate& t) { return std::holds_alternative<AsoOptions>(t.options); }));
+  const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
+  for (size_t i = 0; i < n_aso; ++i) {
+    const SelectCandidate& t = s.candidates[i];
+    std::snprintf(buf, sizeof buf, " %s (%s) %.3g%s", t.label.c_str(), describe(t.options).c_str(),
+                  t.score, i + 1 == n_aso ? "" : ",");
     c.reason += buf;
   }
-  c.reason += " -> " + won.label;
+  c.reason += " -> " + aso_won.label;
+  if (select.methods == SelectMethods::AsoAndRhm && s.candidates.size() == n_aso) {
+    std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): aso kept",
+                  select.method_min_noise);
+    c.reason += buf;
+  }
+  if (s.candidates.size() > n_aso) {
+    std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
+                  "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
+                  n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);
+    c.reason += buf;
+    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+      const SelectCandidate& t = s.candidates[i];
+      std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
+                    t.method_score);
+      c.reason += buf;
+    }
+    if (&won == &aso_won) {
+      c.reason += " -> " + won.label + " (aso kept)";
+    } else {
+      std::snprintf(buf, sizeof buf, " -> %s (method %s instead of aso: it re-denoises the "
+                    "patches closer to ASO's own results than ASO's winner does)", won.label.c_str(),
+                    std::string(method_name(won.options)).c_str());
+      c.reason += buf;
+    }
+  }
   c.options = won.options;
   return c;
 }

@@ -92,7 +92,7 @@ Faces = npt.NDArray[Any]
 def denoise(
     V: Vertices,
     F: Faces,
-    method: Literal['aso'] = 'aso',
+    method: Optional[Literal['aso']] = None,
     preset: Optional[Literal['auto', 'cad', 'smooth']] = 'auto',
     progress: Optional[ProgressCallable] = None,
     *,
@@ -117,7 +117,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -183,7 +186,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -232,7 +238,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -284,7 +293,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -342,7 +354,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -397,7 +412,10 @@ def denoise(
     V is a float64 (n, 3) array, F an int32 or int64 (m, 3) array (C or F order). `preset` picks a
     named starting point of the method: "auto" (the default, every method) chooses the parameters
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
-    denoise`; None gives the method's defaults (the first preset); every other keyword
+    denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
+    "aso", except that under preset "auto" with no parameter keyword auto may end with another of
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
+    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
