@@ -95,8 +95,8 @@ class SpdSolver {
   static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
   static constexpr Eigen::Index kRowParallelRows = 150000;  // see solve_cg
   // CgPreconditioner::Automatic: incomplete Cholesky from here on. On ASO's N-step (one thread)
-  // it took the CG from 0.33 to 0.36 s at 70K rows, from 6.0 to 3.3 s at 278K, 32.7 to 18.1 s at
-  // 1.1M (docs/results/performance.md).
+  // it took the CG from 0.33 to 0.36 s at 70K rows, from 5.3-6.4 to 3.3-4.6 s at 278K, from
+  // 32-37 to 18-21 s at 1.1M (docs/results/performance.md).
   static constexpr Eigen::Index kIcholRows = 150000;
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
