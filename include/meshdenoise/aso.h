@@ -38,6 +38,7 @@ struct AsoOptions {
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
+  CgPreconditioner cg_preconditioner = CgPreconditioner::Automatic;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
 
   /// The relative residual at which each CG solve of the normal step stops lies in
@@ -93,6 +94,12 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                           "ablations"}),
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
         parameter(&O::cg_tolerance, {.name = "cg-tolerance", .doc = cg_doc, .range = closed(0, 1)}),
+        parameter(&O::cg_preconditioner,
+                  {.name = "cg-preconditioner",
+                   .doc = "preconditioner of the normal step's CG: ichol (incomplete Cholesky: "
+                          "about 4x fewer iterations, each about twice the memory traffic), jacobi "
+                          "(the diagonal, as earlier versions), or auto: ichol from 150K faces on, "
+                          "jacobi below; only with solver cg"}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;
