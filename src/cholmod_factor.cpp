@@ -56,10 +56,14 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
   cholmod_common& c = state_->common;
   cholmod_sparse S = view(A);
   if (!state_->symbolic) {
-    c.nmethods = 1;
-    c.method[0].ordering = A.rows() >= kMetisRows ? CHOLMOD_METIS : CHOLMOD_AMD;
+    if (A.rows() >= kLargeRows) {
+      c.nmethods = 1;
+      c.method[0].ordering = CHOLMOD_METIS;
+      c.supernodal = CHOLMOD_AUTO;
+    } else {  // CHOLMOD's default ordering (AMD, then METIS if AMD fills much), simplicial
+      c.supernodal = CHOLMOD_SIMPLICIAL;
+    }
     c.postorder = 1;
-    c.supernodal = CHOLMOD_AUTO;
     state_->symbolic = cholmod_analyze(&S, &c);
     if (!state_->symbolic) {
       if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();

@@ -1,12 +1,14 @@
 // A sparse Cholesky factor from CHOLMOD (private header), behind SpdSolver.
 //
-// Why not Eigen's CHOLMOD wrapper: large mesh systems (the vertex update at 1M faces has
-// ~40 flops per factor entry) factor 1.7x faster supernodally even with the reference BLAS,
-// but CHOLMOD's supernodal solves were 2x slower than simplicial ones on 3 columns, and the
-// vertex update solves 30 times per factor. So: factor supernodally where CHOLMOD's own rule
-// (flops per entry) says so, then convert the numeric factor to simplicial LDL^T for the
-// solves. Ordering: METIS for systems of kMetisRows rows or more (CHOLMOD's default would try
-// AMD first, whose fill is 1.6x METIS's on meshes of that size), AMD below.
+// Why not Eigen's CHOLMOD wrapper: on large systems (the vertex update at 1M faces, ~260 flops
+// per factor entry) a supernodal factorisation is 2.3x faster even with the reference BLAS, but
+// CHOLMOD's supernodal solves were 2x slower than simplicial ones on 3 columns, and the vertex
+// update solves 30 times per factor. So, from kLargeRows rows: METIS ordering alone (CHOLMOD's
+// default tries AMD first, 0.8 s lost at 556K vertices, where its fill is 1.6x METIS's), a
+// supernodal factor where CHOLMOD's flops rule picks it, converted to simplicial LDL^T for the
+// solves. Below: CHOLMOD's default ordering and a simplicial LDL^T, as Eigen's wrapper did; on a
+// 35K-vertex mesh the large-system path took 0.23 s to factor instead of 0.13 and its 30
+// solves 0.25 s instead of 0.16.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +20,7 @@ namespace meshdenoise::detail {
 
 class CholmodFactor {
  public:
-  static constexpr long kMetisRows = 20000;
+  static constexpr long kLargeRows = 200000;
 
   explicit CholmodFactor(std::string who);
   ~CholmodFactor();
