@@ -6,7 +6,8 @@
 // SPEC: as bench_support::load_input (pair:NAME-LEVEL, noise:MESH:LEVEL:SEED, ...).
 // TEXT: "auto", "auto name=v ...", "rule" (the fitted rule without the trial on patches,
 // select_aso_options), "preset=cad", "preset=smooth", or "name=v name=v" on top of the method's defaults; "name*=f" multiplies a real parameter of the
-// setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice).
+// setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice); "name?*=f" does so
+// only if the method run has the parameter.
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -62,7 +63,11 @@ int main(int argc, char** argv) {
         if (kv.substr(0, eq) == "preset") {
           o = method_defaults(method, kv.substr(eq + 1));
         } else if (eq > 0 && kv[eq - 1] == '*') {  // name*=f: scales the value chosen so far
-          const std::string name = kv.substr(0, eq - 1);
+          // name?*=f: the same, skipped when the method run has no such parameter (a neighbour
+          // of the auto choice whatever method auto picked: "alpha?*=f radius?*=f").
+          const bool optional = eq > 1 && kv[eq - 2] == '?';
+          const std::string name = kv.substr(0, eq - (optional ? 2 : 1));
+          if (optional && !find_parameter(method_info(method_name(o)), name)) continue;
           const double v = std::get<double>(get_parameter(o, name));
           set_parameter(o, name, v * std::stod(kv.substr(eq + 1)));
         } else {

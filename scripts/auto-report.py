@@ -187,17 +187,16 @@ def main():
     if spread:
         w("## How the result changes around the auto choice")
         w("")
-        w("Measured at ecb4120, before the method level (not rerun: on the inputs where auto "
-          "now picks RHM these are the neighbours of the ASO choice it replaced). "
-          "The auto choice (alpha, sigma) and its 8 neighbours, alpha and sigma each x 0.8, 1 or "
-          "1.25 (`auto_eval --setting \"auto alpha*=FA sigma*=FS\"`); MSAE x 1e-3 rad^2. worst / "
+        w("The auto choice and its 8 neighbours: ASO's alpha and sigma, or RHM's radius and "
+          "sigma-s where auto picked RHM, each x 0.8, 1 or 1.25 (`auto_eval --setting \"auto "
+          "alpha?*=FA radius?*=FA sigma?*=FS sigma-s?*=FS\"`); MSAE x 1e-3 rad^2. worst / "
           "auto: the largest neighbour over the auto result (1.00 = flat); flipped: faces whose "
           "normal is more than 90 degrees from the ground truth, at auto and the most among the "
           "neighbours.")
         w("")
-        w("| input | auto alpha, sigma | auto | best neighbour | worst neighbour | worst / auto | "
+        w("| input | method | auto choice | auto | best neighbour | worst neighbour | worst / auto | "
           "flipped auto / max |")
-        w("|---|---|---|---|---|---|---|")
+        w("|---|---|---|---|---|---|---|---|")
         g = defaultdict(dict)
         for r in spread:
             g[key(r)][r["setting"]] = r
@@ -211,8 +210,7 @@ def main():
             ma = float(a["msae"])
             ms = [float(r["msae"]) for r in nbs]
             ratios.append(max(ms) / ma)
-            kv = dict(t.split("=") for t in a["chosen"].split())
-            w(f"| {label(k)} | {float(kv['alpha']):.3g}, {float(kv['sigma']):.3g} | {f3(ma)} | "
+            w(f"| {label(k)} | {a['method']} | {a['chosen']} | {f3(ma)} | "
               f"{f3(min(ms))} | {f3(max(ms))} | {max(ms) / ma:.2f} | {a['flipped']} / "
               f"{max(int(r['flipped']) for r in nbs)} |")
         w("")
