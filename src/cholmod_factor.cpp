@@ -2,6 +2,7 @@
 
 #include <cholmod.h>
 
+#include <cmath>
 #include <new>
 #include <stdexcept>
 
@@ -75,12 +76,22 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!state_->numeric) throw std::bad_alloc();
   cholmod_factorize(&S, state_->numeric, &c);
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
-  if (c.status != CHOLMOD_OK || state_->numeric->minor < state_->numeric->n)
+  // As Eigen's wrapper: a warning status (a tiny pivot) is not a failure, a pivot that stopped
+  // the factorisation is.
+  if (state_->numeric->minor < state_->numeric->n)
     throw InvalidMeshError(who_ + ": the system could not be factorised");
   if (state_->numeric->is_super &&
       !cholmod_change_factor(CHOLMOD_REAL, /*to_ll=*/0, /*to_super=*/0, /*to_packed=*/1,
                              /*to_monotonic=*/1, state_->numeric, &c))
     throw std::bad_alloc();
+  // CHOLMOD's LDL^T accepts indefinite and singular matrices (D may be negative or 0); every
+  // system here must be positive definite, so D is checked (each column starts at its diagonal).
+  const cholmod_factor* L = state_->numeric;
+  const int* p = static_cast<const int*>(L->p);
+  const double* x = static_cast<const double*>(L->x);
+  for (size_t j = 0; j < L->n; ++j)
+    if (!(x[p[j]] > 0) || !std::isfinite(x[p[j]]))
+      throw InvalidMeshError(who_ + ": the system is not positive definite");
 }
 
 Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {

@@ -8,8 +8,12 @@
 
 #include <Eigen/SparseCholesky>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "meshdenoise/errors.h"
+
+#include "../src/cholmod_factor.h"
 #include "../src/incomplete_cholesky.h"
 #include "../src/spd_solver.h"
 
@@ -146,4 +150,38 @@ TEST(IncompleteCholesky, ConjugateGradientsAgreeWithCholeskyAndAcrossThreads) {
       EXPECT_TRUE(x == one.col(c)) << side << " column " << c;  // bitwise
     }
   }
+}
+
+// The factor behind SpdSolver's Cholesky path: exact on a small SPD matrix, refactorised with new
+// values on the same pattern, and a matrix that is not positive definite is an error naming
+// the system.
+TEST(CholmodFactor, SolvesRefactorsAndRejectsMatricesNotPositiveDefinite) {
+  Eigen::SparseMatrix<double> A(3, 3);
+  const std::vector<Eigen::Triplet<double>> t{{0, 0, 4}, {0, 1, 1}, {1, 0, 1}, {1, 1, 3},
+                                              {1, 2, 1}, {2, 1, 1}, {2, 2, 2}};
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::Matrix3d dense = Eigen::Matrix3d(A);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Identity(3, 3);
+  CholmodFactor f("test system");
+  f.factorize(A);
+  EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
+  Eigen::SparseMatrix<double> A2 = 2.0 * A;
+  f.factorize(A2);
+  EXPECT_LT((2.0 * dense * f.solve(B) - B).norm(), 1e-14);
+  // Same pattern: indefinite (a negative pivot), then singular (a zero pivot); CHOLMOD's LDL^T
+  // would take both.
+  Eigen::SparseMatrix<double> indefinite = A, singular = A;
+  indefinite.coeffRef(2, 2) = -5;
+  singular.coeffRef(0, 0) = singular.coeffRef(0, 1) = singular.coeffRef(1, 0) = 1;
+  singular.coeffRef(1, 1) = 1;
+  for (const Eigen::SparseMatrix<double>& bad : {indefinite, singular}) {
+    try {
+      f.factorize(bad);
+      ADD_FAILURE() << "a matrix that is not positive definite was factorised";
+    } catch (const InvalidMeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("test system"), std::string::npos) << e.what();
+    }
+  }
+  f.factorize(A);  // and back
+  EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
 }
