@@ -101,7 +101,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale
   // one moves the ALM's stopping point (docs/results/performance.md).
-  detail::SpdSolver solver({o.solver, AsoOptions::kCgFloor, 2000, "ASO N-step", o.cg_preconditioner, 1});
+  detail::SpdSolver solver({o.solver, AsoOptions::kCgFloor, 2000, "ASO N-step", o.cg_preconditioner});
 
   // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.

@@ -43,12 +43,9 @@ struct SpdSolverOptions {
   double cg_tolerance = 1e-6;  ///< per column: |b - A x| <= tolerance |b|
   int cg_max_iterations = 2000;
   const char* who = "linear solve";  ///< names the system in errors
-  /// Incomplete Cholesky needs A as Eigen::SparseMatrix<double, RowMajor, int>; Automatic
-  /// chooses it from kIcholRows rows on.
+  /// Incomplete Cholesky (refactorised on every solve) needs A as Eigen::SparseMatrix<double,
+  /// RowMajor, int>; Automatic chooses it from kIncompleteCholeskyRows rows on.
   CgPreconditioner preconditioner = CgPreconditioner::Jacobi;
-  /// Incomplete Cholesky: refactorised on every this-many-th CG solve (1: every solve); the
-  /// factor of a slightly older A is still a good preconditioner, and CG stays exact with it.
-  int refactor_interval = 1;
 };
 
 struct SpdSolveReport {
@@ -94,10 +91,6 @@ class SpdSolver {
  private:
   static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
   static constexpr Eigen::Index kRowParallelRows = 150000;  // see solve_cg
-  // CgPreconditioner::Automatic: incomplete Cholesky from here on. On ASO's N-step (one thread)
-  // it took the CG from 0.33 to 0.36 s at 70K rows, from 5.3-6.4 to 3.3-4.6 s at 278K, from
-  // 32-37 to 18-21 s at 1.1M (docs/results/performance.md).
-  static constexpr Eigen::Index kIcholRows = 150000;
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B
@@ -116,12 +109,11 @@ class SpdSolver {
     constexpr bool ichol_type = std::is_same_v<Mat, IncompleteCholesky::Matrix>;
     const bool ichol = options_.preconditioner == CgPreconditioner::IncompleteCholesky ||
                        (ichol_type && options_.preconditioner == CgPreconditioner::Automatic &&
-                        n >= kIcholRows);
+                        n >= kIncompleteCholeskyRows);
     if (ichol) {
       if constexpr (ichol_type) {
         if (!ichol_.analysed()) ichol_.analyse(A);
-        if (solves_ % std::max(1, options_.refactor_interval) == 0) ichol_.factorise(A);
-        ++solves_;
+        ichol_.factorise(A);
       } else {
         throw std::logic_error("SpdSolver: incomplete Cholesky needs a row-major int matrix");
       }
@@ -399,7 +391,6 @@ class SpdSolver {
   std::vector<Group> groups_;  // CG work arrays, kept across solves
   Eigen::VectorXd inv_diag_;
   IncompleteCholesky ichol_;
-  long solves_ = 0;  // CG solves with incomplete Cholesky, for refactor_interval
   Eigen::SparseMatrix<double> colmajor_;
   CholmodFactor factor_;
 };

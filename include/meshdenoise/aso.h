@@ -57,12 +57,17 @@ struct AsoOptions {
 
 inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
   static const std::vector<Parameter<AsoOptions>> table = [] {
-    // Built from the constants, so the range is written once.
+    // Built from the constants, so the numbers are written once.
     static const std::string cg_doc =
         "c: each CG solve of the normal step stops at relative residual c x the RMS change of "
         "the normals in the previous iteration, within [" + format_number(kCgFloor) + ", " +
         format_number(kCgCeiling) + "] (" + format_number(kCgFloor) + " for the first); 0 solves "
         "every step to " + format_number(kCgFloor) + "; only with solver cg";
+    static const std::string preconditioner_doc =
+        "preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer "
+        "iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier "
+        "versions), or auto: ichol from " + format_number(kIncompleteCholeskyRows) +
+        " faces on, jacobi below; only with solver cg";
     using O = AsoOptions;
     std::vector<Parameter<O>> t{
         parameter(&O::alpha, {.name = "alpha", .symbol = "α",
@@ -94,12 +99,7 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                           "ablations"}),
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
         parameter(&O::cg_tolerance, {.name = "cg-tolerance", .doc = cg_doc, .range = closed(0, 1)}),
-        parameter(&O::cg_preconditioner,
-                  {.name = "cg-preconditioner",
-                   .doc = "preconditioner of the normal step's CG: ichol (incomplete Cholesky: "
-                          "about 4x fewer iterations, each about twice the memory traffic), jacobi "
-                          "(the diagonal, as earlier versions), or auto: ichol from 150K faces on, "
-                          "jacobi below; only with solver cg"}),
+        parameter(&O::cg_preconditioner, {.name = "cg-preconditioner", .doc = preconditioner_doc}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
     return t;

@@ -156,7 +156,7 @@ def denoise(
       cg_tolerance : float, default 0.01, range [0, 1]
           c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       cg_preconditioner : str, default 'auto', one of 'auto', 'ichol', 'jacobi'
-          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150K faces on, jacobi below; only with solver cg.
+          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150000 faces on, jacobi below; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
@@ -497,7 +497,7 @@ def filter_normals(
       cg_tolerance : float, default 0.01, range [0, 1]
           c: each CG solve of the normal step stops at relative residual c x the RMS change of the normals in the previous iteration, within [1e-6, 0.001] (1e-6 for the first); 0 solves every step to 1e-6; only with solver cg.
       cg_preconditioner : str, default 'auto', one of 'auto', 'ichol', 'jacobi'
-          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150K faces on, jacobi below; only with solver cg.
+          preconditioner of the normal step's CG: ichol (incomplete Cholesky: about 4x fewer iterations, each about twice the memory traffic), jacobi (the diagonal, as earlier versions), or auto: ichol from 150000 faces on, jacobi below; only with solver cg.
       vertex_update : str, default 'zhang', one of 'zhang', 'sun'
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
