@@ -15,7 +15,10 @@ pkgs=(build-essential cmake ninja-build pkg-config libeigen3-dev libcgal-dev lib
       libtbb-dev libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
       # the Python module (python/) and its tests; meshio and Open3D are optional at run time
       python3-dev pybind11-dev python3-pybind11 python3-pytest python3-meshio python3-open3d
-      python3-matplotlib python3-distributed)
+      python3-matplotlib python3-distributed
+      # BLAS under CHOLMOD's supernodal factor (vertex systems from 200K rows): OpenBLAS's serial
+      # build, 2.4x the reference BLAS at 556K rows; its threaded builds spin on shared cores
+      libopenblas0-serial)
 if ((with_peers)); then pkgs+=(python3-vtk9 meshlab xvfb xauth); fi
 missing=()
 for p in "${pkgs[@]}"; do

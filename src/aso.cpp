@@ -143,8 +143,10 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
       double s = 0;
       const int ti = static_cast<int>(t);
+      Eigen::RowVector3d DN_rows[3];  // a face has at most 3 rows (second order, Laplace)
+      system.apply_face(ti, N, DN_rows);
       for (int i = system.row_begin(ti); i < system.row_begin(ti + 1); ++i) {
-        const Eigen::RowVector3d DN = system.apply_row(i, ti, N);
+        const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
         const Eigen::RowVector3d W = DN - lambda.row(i) / r;
         const double len = W.norm();
         const Eigen::RowVector3d P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)

@@ -63,6 +63,21 @@ class NormalSystem {
     }
     return s;
   }
+  /// (D u)|r for every row r of face t, into out[r - row_begin(t)]: apply_row's sums, bit for
+  /// bit, with each side's term computed once (second order: a side's term is in two rows).
+  void apply_face(int t, const Block3& u, Eigen::RowVector3d* out) const {
+    if (!second_order_) {
+      for (int r = row_begin(t); r < row_begin(t + 1); ++r) out[r - row_begin(t)] = apply_row(r, t, u);
+      return;
+    }
+    const Eigen::RowVector3d ut = u.row(t);
+    Eigen::RowVector3d d[3];
+    for (int j = 0; j < 3; ++j) d[j] = side_weight_(t, j) * (u.row(neighbor_(t, j)) - ut);
+    // Row 3t+k has sides k+1, k+2 in increasing order (the constructor's row_sides_).
+    out[0] = d[1] + d[2];
+    out[1] = d[0] + d[2];
+    out[2] = d[0] + d[1];
+  }
   /// D u for every row (#M x 3).
   void apply(const Block3& u, Block3& out) const;
 
