@@ -138,8 +138,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), AsoOptions::kCgFloor,
                                            AsoOptions::kCgCeiling));
 
-    // P-step: shrinkage of W = D N - lambda / r with threshold 1/r; then the multiplier, and Y
-    // for the next N-step. Rows of face t are contiguous.
+    // P-step: the proximal map of the norm at W = D N - lambda / r (L1: shrinkage with threshold
+    // 1/r; quadratic: W r / (r + 1)); then the multiplier, and Y for the next N-step. Rows of
+    // face t are contiguous.
+    const bool quadratic = o.norm == RegularizerNorm::Quadratic;
+    const double quadratic_scale = r / (r + 1.0);
     const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
       double s = 0;
       const int ti = static_cast<int>(t);
@@ -149,8 +152,9 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
         const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
         const Eigen::RowVector3d W = DN - lambda.row(i) / r;
         const double len = W.norm();
-        const Eigen::RowVector3d P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                                                   : Eigen::RowVector3d::Zero();
+        const Eigen::RowVector3d P = quadratic       ? Eigen::RowVector3d(quadratic_scale * W)
+                                     : len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                                                     : Eigen::RowVector3d::Zero();
         const Eigen::RowVector3d gap = P - DN;
         lambda.row(i) += r * gap;
         s += m(i) * gap.squaredNorm();

@@ -1,6 +1,7 @@
 // ASO end to end through denoise(): fixed points, invariances, solver agreement, data bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <string>
@@ -147,6 +148,33 @@ TEST(Aso, AblationOperatorsRunAndDenoise) {
     const DenoiseResult r = denoise(m, o);
     EXPECT_LT(normal_error(r.V, clean.V, clean.F).msae, before / 5);
   }
+}
+
+TEST(Aso, QuadraticNormKeepsAPlane) {
+  // D N = 0 for equal normals, so P = 0, lambda = 0 and the N-step returns the input.
+  TriMesh m = plane_grid(12, 3.0);
+  AsoOptions o = AsoOptions::preset("smooth");
+  o.norm = RegularizerNorm::Quadratic;
+  const DenoiseResult r = denoise(m, o);
+  EXPECT_LT(max_row_distance(r.V, m.V), 1e-9);
+}
+
+TEST(Aso, QuadraticNormSmoothsASphere) {
+  // A low-pass of the normals: a few ALM iterations, and on a coarse sphere closer than either
+  // preset. Measured (icosphere(3), seed 5, level 0.3): input 281e-3 rad^2, cad 8.67e-3, smooth
+  // 19.9e-3, quadratic alpha 0.5 4.36e-3 in 4 iterations.
+  const TriMesh clean = icosphere(3);
+  const TriMesh noisy = with_noise(clean, 5, 0.3);
+  auto msae = [&](const DenoiseResult& r) { return normal_error(r.V, clean.V, clean.F).msae; };
+  const double cad = msae(denoise(noisy, AsoOptions::preset("cad")));
+  const double smooth = msae(denoise(noisy, AsoOptions::preset("smooth")));
+  AsoOptions o = AsoOptions::preset("smooth");
+  o.norm = RegularizerNorm::Quadratic;
+  o.alpha = 0.5;
+  const DenoiseResult r = denoise(noisy, o);
+  EXPECT_LT(msae(r), 0.7 * std::min(cad, smooth)) << cad << " " << smooth << " " << msae(r);
+  EXPECT_LE(r.iterations, 8);
+  EXPECT_LT(r.residual, 0.05) << r.residual;
 }
 
 TEST(Aso, ProgressReportsEveryIteration) {

@@ -8,6 +8,7 @@
 // alpha_paper = alpha * diagonal / mean_edge_length; see alpha_bbox_equivalent().
 #pragma once
 
+#include <array>
 #include <string_view>
 #include <vector>
 
@@ -21,6 +22,21 @@
 #include "meshdenoise/vertex_update.h"
 
 namespace meshdenoise {
+
+/// The norm of ASO's regularisation term.
+enum class RegularizerNorm {
+  /// sum_l len(l) |D(N)_l|, model (3) of the paper: piecewise-smooth normals with sharp creases.
+  L1,
+  /// sum_l len(l) |D(N)_l|^2 / 2 (an extension): a low-pass of the normal field, which keeps no
+  /// crease but does not flatten curved regions into facets as the L1 term does on organic
+  /// shapes; its alpha is a quarter or less of the L1 model's for the same smoothing.
+  Quadratic,
+};
+
+template <>
+struct EnumNames<RegularizerNorm> {
+  static constexpr std::array<std::string_view, 2> names{"l1", "quadratic"};
+};
 
 struct AsoOptions {
   static constexpr std::string_view method = "aso";
@@ -36,6 +52,7 @@ struct AsoOptions {
   bool fixed_weights = false;
   bool isotropic = false;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
+  RegularizerNorm norm = RegularizerNorm::L1;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
   CgPreconditioner cg_preconditioner = CgPreconditioner::Automatic;
@@ -97,6 +114,11 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                   {.name = "operator",
                    .doc = "regulariser: ASO's second-order operator, or the section 4.3 "
                           "ablations"}),
+        parameter(&O::norm,
+                  {.name = "norm",
+                   .doc = "norm of the regularisation term: l1 (the paper's model 3, keeps sharp "
+                          "features) or quadratic (an extension for smooth organic shapes: a "
+                          "low-pass of the normals without the L1 term's facets; alpha 0.5-2)"}),
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
         parameter(&O::cg_tolerance, {.name = "cg-tolerance", .doc = cg_doc, .range = closed(0, 1)}),
         parameter(&O::cg_preconditioner, {.name = "cg-preconditioner", .doc = preconditioner_doc}),

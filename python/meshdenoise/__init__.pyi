@@ -104,6 +104,7 @@ def denoise(
     fixed_weights: Optional[bool] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
+    norm: Optional[Literal['l1', 'quadratic']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
@@ -151,6 +152,8 @@ def denoise(
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
+      norm : str, default 'l1', one of 'l1', 'quadratic'
+          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2).
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
@@ -459,6 +462,7 @@ def filter_normals(
     fixed_weights: Optional[bool] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
+    norm: Optional[Literal['l1', 'quadratic']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
@@ -492,6 +496,8 @@ def filter_normals(
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
+      norm : str, default 'l1', one of 'l1', 'quadratic'
+          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2).
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
