@@ -36,6 +36,36 @@ double blocked_sum(Eigen::Index n, Fn&& f) {
   return sum;
 }
 
+// G (#F x 3): per face t, the unit direction of sum over the faces s sharing a vertex with t of
+// area(s) N(s), counted once per shared vertex (so t three times, its edge neighbours twice);
+// N(t) where that sum vanishes. Tiny faces (slivers), whose own normals the noise turns
+// anywhere, count for little. Gathered per vertex, then per face: the same bits on any number of
+// threads.
+void ring_mean_normals(const FacesRef& F, const Topology& topo, const Eigen::VectorXd& area,
+                       const Block3& N, Block3& vertex_sum, Block3& G) {
+  const Eigen::Index nv = static_cast<Eigen::Index>(topo.vertex_face_offsets.size()) - 1;
+  vertex_sum.resize(nv, 3);
+  G.resize(F.rows(), 3);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
+    const int begin = topo.vertex_face_offsets[static_cast<size_t>(v)];
+    for (int i = begin; i < topo.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
+      const int f = topo.vertex_faces[static_cast<size_t>(i)];
+      if (i > begin && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) continue;  // per corner
+      s += area(f) * N.row(f);
+    }
+    vertex_sum.row(v) = s;
+  }
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::RowVector3d g =
+        vertex_sum.row(F(t, 0)) + vertex_sum.row(F(t, 1)) + vertex_sum.row(F(t, 2));
+    const double len = g.norm();
+    G.row(t) = len > 1e-300 ? Eigen::RowVector3d(g / len) : Eigen::RowVector3d(N.row(t));
+  }
+}
+
 }  // namespace
 
 void AsoOptions::validate() const { check_parameters(*this, method); }
@@ -96,7 +126,14 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const double area_sum = std::max(area.sum(), 1e-300);
   const Eigen::VectorXd& m = system.measure();
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
-  system.set_weights(Nin, sigma);
+  // Weights from the normals themselves (the paper), or from their vertex-ring means.
+  Block3 ring_sum, guide;
+  auto set_weights = [&](const Block3& normals) {
+    if (!o.guided_weights || o.isotropic) return system.set_weights(normals, sigma);
+    ring_mean_normals(F, topo, area, normals, ring_sum, guide);
+    system.set_weights(guide, sigma);
+  };
+  set_weights(Nin);
   // Inexact N-steps: solve to a residual proportional to how far the normals still move
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale
@@ -158,7 +195,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     });
     profile.add_seconds("shrinkage", clock.lap());
     if (!o.fixed_weights && !o.isotropic) {
-      system.set_weights(N, sigma);
+      set_weights(N);
       profile.add_seconds("weights", clock.lap());
     }
 

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <string>
 
@@ -135,6 +137,47 @@ TEST(Aso, FixedWeightsDifferFromDynamic) {
   const double fixed_err = normal_error(denoise(m, o).V, clean.V, clean.F).msae;
   EXPECT_NE(dynamic_err, fixed_err);
   EXPECT_LT(dynamic_err, fixed_err);  // the paper's Fig. 2 claim, on a noisy cube
+}
+
+// A plane whose centre vertex is pushed one edge length sideways: two faces fold over (normal -z).
+// The paper's weights exp(-|n1-n2|^2/2 sigma^2) are about 0.02 across the fold at sigma 0.7, so
+// the filtered normals stay folded; with guided weights (vertex-ring means) the folded faces are
+// coupled to their neighbours and every filtered normal comes back within 90 degrees of +z.
+TEST(Aso, GuidedWeightsUnfoldAFlippedFace) {
+  const TriMesh clean = plane_grid(8);
+  TriMesh m = clean;
+  const double l = mean_edge_length(m.V, m.F);
+  Eigen::Index centre = 0;
+  (m.V.rowwise() - m.V.colwise().mean()).rowwise().norm().minCoeff(&centre);
+  m.V(centre, 0) += l;
+  m.V(centre, 2) += 0.05 * l;
+  const Eigen::RowVector3d up(0, 0, 1);
+  auto folded = [&](const Vectors& N) { return ((N * up.transpose()).array() < 0).count(); };
+  ASSERT_GE(folded(face_normals(m.V, m.F)), 1);  // the input has a flipped face
+  const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+  AsoOptions o = AsoOptions::preset("cad");
+  const NormalFilterResult paper = aso_filter_normals(m.V, m.F, topo, o);
+  EXPECT_GE(folded(paper.normals), 1);  // the paper's weights leave it flipped
+  o.guided_weights = true;
+  const NormalFilterResult guided = aso_filter_normals(m.V, m.F, topo, o);
+  EXPECT_EQ(folded(guided.normals), 0);
+  EXPECT_GT((guided.normals * up.transpose()).minCoeff(), std::cos(5.0 * std::numbers::pi / 180));
+}
+
+TEST(Aso, GuidedWeightsOffIsThePaperPath) {
+  const TriMesh m = noisy_cube();
+  AsoOptions o = AsoOptions::preset("cad");
+  EXPECT_FALSE(o.guided_weights);  // the paper's weights are the default
+  const DenoiseResult a = denoise(m, o);
+  o.guided_weights = true;
+  const DenoiseResult b = denoise(m, o);
+  EXPECT_GT(max_row_distance(a.V, b.V), 0.0);
+  // Without anisotropic weights there is nothing to guide: the same bits either way.
+  o.isotropic = true;
+  const DenoiseResult c = denoise(m, o);
+  o.guided_weights = false;
+  const DenoiseResult d = denoise(m, o);
+  EXPECT_EQ(max_row_distance(c.V, d.V), 0.0);
 }
 
 TEST(Aso, AblationOperatorsRunAndDenoise) {

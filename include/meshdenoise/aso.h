@@ -35,6 +35,7 @@ struct AsoOptions {
   double tolerance = 1e-5;
   bool fixed_weights = false;
   bool isotropic = false;
+  bool guided_weights = false;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
@@ -90,6 +91,12 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                   {.name = "fixed-weights",
                    .doc = "weights from the input normals only, no dynamic re-weighting (the "
                           "paper's Fig. 2 ablation)"}),
+        parameter(&O::guided_weights,
+                  {.name = "guided-weights",
+                   .doc = "edge weights from each face's vertex-ring mean normal (area-weighted "
+                          "over the faces sharing a vertex with it) instead of its own normal: an "
+                          "extension against kept noise and flipped faces at high noise; rounds "
+                          "sharp edges at low noise (docs/methods/aso.md)"}),
         parameter(&O::isotropic, {.name = "isotropic",
                                   .doc = "unweighted operator (w = 1 everywhere) instead of the "
                                          "anisotropic one"}),

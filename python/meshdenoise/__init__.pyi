@@ -102,6 +102,7 @@ def denoise(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
+    guided_weights: Optional[bool] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
@@ -147,6 +148,8 @@ def denoise(
           (ε) stop when the area-weighted mean squared normal change is below this.
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
+      guided_weights : bool, default False
+          edge weights from each face's vertex-ring mean normal (area-weighted over the faces sharing a vertex with it) instead of its own normal: an extension against kept noise and flipped faces at high noise; rounds sharp edges at low noise (docs/methods/aso.md).
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
@@ -457,6 +460,7 @@ def filter_normals(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
+    guided_weights: Optional[bool] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
@@ -488,6 +492,8 @@ def filter_normals(
           (ε) stop when the area-weighted mean squared normal change is below this.
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
+      guided_weights : bool, default False
+          edge weights from each face's vertex-ring mean normal (area-weighted over the faces sharing a vertex with it) instead of its own normal: an extension against kept noise and flipped faces at high noise; rounds sharp edges at low noise (docs/methods/aso.md).
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
