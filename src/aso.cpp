@@ -36,33 +36,49 @@ double blocked_sum(Eigen::Index n, Fn&& f) {
   return sum;
 }
 
-// G (#F x 3): per face t, the unit direction of sum over the faces s sharing a vertex with t of
-// area(s) N(s), counted once per shared vertex (so t three times, its edge neighbours twice);
-// N(t) where that sum vanishes. Tiny faces (slivers), whose own normals the noise turns
-// anywhere, count for little. Gathered per vertex, then per face: the same bits on any number of
-// threads.
-void ring_mean_normals(const FacesRef& F, const Topology& topo, const Eigen::VectorXd& area,
-                       const Block3& N, Block3& vertex_sum, Block3& G) {
+// Guide normals G (#F x 3) from unit normals N: per face t, m_t = the unit direction of the sum
+// over the faces s sharing a vertex with t of area(s) N(s), counted once per shared vertex (t
+// three times, its edge neighbours twice); then G(t) = the same sum with each term also weighted
+// by exp(-|m_t - N(s)|^2 / 2h^2), normalised. Slivers, whose own normals the noise turns anywhere,
+// weigh little; the kernel keeps the faces across a sharp edge out of the mean of the faces next
+// to it. A vanishing sum keeps the previous value. Gathered per vertex or per face, never
+// scattered: the same bits on any number of threads.
+void guide_normals(const FacesRef& F, const Topology& topo, const Eigen::VectorXd& area,
+                   const Block3& N, double h, Block3& vertex_sum, Block3& G) {
   const Eigen::Index nv = static_cast<Eigen::Index>(topo.vertex_face_offsets.size()) - 1;
+  const Eigen::Index nf = F.rows();
+  // Calls f(s) for every face s at vertex v, once per face.
+  auto for_faces_at = [&](int v, auto&& f) {
+    const int begin = topo.vertex_face_offsets[static_cast<size_t>(v)];
+    for (int i = begin; i < topo.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
+      const int s = topo.vertex_faces[static_cast<size_t>(i)];
+      if (i > begin && topo.vertex_faces[static_cast<size_t>(i) - 1] == s) continue;  // per corner
+      f(s);
+    }
+  };
+  auto unit_or = [](const Eigen::RowVector3d& g, const Eigen::RowVector3d& fallback) {
+    const double len = g.norm();
+    return len > 1e-300 ? Eigen::RowVector3d(g / len) : fallback;
+  };
   vertex_sum.resize(nv, 3);
-  G.resize(F.rows(), 3);
+  G.resize(nf, 3);
 #pragma omp parallel for schedule(static)
   for (Eigen::Index v = 0; v < nv; ++v) {
     Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
-    const int begin = topo.vertex_face_offsets[static_cast<size_t>(v)];
-    for (int i = begin; i < topo.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
-      const int f = topo.vertex_faces[static_cast<size_t>(i)];
-      if (i > begin && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) continue;  // per corner
-      s += area(f) * N.row(f);
-    }
+    for_faces_at(static_cast<int>(v), [&](int f) { s += area(f) * N.row(f); });
     vertex_sum.row(v) = s;
   }
+  const double inv = 1.0 / (2.0 * h * h);
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const Eigen::RowVector3d g =
-        vertex_sum.row(F(t, 0)) + vertex_sum.row(F(t, 1)) + vertex_sum.row(F(t, 2));
-    const double len = g.norm();
-    G.row(t) = len > 1e-300 ? Eigen::RowVector3d(g / len) : Eigen::RowVector3d(N.row(t));
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    const Eigen::RowVector3d mean = unit_or(
+        vertex_sum.row(F(t, 0)) + vertex_sum.row(F(t, 1)) + vertex_sum.row(F(t, 2)), N.row(t));
+    Eigen::RowVector3d g = Eigen::RowVector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      for_faces_at(F(t, k), [&](int f) {
+        g += area(f) * std::exp(-(mean - N.row(f)).squaredNorm() * inv) * N.row(f);
+      });
+    G.row(t) = unit_or(g, mean);
   }
 }
 
@@ -126,11 +142,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const double area_sum = std::max(area.sum(), 1e-300);
   const Eigen::VectorXd& m = system.measure();
   const double sigma = !o.isotropic ? o.sigma : std::numeric_limits<double>::infinity();
-  // Weights from the normals themselves (the paper), or from their vertex-ring means.
+  // Weights from the normals themselves (the paper), or from their guide normals.
   Block3 ring_sum, guide;
   auto set_weights = [&](const Block3& normals) {
     if (!o.guided_weights || o.isotropic) return system.set_weights(normals, sigma);
-    ring_mean_normals(F, topo, area, normals, ring_sum, guide);
+    guide_normals(F, topo, area, normals, o.guide_sigma, ring_sum, guide);
     system.set_weights(guide, sigma);
   };
   set_weights(Nin);

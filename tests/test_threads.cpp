@@ -1,5 +1,5 @@
-// Thread-count independence: ASO's N-step with the incomplete Cholesky CG (factorisation and
-// sweeps over 8 parts above 32768 faces), the parallel loops of RHM (neighbourhood growth and its
+// Thread-count independence: ASO's guide normals (--guided-weights) and its N-step with the
+// incomplete Cholesky CG (factorisation and sweeps over 8 parts above 32768 faces), the parallel loops of RHM (neighbourhood growth and its
 // per-face cache, fairing), L0 (coefficients, threshold, gathered right-hand side and matrix values, CG)
 // and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two; so
 // does the auto trial, whose runs are spread over the threads.
@@ -113,6 +113,15 @@ TEST(Threads, AutoTrialSameScoresAndChoice) {
 
 // 81920 faces: the incomplete Cholesky of the N-step (chosen: auto would take Jacobi below 150K
 // faces) over 8 parts and its interface, with the CG's columns over the threads.
+TEST(Threads, AsoGuidedWeightsSameBits) {
+  AsoOptions o = AsoOptions::preset("cad");
+  o.guided_weights = true;
+  o.iterations = 6;
+  const auto [one, two] =
+      on_one_and_two([&] { return aso_filter_normals(mesh().V, mesh().F, topology(), o).normals; });
+  EXPECT_TRUE(one == two);
+}
+
 TEST(Threads, AsoIncompleteCholeskySameBits) {
   static const TriMesh m = test::with_noise(icosphere(6), 5, 0.3);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));

@@ -36,6 +36,7 @@ struct AsoOptions {
   bool fixed_weights = false;
   bool isotropic = false;
   bool guided_weights = false;
+  double guide_sigma = 0.3;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
@@ -93,10 +94,16 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                           "paper's Fig. 2 ablation)"}),
         parameter(&O::guided_weights,
                   {.name = "guided-weights",
-                   .doc = "edge weights from each face's vertex-ring mean normal (area-weighted "
-                          "over the faces sharing a vertex with it) instead of its own normal: an "
-                          "extension against kept noise and flipped faces at high noise; rounds "
-                          "sharp edges at low noise (docs/methods/aso.md)"}),
+                   .doc = "edge weights from a guide normal per face, a robust mean over the "
+                          "faces sharing a vertex with it, instead of its own normal: an extension "
+                          "against noise kept as features and flipped faces "
+                          "(docs/methods/aso.md)"}),
+        parameter(&O::guide_sigma,
+                  {.name = "guide-sigma", .symbol = "h",
+                   .doc = "width of the guide's kernel: the area-weighted vertex-ring mean m_t, "
+                          "then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the "
+                          "plain mean (more robust, rounder edges); only with guided-weights",
+                   .range = open_closed(0, 1e3)}),
         parameter(&O::isotropic, {.name = "isotropic",
                                   .doc = "unweighted operator (w = 1 everywhere) instead of the "
                                          "anisotropic one"}),

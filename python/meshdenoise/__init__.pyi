@@ -103,6 +103,7 @@ def denoise(
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
     guided_weights: Optional[bool] = None,
+    guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
@@ -149,7 +150,9 @@ def denoise(
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
-          edge weights from each face's vertex-ring mean normal (area-weighted over the faces sharing a vertex with it) instead of its own normal: an extension against kept noise and flipped faces at high noise; rounds sharp edges at low noise (docs/methods/aso.md).
+          edge weights from a guide normal per face, a robust mean over the faces sharing a vertex with it, instead of its own normal: an extension against noise kept as features and flipped faces (docs/methods/aso.md).
+      guide_sigma : float, default 0.3, range (0, 1000]
+          (h) width of the guide's kernel: the area-weighted vertex-ring mean m_t, then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the plain mean (more robust, rounder edges); only with guided-weights.
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
@@ -461,6 +464,7 @@ def filter_normals(
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
     guided_weights: Optional[bool] = None,
+    guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
@@ -493,7 +497,9 @@ def filter_normals(
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
-          edge weights from each face's vertex-ring mean normal (area-weighted over the faces sharing a vertex with it) instead of its own normal: an extension against kept noise and flipped faces at high noise; rounds sharp edges at low noise (docs/methods/aso.md).
+          edge weights from a guide normal per face, a robust mean over the faces sharing a vertex with it, instead of its own normal: an extension against noise kept as features and flipped faces (docs/methods/aso.md).
+      guide_sigma : float, default 0.3, range (0, 1000]
+          (h) width of the guide's kernel: the area-weighted vertex-ring mean m_t, then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the plain mean (more robust, rounder edges); only with guided-weights.
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
