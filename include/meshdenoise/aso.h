@@ -51,6 +51,8 @@ struct AsoOptions {
   double tolerance = 1e-5;
   bool fixed_weights = false;
   bool isotropic = false;
+  bool guided_weights = false;
+  double guide_sigma = 0.3;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   RegularizerNorm norm = RegularizerNorm::L1;
   LinearSolver solver = LinearSolver::ConjugateGradient;
@@ -107,6 +109,18 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                   {.name = "fixed-weights",
                    .doc = "weights from the input normals only, no dynamic re-weighting (the "
                           "paper's Fig. 2 ablation)"}),
+        parameter(&O::guided_weights,
+                  {.name = "guided-weights",
+                   .doc = "edge weights from a guide normal per face, a robust mean over the "
+                          "faces sharing a vertex with it, instead of its own normal: an extension "
+                          "against noise kept as features and flipped faces "
+                          "(docs/methods/aso.md)"}),
+        parameter(&O::guide_sigma,
+                  {.name = "guide-sigma", .symbol = "h",
+                   .doc = "width of the guide's kernel: the area-weighted vertex-ring mean m_t, "
+                          "then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the "
+                          "plain mean (more robust, rounder edges); only with guided-weights",
+                   .range = open_closed(0, 1e3)}),
         parameter(&O::isotropic, {.name = "isotropic",
                                   .doc = "unweighted operator (w = 1 everywhere) instead of the "
                                          "anisotropic one"}),

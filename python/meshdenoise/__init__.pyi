@@ -102,6 +102,8 @@ def denoise(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
+    guided_weights: Optional[bool] = None,
+    guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     norm: Optional[Literal['l1', 'quadratic']] = None,
@@ -148,6 +150,10 @@ def denoise(
           (ε) stop when the area-weighted mean squared normal change is below this.
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
+      guided_weights : bool, default False
+          edge weights from a guide normal per face, a robust mean over the faces sharing a vertex with it, instead of its own normal: an extension against noise kept as features and flipped faces (docs/methods/aso.md).
+      guide_sigma : float, default 0.3, range (0, 1000]
+          (h) width of the guide's kernel: the area-weighted vertex-ring mean m_t, then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the plain mean (more robust, rounder edges); only with guided-weights.
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
@@ -460,6 +466,8 @@ def filter_normals(
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
     fixed_weights: Optional[bool] = None,
+    guided_weights: Optional[bool] = None,
+    guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
     norm: Optional[Literal['l1', 'quadratic']] = None,
@@ -492,6 +500,10 @@ def filter_normals(
           (ε) stop when the area-weighted mean squared normal change is below this.
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
+      guided_weights : bool, default False
+          edge weights from a guide normal per face, a robust mean over the faces sharing a vertex with it, instead of its own normal: an extension against noise kept as features and flipped faces (docs/methods/aso.md).
+      guide_sigma : float, default 0.3, range (0, 1000]
+          (h) width of the guide's kernel: the area-weighted vertex-ring mean m_t, then the same mean weighted by exp(-|m_t-n_s|^2/2h^2); large h keeps the plain mean (more robust, rounder edges); only with guided-weights.
       isotropic : bool, default False
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
