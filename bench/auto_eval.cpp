@@ -17,6 +17,7 @@
 #include "meshdenoise/choose_options.h"
 #include "bench_support.h"
 #include "meshdenoise/denoise.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
@@ -43,10 +44,14 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("mesh,input,level,seed,faces,noise_level,feature_score,method,setting,chosen,msae,"
-              "flipped,seconds,msae_input\n");
+              "flipped,seconds,msae_input,fraction\n");
   for (const auto& spec : specs) {
     const bench_support::Input in = bench_support::load_input(data, spec);
-    const AutoChoice auto_choice = choose_options(in.noisy.V, in.noisy.F, method);
+    // The trial on patches only when a setting starts from it (the estimate always: it is printed).
+    bool needs_trial = false;
+    for (const auto& text : settings) needs_trial |= text.rfind("auto", 0) == 0;
+    const AutoChoice auto_choice = needs_trial ? choose_options(in.noisy.V, in.noisy.F, method)
+                                               : choose_options(estimate(in.noisy.V, in.noisy.F), method);
     const double msae_input = normal_error(in.noisy.V, in.clean.V, in.clean.F).msae;
     for (const auto& text : settings) {
       auto words = split(text, ' ');
@@ -89,11 +94,11 @@ int main(int argc, char** argv) {
         }
       const DenoiseResult r = denoise(in.noisy, o);
       const NormalError err = normal_error(r.V, in.clean.V, in.clean.F);
-      std::printf("%s,%s,%g,%d,%d,%.5f,%.5f,%s,%s,%s,%.6g,%d,%.3f,%.6g\n", in.mesh.c_str(),
+      std::printf("%s,%s,%g,%d,%d,%.5f,%.5f,%s,%s,%s,%.6g,%d,%.3f,%.6g,%g\n", in.mesh.c_str(),
                   in.kind.c_str(), in.level, in.seed, static_cast<int>(in.clean.F.rows()),
                   auto_choice.estimate.noise_level, auto_choice.estimate.feature_score,
                   ran.c_str(), text.c_str(), chosen.c_str(), err.msae, err.flipped, r.seconds,
-                  msae_input);
+                  msae_input, in.fraction);
       std::fflush(stdout);
     }
   }

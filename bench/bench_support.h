@@ -68,12 +68,13 @@ inline TriMesh load_corpus_mesh(const std::string& data, const std::string& name
 
 /// A held-out or corpus input of auto_eval and auto_select, from its spec:
 /// pair:NAME-LEVEL (DATA/pairs/NAME-LEVEL), noise:MESH:LEVEL:SEED (normal-direction noise on
-/// DATA/clean/MESH.*), corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as
-/// load_corpus_mesh) or subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first,
+/// DATA/clean/MESH.*), impulsive:MESH:LEVEL:FRACTION:SEED (the same on a random FRACTION of the
+/// vertices), corpus:MESH:LEVEL:normal|random:FRACTION:SEED (MESH as load_corpus_mesh) or subdiv:MESH:LEVEL:S:SEED (MESH midpoint-subdivided S times first,
 /// bench_scaling's recipe).
 struct Input {
   std::string mesh, kind;  // kind: the spec's first field
   double level = 0;
+  double fraction = 1;  // share of the vertices the noise moved (impulsive, corpus)
   int seed = 0;
   TriMesh clean, noisy;
 };
@@ -98,6 +99,10 @@ inline Input load_input(const std::string& data, const std::string& spec) {
   if (in.kind == "noise") {
     in.clean = read_clean(data, in.mesh);
     in.seed = std::stoi(p.at(3));
+  } else if (in.kind == "impulsive") {
+    in.clean = read_clean(data, in.mesh);
+    o.fraction = in.fraction = std::stod(p.at(3));
+    in.seed = std::stoi(p.at(4));
   } else if (in.kind == "subdiv") {
     in.clean = read_clean(data, in.mesh);
     for (int k = std::stoi(p.at(3)); k > 0; --k) in.clean = subdivide_midpoint(in.clean);
@@ -105,7 +110,7 @@ inline Input load_input(const std::string& data, const std::string& spec) {
   } else if (in.kind == "corpus") {
     in.clean = load_corpus_mesh(data, in.mesh);
     o.direction = p.at(3) == "random" ? NoiseDirection::Random : NoiseDirection::Normal;
-    o.fraction = std::stod(p.at(4));
+    o.fraction = in.fraction = std::stod(p.at(4));
     in.seed = std::stoi(p.at(5));
   } else {
     throw std::runtime_error("unknown input kind in '" + spec + "'");

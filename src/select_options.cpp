@@ -12,6 +12,7 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
+#include "select_margin.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -53,18 +54,26 @@ double residual_correlation(const TriMesh& P, const Vertices& D) {
 
 // RHM's candidates under SelectMethods::AsoAndRhm: sigma-s, the width of the Tukey weight on
 // normal differences, either grows with the estimated noise level (normal differences across
-// edges grow with it) or sits at 1.0; above 1.0 RHM collapses (kept noise turns into features).
-// The three cover RHM's grid optimum on 24 corpus inputs within 1.02x on average (1.22x at
-// worst); two noise-scaled ones tried there, within 1.07-1.18x (docs/results/auto/methods/).
+// edges grow with it) or is fixed. A little above the best sigma-s RHM collapses: the weight
+// starts to reach across features, which then erode over the 100 iterations (block at noise 0.4:
+// 6.7e-3 rad^2 at 1.0, 7.9e-3 at 1.1, 20e-3 at 1.2, 81e-3 at 1.3; no flipped faces). So each
+// contender is also run at kMarginStep x its sigma-s (its upper neighbour, a probe that is never
+// chosen, shared when it is another contender) and judged by the worse of the two
+// (detail::pick_with_margin); the fixed ones come in pairs a step apart, 0.8 and 1.0, so that a
+// point a step below the cliff is always on offer. The 1.0 ones are those of the corpus grid
+// (docs/results/auto/method-level/), the 0.8 ones their margin.
 struct RhmCandidate {
   const char* label;
   double sigma_s_per_level, sigma_s_lo, sigma_s_hi, radius;
 };
 constexpr RhmCandidate kRhmCandidates[] = {
     {"rhm", 1.75, 0.35, 1.0, 2.0},
+    {"rhm-mid", 0, 0.8, 0.8, 2.0},
     {"rhm-strong", 0, 1.0, 1.0, 2.0},
+    {"rhm-wide-mid", 0, 0.8, 0.8, 3.0},
     {"rhm-wide", 0, 1.0, 1.0, 3.0},
 };
+constexpr double kMarginStep = 1.25;  // the spread stage's step (scripts/auto-results.sh)
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 
 // Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
@@ -138,6 +147,23 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       x.sigma_s = std::clamp(r.sigma_s_per_level * e.noise_level, r.sigma_s_lo, r.sigma_s_hi);
       x.radius = r.radius;
       add(r.label, x);
+    }
+    // Each contender's upper neighbour: another contender when one is there, else a probe.
+    const size_t contenders = s.candidates.size();
+    for (size_t i = kAsoCandidates; i < contenders; ++i) {
+      RhmOptions up = std::get<RhmOptions>(s.candidates[i].options);
+      up.sigma_s = std::min(up.sigma_s * kMarginStep, 2.0);
+      for (size_t j = kAsoCandidates; j < s.candidates.size(); ++j) {
+        const RhmOptions& y = std::get<RhmOptions>(s.candidates[j].options);
+        if (y.radius == up.radius && std::abs(y.sigma_s - up.sigma_s) <= 1e-9 * up.sigma_s)
+          s.candidates[i].neighbour = static_cast<int>(j);
+      }
+      if (s.candidates[i].neighbour < 0) {
+        s.candidates[i].neighbour = static_cast<int>(s.candidates.size());
+        add("", up);
+        s.candidates.back().label = s.candidates[i].label + "-up";
+        s.candidates.back().probe = true;
+      }
     }
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
@@ -235,12 +261,21 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       c2.push_back(c.correlation);
     }
     const std::vector<double> score2 = ratio_scores(r2, c2, o.correlation_weight);
-    size_t best = 0;
+    // Indices into contenders: each one's neighbour, and which are probes.
+    std::vector<int> neighbour(contenders.size(), -1);
+    std::vector<char> probe(contenders.size(), 0);
+    for (size_t j = 0; j < contenders.size(); ++j) {
+      const SelectCandidate& c = s.candidates[contenders[j]];
+      probe[j] = c.probe;
+      if (c.neighbour >= 0)
+        neighbour[j] = static_cast<int>(c.neighbour - static_cast<int>(kAsoCandidates) + 1);
+    }
+    const std::vector<double> margin = detail::margin_scores(score2, neighbour);
     for (size_t j = 0; j < contenders.size(); ++j) {
       s.candidates[contenders[j]].method_score = score2[j];
-      if (score2[j] < score2[best]) best = j;
+      s.candidates[contenders[j]].margin_score = margin[j];
     }
-    s.chosen = static_cast<int>(contenders[best]);
+    s.chosen = static_cast<int>(contenders[detail::pick_with_margin(score2, neighbour, probe)]);
   }
   s.seconds = clock.seconds();
   return s;

@@ -65,7 +65,7 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                                       "ratio to its best)"}),
       parameter(&O::methods, {.name = "select-methods",
                               .doc = "candidates tried: aso (ASO's five parameter sets) or "
-                                     "aso-and-rhm (then ASO's winner against RHM at three "
+                                     "aso-and-rhm (then ASO's winner against RHM at five "
                                      "settings: auto may switch method)"}),
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
@@ -95,7 +95,9 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  std::string label;      ///< rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide
+  /// rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-mid, rhm-strong, rhm-wide-mid,
+  /// rhm-wide; probes: a contender's label + "-up"
+  std::string label;
   MethodOptions options;  ///< what it runs (ASO's options for the first five, RHM's after)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
@@ -108,6 +110,12 @@ struct SelectCandidate {
   /// and the score from them as `score` is from `renoise`; the smallest wins.
   std::vector<double> method_renoise;
   double method_score = 0;
+  /// Stage 2, RHM's candidates: the index of the one at 1.25 x this one's sigma-s and the same
+  /// radius (-1: none), and max(method_score, its method_score), what stage 2 compares (ASO's
+  /// winner: its method_score); a probe is only such a neighbour, scored but never chosen.
+  int neighbour = -1;
+  double margin_score = 0;
+  bool probe = false;
 };
 
 struct Selection {
@@ -132,11 +140,15 @@ struct Selection {
 /// removes or adds structure: lost features, staircasing). `e` is estimate(V, F).
 /// With options.methods AsoAndRhm (the default) and e.noise_level at least
 /// options.method_min_noise a second stage follows: the winner among ASO's
-/// five against RHM at three settings (sigma-s from e.noise_level), each scored the same way
-/// against all five ASO candidates' results; `chosen` may then be an RHM candidate.
+/// five against RHM at five settings (sigma-s from e.noise_level, 0.8 and 1 at radius 2 and 3),
+/// each scored the same way against all five ASO candidates' results, an RHM one by the worse
+/// of its score and that of its upper neighbour (sigma-s x 1.25, run as a probe when it is not
+/// a contender): a margin from RHM's collapse above the best sigma-s. `chosen` may then be an
+/// RHM candidate.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
-/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1).
+/// and with AsoAndRhm 7-8 RHM runs and 6 re-noised runs for each of them (the contenders and
+/// probes) and 4 for ASO's winner.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
