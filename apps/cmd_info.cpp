@@ -69,9 +69,11 @@ Command register_info(CLI::App& parent) {
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
           .add("bbox_diagonal", diagonal);
       if (est) {
-        j.add("noise_level", est->noise_level).add("feature_score", est->feature_score);
+        j.add("noise_level", est->noise_level).add("feature_score", est->feature_score)
+            .add("outlier_share", est->outlier_share).add("rms_level", est->rms_level);
       } else {
-        j.add_null("noise_level").add_null("feature_score");
+        j.add_null("noise_level").add_null("feature_score").add_null("outlier_share")
+            .add_null("rms_level");
       }
       JsonObject attrs;
       for (const AttributeInfo& at : attributes) {

@@ -2,7 +2,7 @@
 // auto parameters (choose_options), with fixed settings (presets, a tuning grid) on the shared
 // noisy pairs and on seeded noise added to clean meshes. None of these meshes is in the auto
 // corpus (bench/auto_corpus). One CSV line per (input, setting) on stdout.
-//   auto_eval DATA_DIR --inputs SPEC,... [--method aso] --setting "TEXT"...
+//   auto_eval DATA_DIR --inputs SPEC,... [--method aso] [--select NAME=VALUE]... --setting "TEXT"...
 // SPEC: as bench_support::load_input (pair:NAME-LEVEL, noise:MESH:LEVEL:SEED, ...).
 // TEXT: "auto", "auto name=v ...", "rule" (the fitted rule without the trial on patches,
 // select_aso_options), "preset=cad", "preset=smooth", or "name=v name=v" on top of the method's defaults; "name*=f" multiplies a real parameter of the
@@ -33,11 +33,25 @@ int main(int argc, char** argv) {
   const std::string data = argv[1];
   std::string method = "aso";
   std::vector<std::string> specs, settings;
+  SelectOptions select;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--inputs") specs = split(v, ',');
     else if (k == "--method") method = v;
     else if (k == "--setting") settings.push_back(v);
+    else if (k == "--select") {  // name=value of SelectOptions (the trial's knobs), e.g. select-rhm-margin=1.25
+      const auto eq = v.find('=');
+      bool found = false;
+      for (const auto& p : SelectOptions::parameters())
+        if (p.info.name == v.substr(0, eq)) {
+          p.set(select, parse_parameter_value(p.info, v.substr(eq + 1), "select"));
+          found = true;
+        }
+      if (!found) {
+        std::fprintf(stderr, "unknown select option %s\n", v.c_str());
+        return 2;
+      }
+    }
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -50,7 +64,7 @@ int main(int argc, char** argv) {
     // The trial on patches only when a setting starts from it (the estimate always: it is printed).
     bool needs_trial = false;
     for (const auto& text : settings) needs_trial |= text.rfind("auto", 0) == 0;
-    const AutoChoice auto_choice = needs_trial ? choose_options(in.noisy.V, in.noisy.F, method)
+    const AutoChoice auto_choice = needs_trial ? choose_options(in.noisy.V, in.noisy.F, method, select)
                                                : choose_options(estimate(in.noisy.V, in.noisy.F), method);
     const double msae_input = normal_error(in.noisy.V, in.clean.V, in.clean.F).msae;
     for (const auto& text : settings) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
-# Stages (default all): presets tuned rule auto spread methods sheets report. Each but sheets and report
+# Stages (default all): presets tuned rule auto spread methods sheets report; margin (not in the
+# default list: the spread stage with the RHM margin on, SelectOptions::rhm_margin). Each but sheets and report
 # writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
 # and the better preset differ most in each direction (gargoyle at 0.4 and bunny at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
@@ -41,6 +42,14 @@ for stage in "${stages[@]}"; do
         nb+=(--setting "auto alpha?*=$fa radius?*=$fa sigma?*=$fs sigma-s?*=$fs")
       done; done
       ev --inputs "$spread_inputs" "${nb[@]}" > "$out/spread.csv" ;;
+    margin)  # the same with SelectOptions::rhm_margin 1.25 (off by default): auto and its neighbours
+      nb=(--setting auto)
+      for fa in 0.8 1 1.25; do for fs in 0.8 1 1.25; do
+        [ "$fa" = 1 ] && [ "$fs" = 1 ] && continue
+        nb+=(--setting "auto alpha?*=$fa radius?*=$fa sigma?*=$fs sigma-s?*=$fs")
+      done; done
+      mkdir -p "$out/margin"
+      ev --inputs "$spread_inputs" --select select-rhm-margin=1.25 "${nb[@]}" > "$out/margin/spread-margin.csv" ;;
     methods)
       { for m in l0 bnf-local bnf-global rhm tv; do
           ev --inputs "pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.7:1" \

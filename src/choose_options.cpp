@@ -24,6 +24,14 @@ struct Rule {
 // Below this the estimate cannot tell noise from fine detail (docs/methods/estimate.md).
 constexpr double kNoiseFloor = 0.02;
 
+// Share of outliers (MeshEstimate::outlier_share) from which the input reads as impulsive: 0 on
+// every Gaussian held-out input, 0.0012-0.032 at 10-30 % impulsive noise of level 0.5-1 on the
+// shared meshes; clean meshes reach more (misfit at creases) with RMS levels under 0.07.
+constexpr double kImpulsiveShare = 1e-3;
+// At most this x noise_level: a few huge spikes on Gaussian noise (1 % at 10 edge lengths) would
+// otherwise read as a level of 1 and more; 10-30 % impulsive noise reads 1.0-1.8 x.
+constexpr double kImpulsiveCap = 2.0;
+
 // The auto preset's coefficients: written here and nowhere else (docs/methods/auto.md shows
 // them by running the rule, never by copying them).
 // - aso: `bash scripts/fit-auto.sh` (corpus docs/results/auto/corpus/corpus-aso.csv: 12 clean
@@ -102,7 +110,22 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   } catch (const InvalidMeshError&) {
     // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
   }
+  // Impulsive noise: noise_level reads the unmoved bulk (its large moves are dropped as
+  // outliers), which sets too high an alpha and keeps the method level out; the RMS with the
+  // outliers kept is what the rule, the re-noising and RHM's sigma-s need (docs/methods/auto.md,
+  // "Impulsive noise"). Gaussian noise has no outliers to speak of, so it is unchanged.
+  const MeshEstimate measured = e;
+  const bool impulsive = e.samples > 0 && e.outlier_share > kImpulsiveShare;
+  if (impulsive)
+    e.noise_level = std::max(e.noise_level, std::min(e.rms_level, kImpulsiveCap * e.noise_level));
   AutoChoice c = choose_options(e, method);
+  c.estimate = measured;
+  if (impulsive) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "impulsive (%.2g %% of the offsets beyond 5 deviations): the "
+                  "RMS level %.3g used as the noise level; ", 100 * e.outlier_share, e.rms_level);
+    c.reason = buf + c.reason;
+  }
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
   c.selection = select_aso_options(V, F, e, *rule, select);
@@ -146,10 +169,13 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
       if (t.probe)
         std::snprintf(buf, sizeof buf, ", probe %s (%s) %.3g", t.label.c_str(),
                       describe(t.options).c_str(), t.method_score);
-      else
+      else if (t.neighbour >= 0)
         std::snprintf(buf, sizeof buf, ", %s (%s) %.3g, with its upper neighbour %.3g",
                       t.label.c_str(), describe(t.options).c_str(), t.method_score,
                       t.margin_score);
+      else
+        std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(),
+                      describe(t.options).c_str(), t.method_score);
       c.reason += buf;
     }
     if (&won == &aso_won) {

@@ -478,6 +478,18 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   out.noise_std = s * L;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;
+  // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,
+  // its large moves dropped as outliers; their share and the untrimmed RMS tell it apart.
+  if (s > 0) {
+    double all2 = 0;
+    long long tail = 0;
+    for (const double x : z) {
+      all2 += x * x;
+      tail += std::abs(x) >= kTrim * s ? 1 : 0;
+    }
+    out.outlier_share = static_cast<double>(tail) / static_cast<double>(z.size());
+    out.rms_level = std::sqrt(all2 / static_cast<double>(z.size())) * L / clean_edge;
+  }
 
   // Feature score: interior edges whose normals stay apart after more smoothing, wider with the
   // noise so that noise does not read as features: kFeaturePasses more passes at width

@@ -17,7 +17,12 @@
 
 namespace meshdenoise {
 
-void SelectOptions::validate() const { check_parameters(*this, "select"); }
+void SelectOptions::validate() const {
+  check_parameters(*this, "select");
+  if (rhm_margin != 0 && !(rhm_margin > 1))
+    throw InvalidParameterError("select: select-rhm-margin = " + format_number(rhm_margin) +
+                                " must be 0 (off) or above 1");
+}
 
 namespace {
 
@@ -54,26 +59,26 @@ double residual_correlation(const TriMesh& P, const Vertices& D) {
 
 // RHM's candidates under SelectMethods::AsoAndRhm: sigma-s, the width of the Tukey weight on
 // normal differences, either grows with the estimated noise level (normal differences across
-// edges grow with it) or is fixed. A little above the best sigma-s RHM collapses: the weight
-// starts to reach across features, which then erode over the 100 iterations (block at noise 0.4:
-// 6.7e-3 rad^2 at 1.0, 7.9e-3 at 1.1, 20e-3 at 1.2, 81e-3 at 1.3; no flipped faces). So each
-// contender is also run at kMarginStep x its sigma-s (its upper neighbour, a probe that is never
-// chosen, shared when it is another contender) and judged by the worse of the two
-// (detail::pick_with_margin); the fixed ones come in pairs a step apart, 0.8 and 1.0, so that a
-// point a step below the cliff is always on offer. The 1.0 ones are those of the corpus grid
-// (docs/results/auto/method-level/), the 0.8 ones their margin.
+// edges grow with it) or sits at 1.0. A little above the best sigma-s RHM collapses: the weight
+// starts to reach across features, which then erode over the 100 iterations (block at noise 0.4,
+// radius 2: 6.7e-3 rad^2 at 1.0, 7.9e-3 at 1.1, 20e-3 at 1.2, 81e-3 at 1.3; no flipped faces).
+// The three cover RHM's grid optimum on 24 corpus inputs within 1.02x on average (1.22x at
+// worst). With SelectOptions::rhm_margin m, the fixed ones are also tried at 1 / m (`mid`: a
+// point a step below the cliff), and each contender is also run at m x its sigma-s (its upper
+// neighbour, a probe never chosen, shared when it is another contender) and judged by the worse
+// of the two (detail::pick_with_margin).
 struct RhmCandidate {
   const char* label;
   double sigma_s_per_level, sigma_s_lo, sigma_s_hi, radius;
+  bool mid;  // at sigma_s_hi / margin, only with a margin
 };
 constexpr RhmCandidate kRhmCandidates[] = {
-    {"rhm", 1.75, 0.35, 1.0, 2.0},
-    {"rhm-mid", 0, 0.8, 0.8, 2.0},
-    {"rhm-strong", 0, 1.0, 1.0, 2.0},
-    {"rhm-wide-mid", 0, 0.8, 0.8, 3.0},
-    {"rhm-wide", 0, 1.0, 1.0, 3.0},
+    {"rhm", 1.75, 0.35, 1.0, 2.0, false},
+    {"rhm-mid", 0, 1.0, 1.0, 2.0, true},
+    {"rhm-strong", 0, 1.0, 1.0, 2.0, false},
+    {"rhm-wide-mid", 0, 1.0, 1.0, 3.0, true},
+    {"rhm-wide", 0, 1.0, 1.0, 3.0, false},
 };
-constexpr double kMarginStep = 1.25;  // the spread stage's step (scripts/auto-results.sh)
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 
 // Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
@@ -142,17 +147,20 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     add(label, options);
   if (o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
       e.noise_level >= o.method_min_noise) {
+    const double m = o.rhm_margin;
     for (const RhmCandidate& r : kRhmCandidates) {
+      if (r.mid && m == 0) continue;
       RhmOptions x;
       x.sigma_s = std::clamp(r.sigma_s_per_level * e.noise_level, r.sigma_s_lo, r.sigma_s_hi);
+      if (r.mid) x.sigma_s /= m;
       x.radius = r.radius;
       add(r.label, x);
     }
     // Each contender's upper neighbour: another contender when one is there, else a probe.
-    const size_t contenders = s.candidates.size();
+    const size_t contenders = m == 0 ? 0 : s.candidates.size();
     for (size_t i = kAsoCandidates; i < contenders; ++i) {
       RhmOptions up = std::get<RhmOptions>(s.candidates[i].options);
-      up.sigma_s = std::min(up.sigma_s * kMarginStep, 2.0);
+      up.sigma_s = std::min(up.sigma_s * m, 2.0);
       for (size_t j = kAsoCandidates; j < s.candidates.size(); ++j) {
         const RhmOptions& y = std::get<RhmOptions>(s.candidates[j].options);
         if (y.radius == up.radius && std::abs(y.sigma_s - up.sigma_s) <= 1e-9 * up.sigma_s)

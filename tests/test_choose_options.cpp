@@ -147,3 +147,28 @@ TEST(ChooseOptions, L0AutoRemovesMostOfTheNoise) {
   const double after = msae_with(in, clean, choose_options(in.V, in.F, "l0").options);
   EXPECT_LT(after, before / 5) << before << " -> " << after;
 }
+
+TEST(ChooseOptions, ImpulsiveInputsUseTheRmsLevel) {
+  // 10 % of the vertices moved by level 1: the rule and the trial take the RMS level (capped at
+  // 2 x noise_level), and the reason says so; AutoChoice::estimate stays the measurement.
+  NoiseOptions o;
+  o.level = 1.0;
+  o.fraction = 0.1;
+  o.seed = 2;
+  const TriMesh clean = cad_part(40);
+  const TriMesh m{add_noise(clean.V, clean.F, o), clean.F};
+  const MeshEstimate e = estimate(m.V, m.F);
+  ASSERT_GT(e.outlier_share, 1e-3);
+  ASSERT_GT(e.rms_level, 1.2 * e.noise_level);
+  const AutoChoice l = choose_options(m.V, m.F, "l0");
+  EXPECT_EQ(l.estimate.noise_level, e.noise_level);
+  MeshEstimate used = e;
+  used.noise_level = std::min(e.rms_level, 2 * e.noise_level);
+  EXPECT_EQ(param(l.options, "lambda"), param(choose_options(used, "l0").options, "lambda"));
+  EXPECT_NE(l.reason.find("impulsive"), std::string::npos) << l.reason;
+  // Gaussian noise: no outliers, the plain path.
+  const TriMesh g = noisy(clean, 0.3, 2);
+  const AutoChoice n = choose_options(g.V, g.F, "l0");
+  EXPECT_EQ(n.reason, choose_options(estimate(g.V, g.F), "l0").reason);
+  EXPECT_EQ(n.reason.find("impulsive"), std::string::npos) << n.reason;
+}

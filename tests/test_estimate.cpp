@@ -111,6 +111,33 @@ TEST(Estimate, ImpulsiveNoiseDoesNotBlowUp) {
   EXPECT_NEAR(level_of(spiky), 0.3, 0.08);
 }
 
+TEST(Estimate, ImpulsiveNoiseShowsInTheOutliersAndTheRms) {
+  // 10-30 % of the vertices moved by level 1: noise_level reads the bulk, low at 10 % (0.16-0.19
+  // on the shared meshes), while the outliers' share stands out and the RMS with them kept reads
+  // about 1 x sqrt(fraction), the deviation over all vertices. At 30 % both read high (0.8-0.9
+  // here and on the shared meshes, against 0.55): bounded by the level itself.
+  for (const TriMesh& m : {cad_part(40), icosphere(4)})
+    for (const double fraction : {0.1, 0.2, 0.3}) {
+      const TriMesh n = noisy(m, 1.0, NoiseDirection::Normal, 2, fraction);
+      const MeshEstimate e = estimate(n.V, n.F);
+      const double rms = std::sqrt(fraction);
+      EXPECT_GT(e.outlier_share, 1e-3) << fraction;
+      if (fraction < 0.25)
+        EXPECT_NEAR(e.rms_level, rms, 0.25 * rms) << fraction << " vertices " << m.V.rows();
+      else
+        EXPECT_LE(e.rms_level, 1.0) << fraction << " vertices " << m.V.rows();
+      EXPECT_GE(e.rms_level, e.noise_level * (1 - 1e-6)) << fraction;
+    }
+  // Gaussian noise has no outliers to speak of: the share stays under the threshold auto uses,
+  // and the RMS is the level.
+  for (const double level : {0.2, 0.5}) {
+    const TriMesh n = noisy(cad_part(40), level, NoiseDirection::Normal, 2);
+    const MeshEstimate g = estimate(n.V, n.F);
+    EXPECT_LT(g.outlier_share, 1e-3) << level;
+    EXPECT_NEAR(g.rms_level, g.noise_level, 0.01 * g.noise_level) << level;
+  }
+}
+
 TEST(Estimate, OpenMultiComponentNonManifoldAndMisoriented) {
   // An open plane, a sphere beside it and a fin on one edge of the plane (non-manifold).
   TriMesh sphere = icosphere(4);

@@ -208,7 +208,7 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
   const AutoChoice a = choose_options(in.V, in.F, "aso");
   const Selection& s = a.selection;
   ASSERT_GT(s.patches, 0) << a.reason;
-  ASSERT_GE(s.candidates.size(), 12u);  // ASO's five, RHM's five, 2-3 probes
+  ASSERT_EQ(s.candidates.size(), 8u);  // ASO's five, RHM's three
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(chosen(s).options)) << a.reason;
   const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
@@ -217,19 +217,12 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
   for (size_t i = 0; i < s.candidates.size(); ++i) {
     const bool contender = i >= 5 || static_cast<int>(i) == s.aso_chosen;
     EXPECT_EQ(s.candidates[i].method_renoise.size(), contender ? 5u : 0u);
-    // Judged with the margin: the winner's worse-of-itself-and-its-upper-neighbour is the
-    // smallest among those that may win (probes only bound their contender's score).
-    if (contender && !s.candidates[i].probe)
-      EXPECT_GE(s.candidates[i].margin_score, chosen(s).margin_score);
+    if (contender) EXPECT_GE(s.candidates[i].method_score, chosen(s).method_score);
   }
-  EXPECT_FALSE(chosen(s).probe);
-  EXPECT_GE(chosen(s).margin_score, chosen(s).method_score);
   // The switch pays on the ground truth, and the reason names it.
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   const double aso = normal_error(denoise(in, aso_won.options).V, clean.V, clean.F).msae;
-  // (0.84x with the margin, which takes sigma-s 0.8 at radius 3 here: its neighbour at 1.25
-  // scores 2.9x the best on the patches.)
-  EXPECT_LT(got, 0.9 * aso) << a.reason;
+  EXPECT_LT(got, 0.8 * aso) << a.reason;
   EXPECT_NE(a.reason.find("-> " + chosen(s).label + " (method rhm instead of aso"),
             std::string::npos) << a.reason;
 }
@@ -244,7 +237,7 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   EXPECT_NE(a.reason.find("method level not tried"), std::string::npos) << a.reason;
   SelectOptions low;  // the threshold is the only thing that kept RHM out
   low.method_min_noise = 0;
-  EXPECT_GE(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 12u);
+  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 8u);
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
@@ -256,7 +249,7 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
   SelectOptions aso_only;
   aso_only.methods = SelectMethods::Aso;
   const Selection c = select_aso_options(in.V, in.F, e, rule, aso_only);
-  ASSERT_GE(a.candidates.size(), 12u);
+  ASSERT_EQ(a.candidates.size(), 8u);
   ASSERT_EQ(c.candidates.size(), 5u);
   EXPECT_EQ(a.chosen, b.chosen);
   EXPECT_EQ(a.aso_chosen, c.chosen);  // stage 1 is the ASO-only selection
@@ -265,33 +258,64 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
     EXPECT_EQ(a.candidates[i].method_score, b.candidates[i].method_score);  // bitwise
     if (i < 5) EXPECT_EQ(a.candidates[i].score, c.candidates[i].score);     // bitwise
   }
-  // RHM's sigma-s follows the estimated noise level up to 1, the others sit at 0.8 and 1 at
-  // radius 2 and 3.
+  // RHM's sigma-s follows the estimated noise level up to 1, the other two sit at 1.
+  EXPECT_DOUBLE_EQ(std::get<RhmOptions>(a.candidates[5].options).sigma_s,
+                   std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[6].options).sigma_s, 1.0);
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[7].options).radius, 3.0);
+}
+
+TEST(SelectOptions, RhmMarginAddsAStepBelowAndJudgesByTheUpperNeighbour) {
+  const TriMesh in = noisy(cube(16), 0.4, 2);
+  const MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  SelectOptions o;
+  o.rhm_margin = 1.25;
+  const Selection a = select_aso_options(in.V, in.F, e, rule, o);
+  ASSERT_GT(a.patches, 0);
+  // The ASO stage is untouched by the margin.
+  const Selection plain = select_aso_options(in.V, in.F, e, rule);
+  EXPECT_EQ(a.aso_chosen, plain.aso_chosen);
+  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(a.candidates[i].score, plain.candidates[i].score);
+  // Contenders: rhm (noise-scaled), rhm-mid (1 / 1.25 at radius 2), rhm-strong (1), rhm-wide-mid,
+  // rhm-wide (radius 3); then the probes.
   const auto rhm = [&a](size_t i) { return std::get<RhmOptions>(a.candidates.at(i).options); };
+  ASSERT_GE(a.candidates.size(), 12u);
   EXPECT_DOUBLE_EQ(rhm(5).sigma_s, std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
-  EXPECT_EQ(rhm(6).sigma_s, 0.8);
+  EXPECT_DOUBLE_EQ(rhm(6).sigma_s, 0.8);
   EXPECT_EQ(rhm(7).sigma_s, 1.0);
-  EXPECT_EQ(rhm(8).sigma_s, 0.8);
+  EXPECT_DOUBLE_EQ(rhm(8).sigma_s, 0.8);
   EXPECT_EQ(rhm(8).radius, 3.0);
   EXPECT_EQ(rhm(9).sigma_s, 1.0);
   EXPECT_EQ(rhm(9).radius, 3.0);
-  // Every RHM contender has its upper neighbour (sigma-s x 1.25, the same radius) among the
-  // candidates: the next contender (0.8 -> 1) or a probe run for it; probes have none.
+  // The step below's neighbour is the contender at 1 (shared, not run twice); every contender has
+  // its upper neighbour (sigma-s x 1.25, the same radius); probes have none and never win.
   EXPECT_EQ(a.candidates[6].neighbour, 7);
   EXPECT_EQ(a.candidates[8].neighbour, 9);
   for (size_t i = 5; i < a.candidates.size(); ++i) {
     const SelectCandidate& t = a.candidates[i];
     EXPECT_EQ(t.probe, i >= 10) << t.label;
+    EXPECT_EQ(t.method_renoise.size(), 5u) << t.label;
     if (t.probe) {
       EXPECT_EQ(t.neighbour, -1);
       continue;
     }
     ASSERT_GE(t.neighbour, 5) << t.label;
-    EXPECT_DOUBLE_EQ(rhm(static_cast<size_t>(t.neighbour)).sigma_s, 1.25 * rhm(i).sigma_s);
-    EXPECT_EQ(rhm(static_cast<size_t>(t.neighbour)).radius, rhm(i).radius);
-    EXPECT_EQ(t.margin_score,
-              std::max(t.method_score, a.candidates[static_cast<size_t>(t.neighbour)].method_score));
+    const size_t up = static_cast<size_t>(t.neighbour);
+    EXPECT_NEAR(rhm(up).sigma_s, std::min(2.0, 1.25 * rhm(i).sigma_s), 1e-12);
+    EXPECT_EQ(rhm(up).radius, rhm(i).radius);
+    EXPECT_EQ(t.margin_score, std::max(t.method_score, a.candidates[up].method_score));
   }
+  const SelectCandidate& won = a.candidates.at(static_cast<size_t>(a.chosen));
+  EXPECT_FALSE(won.probe);
+  for (size_t i = 5; i < a.candidates.size(); ++i)
+    if (!a.candidates[i].probe) EXPECT_GE(a.candidates[i].margin_score, won.margin_score);
+  // Deterministic; off (0) gives the plain three.
+  EXPECT_EQ(select_aso_options(in.V, in.F, e, rule, o).chosen, a.chosen);
+  EXPECT_EQ(plain.candidates.size(), 8u);
+  SelectOptions bad;
+  bad.rhm_margin = 0.9;
+  EXPECT_THROW(select_aso_options(in.V, in.F, e, rule, bad), InvalidParameterError);
 }
 
 TEST(SelectMargin, TheWorseOfAContenderAndItsUpperNeighbourDecides) {

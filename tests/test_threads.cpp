@@ -102,14 +102,13 @@ TEST(Threads, AutoTrialSameScoresAndChoice) {
     for (const SelectCandidate& c : s.candidates) {
       scores.push_back(c.score);
       scores.push_back(c.method_score);
-      scores.push_back(c.margin_score);
       scores.push_back(c.correlation);
     }
     return std::make_pair(s.chosen, scores);
   });
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
-  EXPECT_GE(one.second.size(), 48u);  // twelve candidates or more: the method level ran
+  EXPECT_EQ(one.second.size(), 24u);  // eight candidates: the method level ran
 }
 
 // 81920 faces: the incomplete Cholesky of the N-step (chosen: auto would take Jacobi below 150K

@@ -44,6 +44,14 @@ struct MeshEstimate {
   /// organic detail at the mesh's resolution reads like CAD and noise above 0.5 adds 0.1-0.2
   /// everywhere (docs/methods/estimate.md), so there is no cad/smooth class.
   double feature_score = 0;
+  /// Share of the samples beyond 5 x noise_std of their fit (dropped from noise_level as
+  /// outliers): about 6e-7 for Gaussian noise, more for impulsive noise (a fraction of the
+  /// vertices moved), features misfit and fits that fail.
+  double outlier_share = 0;
+  /// The root mean square of every sample's offset, outliers kept, in the unit of noise_level:
+  /// for impulsive noise of level k on a fraction p of the vertices about k sqrt(p), where
+  /// noise_level reads the smaller deviation of the bulk.
+  double rms_level = 0;
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;

@@ -45,6 +45,7 @@ struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
   SelectMethods methods = SelectMethods::AsoAndRhm;
   double method_min_noise = 0.25;
+  double rhm_margin = 0;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -65,7 +66,7 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                                       "ratio to its best)"}),
       parameter(&O::methods, {.name = "select-methods",
                               .doc = "candidates tried: aso (ASO's five parameter sets) or "
-                                     "aso-and-rhm (then ASO's winner against RHM at five "
+                                     "aso-and-rhm (then ASO's winner against RHM at three "
                                      "settings: auto may switch method)"}),
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
@@ -74,6 +75,14 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
                  .unit = "mean edge lengths",
                  .range = closed(0, 10)}),
+      parameter(&O::rhm_margin,
+                {.name = "select-rhm-margin",
+                 .doc = "0: off; else a step m > 1: the method level also tries RHM at sigma-s "
+                        "1 / m (radius 2 and 3) and judges each RHM contender by the worse of "
+                        "its score and that of sigma-s x m, a margin from RHM's collapse above "
+                        "the best sigma-s (on the held-out set m = 1.25 cut the worst neighbour "
+                        "but cost 1.05x on balance: off by default)",
+                 .range = closed(0, 2)}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -95,8 +104,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  /// rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-mid, rhm-strong, rhm-wide-mid,
-  /// rhm-wide; probes: a contender's label + "-up"
+  /// rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide; with a margin also
+  /// rhm-mid, rhm-wide-mid and probes (a contender's label + "-up")
   std::string label;
   MethodOptions options;  ///< what it runs (ASO's options for the first five, RHM's after)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
@@ -140,15 +149,16 @@ struct Selection {
 /// removes or adds structure: lost features, staircasing). `e` is estimate(V, F).
 /// With options.methods AsoAndRhm (the default) and e.noise_level at least
 /// options.method_min_noise a second stage follows: the winner among ASO's
-/// five against RHM at five settings (sigma-s from e.noise_level, 0.8 and 1 at radius 2 and 3),
-/// each scored the same way against all five ASO candidates' results, an RHM one by the worse
-/// of its score and that of its upper neighbour (sigma-s x 1.25, run as a probe when it is not
-/// a contender): a margin from RHM's collapse above the best sigma-s. `chosen` may then be an
-/// RHM candidate.
+/// five against RHM at three settings (sigma-s from e.noise_level, or 1 at radius 2 and 3),
+/// each scored the same way against all five ASO candidates' results; `chosen` may then be an
+/// RHM candidate. With options.rhm_margin m > 0, RHM also runs at sigma-s 1 / m (radius 2 and
+/// 3), and each RHM contender is judged by the worse of its score and that of its upper
+/// neighbour (sigma-s x m, run as a probe when it is not a contender): a margin from RHM's
+/// collapse above the best sigma-s.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
-/// and with AsoAndRhm 7-8 RHM runs and 6 re-noised runs for each of them (the contenders and
-/// probes) and 4 for ASO's winner.
+/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
+/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
