@@ -120,6 +120,8 @@ Command register_denoise(CLI::App& parent) {
             .add("feature_score", choice->estimate.feature_score)
             .add("noise_std", choice->estimate.noise_std)
             .add("mean_edge_length", choice->estimate.mean_edge_length)
+            .add("outlier_share", choice->estimate.outlier_share)
+            .add("rms_level", choice->estimate.rms_level)
             .add("samples", choice->estimate.samples);
         if (choice->estimate.samples > 0) j.add("estimate", e);
         else j.add_null("estimate");  // too small to measure: auto used the defaults

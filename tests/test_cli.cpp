@@ -582,6 +582,8 @@ TEST_F(Cli, InfoCountsDefects) {
   // Too small for the noise estimate: null, not a failure.
   EXPECT_EQ(j["noise_level"].type, Json::Null);
   EXPECT_EQ(j["feature_score"].type, Json::Null);
+  EXPECT_EQ(j["outlier_share"].type, Json::Null);
+  EXPECT_EQ(j["rms_level"].type, Json::Null);
 
   const CliRun r = run("info " + qpath("defects.obj"));
   EXPECT_EQ(r.code, 0);
@@ -594,6 +596,9 @@ TEST_F(Cli, InfoEstimatesNoise) {
   const Json noisy = run_json("info " + qpath("noisy.obj") + " --json");
   EXPECT_NEAR(num(noisy, "noise_level"), 0.3, 0.06);
   EXPECT_GT(num(noisy, "feature_score"), 0.02);
+  // Gaussian noise: no outliers, the RMS is the level (estimate.h).
+  EXPECT_LT(num(noisy, "outlier_share"), 1e-3);
+  EXPECT_NEAR(num(noisy, "rms_level"), num(noisy, "noise_level"), 0.01 * num(noisy, "noise_level"));
   const Json clean = run_json("info " + qpath("cube.obj") + " --json");
   EXPECT_LT(num(clean, "noise_level"), 1e-6);
   EXPECT_GT(num(clean, "feature_score"), 0.02);
