@@ -23,11 +23,9 @@ def key(r):
     return (r["mesh"], float(r["level"]), float(r["fraction"]), int(r["seed"]))
 
 
-runs = collections.defaultdict(dict)  # input -> (method, setting) -> row
-for r in read("methods") + read("auto"):
-    runs[key(r)][(r["method"] if r["setting"] != "auto" or r["input"] == "" else r["method"],
-                  r["setting"])] = r
 auto_rows = {key(r): r for r in read("auto")}
+# auto before the impulsive handling (the same command at main, 8985679), when present
+before_rows = {key(r): r for r in read("auto-before")}
 meth_rows = collections.defaultdict(dict)
 for r in read("methods"):
     meth_rows[key(r)][(r["method"], r["setting"])] = r
@@ -46,7 +44,7 @@ def f3(x):
     return "–" if math.isnan(x) else f"{1e3 * x:.3g}"
 
 
-cols = ["auto", "cad", "smooth", "ASO best", "RHM default", "RHM best", "L0 auto", "bnf-local auto",
+cols = ["auto at main", "auto", "cad", "smooth", "ASO best", "RHM default", "RHM best", "L0 auto", "bnf-local auto",
         "bnf-global auto", "TV default"]
 out = ["# Impulsive noise: auto and every method", "",
        "Normal-direction Gaussian noise of standard deviation LEVEL x mean edge length on a random "
@@ -57,8 +55,10 @@ out = ["# Impulsive noise: auto and every method", "",
        f"scripts/impulsive-report.py) on {datetime.date.today()}. MSAE x 1e-3 rad^2 against the "
        "clean mesh; `est.`: the estimated noise level (`meshdenoise info`), next to the RMS of the "
        "displacement along the normals, LEVEL x sqrt(FRACTION).", "",
-       "Columns: auto = `meshdenoise denoise IN -o OUT` with no flags (ASO's trial and its method "
-       "level; the method and parameters it ran); cad, smooth = ASO's presets; ASO best = the best "
+       "Columns: auto at main = `meshdenoise denoise IN -o OUT` with no flags before the impulsive "
+       "handling (main at 8985679, `auto-before.csv`: the same auto stage run there); auto = the "
+       "same on this code (ASO's trial and its method level; the method and parameters it ran; "
+       "the RMS level is used where the estimate's outlier share says impulsive); cad, smooth = ASO's presets; ASO best = the best "
        "of alpha {3, 8, 21} x sigma {0.5, 1.3, 3} and the presets on the ground truth; RHM default "
        "= RHM's defaults (it has no rule); RHM best = the best of its defaults and sigma-s {0.6, 1} "
        "x radius {2, 3}; L0 / bnf-local / bnf-global auto = that method asked for by name under "
@@ -67,11 +67,14 @@ out = ["# Impulsive noise: auto and every method", "",
        "|" + "---|" * (len(cols) + 6)]
 ratios = collections.defaultdict(list)
 groups = collections.defaultdict(list)
+groups_main = collections.defaultdict(list)
+vs_main = collections.defaultdict(list)
 for k in sorted(meth_rows):
     rows = meth_rows[k]
     a = auto_rows.get(k)
     any_row = next(iter(rows.values()))
     vals = {
+        "auto at main": msae(before_rows.get(k)),
         "auto": msae(a),
         "cad": msae(rows.get(("aso", "preset=cad"))),
         "smooth": msae(rows.get(("aso", "preset=smooth"))),
@@ -83,11 +86,13 @@ for k in sorted(meth_rows):
         "bnf-global auto": msae(rows.get(("bnf-global", "auto"))),
         "TV default": msae(rows.get(("tv", ""))),
     }
-    finite = {c: v for c, v in vals.items() if not math.isnan(v)}
+    finite = {c: v for c, v in vals.items() if not math.isnan(v) and c != "auto at main"}
     best_col = min(finite, key=finite.get)
     best = finite[best_col]
     for c, v in finite.items():
         ratios[c].append(v / best)
+    if not math.isnan(vals["auto at main"]):
+        ratios["auto at main"].append(vals["auto at main"] / best)
     auto_txt = f3(vals["auto"])
     if a:
         auto_txt += f" ({a['method']}: {a['chosen'].replace(' iterations=100', '').replace(' iterations=70', '')})"
@@ -96,7 +101,11 @@ for k in sorted(meth_rows):
     out.append(f"| {mesh} {level:g} on {100 * frac:.0f} % seed {seed} | {float(any_row['noise_level']):.3f} | "
                f"{level * math.sqrt(frac):.3f} | {f3(float(any_row['msae_input']))} | "
                + " | ".join(auto_txt if c == "auto" else f3(vals[c]) for c in cols)
-               + f" | {best_col} | " + (f"{vals['auto'] / best:.2f}" if a else "–") + " |")
+               + f" | {best_col} | " + (f"{vals['auto'] / best:.2f}" if a else "–") + " | "
+               + (f"{vals['auto'] / vals['auto at main']:.2f}" if a and k in before_rows else "–") + " |")
+    if a and k in before_rows:
+        vs_main[(k[1], k[2])].append(vals["auto"] / vals["auto at main"])
+        groups_main[(k[1], k[2])].append(vals["auto at main"] / best)
 
 
 def gm(x):
@@ -108,10 +117,18 @@ out += ["", "Geometric mean over the inputs of each column / the row's best (1.0
 out += ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols),
         "| " + " | ".join(f"{gm(ratios[c]):.2f}" if ratios[c] else "–" for c in cols) + " |", ""]
 if groups:
-    out += ["auto / best by setting (geometric mean over meshes and seeds):", "",
-            "| level | fraction | inputs | auto / best |", "|---|---|---|---|"]
+    out += ["auto / best by setting (geometric mean over meshes and seeds; the best of the row's "
+            "columns but auto at main):", "",
+            "| level | fraction | inputs | auto / best | auto at main / best | auto / auto at main |",
+            "|---|---|---|---|---|---|"]
     for (level, frac) in sorted(groups):
         g = groups[(level, frac)]
-        out.append(f"| {level:g} | {100 * frac:.0f} % | {len(g)} | {gm(g):.2f} |")
+        out.append(f"| {level:g} | {100 * frac:.0f} % | {len(g)} | {gm(g):.2f} | "
+                   f"{gm(groups_main[(level, frac)]):.2f} | {gm(vs_main[(level, frac)]):.2f} |")
+    allv = [x for v in vs_main.values() for x in v]
+    if allv:
+        out += ["", f"auto / auto at main over {len(allv)} inputs: geometric mean {gm(allv):.3f}, "
+                f"better by more than 5 %: {sum(x < 0.95 for x in allv)}, worse by more than 5 %: "
+                f"{sum(x > 1.05 for x in allv)}, largest {max(allv):.2f}, smallest {min(allv):.2f}."]
     out.append("")
 open(f"{d}/README.md", "w").write("\n".join(out) + "\n")

@@ -862,6 +862,8 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["bbox_diagonal"] = o.diagonal;
   d["noise_level"] = o.est ? py::object(py::float_(o.est->noise_level)) : py::object(py::none());
   d["feature_score"] = o.est ? py::object(py::float_(o.est->feature_score)) : py::object(py::none());
+  d["outlier_share"] = o.est ? py::object(py::float_(o.est->outlier_share)) : py::object(py::none());
+  d["rms_level"] = o.est ? py::object(py::float_(o.est->rms_level)) : py::object(py::none());
   return d;
 }
 
