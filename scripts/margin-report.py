@@ -53,4 +53,40 @@ if ratios:
     out += ["", f"Geometric mean of on / off over {len(ratios)} inputs: {gm:.3f}; better by more "
             f"than 5 %: {sum(x < 0.95 for x in ratios)}, worse by more than 5 %: "
             f"{sum(x > 1.05 for x in ratios)}."]
+
+
+def spread(path):
+    """input -> (auto row, neighbour rows) of a spread stage CSV."""
+    by = {}
+    if os.path.exists(path):
+        for r in csv.DictReader(open(path)):
+            if r.get("msae_input"):
+                by.setdefault((r["mesh"], r["input"], r["level"], r["seed"]), []).append(r)
+    return {k: (v[0], v[1:]) for k, v in by.items() if v[0]["setting"] == "auto"}
+
+
+s_off, s_on = spread(f"{d}/spread.csv"), spread(f"{d}/margin/spread-margin.csv")
+if s_on:
+    out += ["", "## Around the choice", "",
+            "The spread stage's 8 neighbours (scripts/auto-results.sh `spread`: ASO's alpha and "
+            "sigma or RHM's radius and sigma-s x 0.8 / 1 / 1.25) of the choice without the margin "
+            "(`../spread.csv`) and with it (`spread-margin.csv`: the same settings with `--select "
+            "select-rhm-margin=1.25` on the inputs named; `bash scripts/auto-results.sh build "
+            "margin` runs all 13, cut here for time). worst / auto: the worst neighbour's MSAE "
+            "over the choice's.", "",
+            "| input | margin off: choice, MSAE, worst neighbour (worst / auto) | margin 1.25: choice, "
+            "MSAE, worst neighbour (worst / auto) |", "|---|---|---|"]
+    for k, (a, nb) in s_on.items():
+        cells = []
+        for table in (s_off, s_on):
+            if k not in table:
+                cells.append("–")
+                continue
+            a0, n0 = table[k]
+            m = float(a0["msae"])
+            w = max(n0, key=lambda r: float(r["msae"]))
+            cells.append(f"{chosen(a0)}, {1e3 * m:.3g}, {1e3 * float(w['msae']):.3g} at "
+                         f"{w['chosen'].replace(' iterations=100', '').replace(' iterations=70', '')} "
+                         f"({float(w['msae']) / m:.2f})")
+        out.append(f"| {name(k)} | {cells[0]} | {cells[1]} |")
 open(f"{d}/margin/README.md", "w").write("\n".join(out) + "\n")
