@@ -24,9 +24,10 @@ struct Rule {
 // Below this the estimate cannot tell noise from fine detail (docs/methods/estimate.md).
 constexpr double kNoiseFloor = 0.02;
 
-// Share of outliers (MeshEstimate::outlier_share) from which the input reads as impulsive: 0 on
-// every Gaussian held-out input, 0.0012-0.032 at 10-30 % impulsive noise of level 0.5-1 on the
-// shared meshes; clean meshes reach more (misfit at creases) with RMS levels under 0.07.
+// Share of outliers (MeshEstimate::outlier_share) from which the input reads as impulsive: at
+// most 1.5e-4 on the Gaussian held-out inputs, 0.0003-0.035 at 10-30 % impulsive noise of level
+// 0.5-1 on the shared meshes (under 1e-3 only where noise_level already reads the RMS); clean
+// meshes reach more (misfit at creases) with RMS levels under 0.07.
 constexpr double kImpulsiveShare = 1e-3;
 // At most this x noise_level: a few huge spikes on Gaussian noise (1 % at 10 edge lengths) would
 // otherwise read as a level of 1 and more; 10-30 % impulsive noise reads 1.0-1.8 x.
