@@ -2,7 +2,8 @@
 # docs/results/auto: the auto preset on held-out inputs (bench/auto_eval), then the report
 # (scripts/auto-report.py). Usage: scripts/auto-results.sh [BUILD_DIR] [STAGE...]
 # Stages (default all): presets tuned rule auto spread methods sheets report; margin (not in the
-# default list: the spread stage with the RHM margin on, SelectOptions::rhm_margin). Each but sheets and report
+# default list: the spread stage with the RHM margin on, SelectOptions::rhm_margin) and margin-auto
+# (the auto stage with it, then scripts/margin-report.py). Each but sheets and report
 # writes OUT/STAGE.csv; sheets renders error maps (meshdenoise render) of the two inputs where auto
 # and the better preset differ most in each direction (gargoyle at 0.4 and bunny at 0.7, seed 1).
 # Inputs: the five shared pairs, and the six meshes of Table 1 at noise 0.2 / 0.4 / 0.7 (normal
@@ -50,6 +51,10 @@ for stage in "${stages[@]}"; do
       done; done
       mkdir -p "$out/margin"
       ev --inputs "$spread_inputs" --select select-rhm-margin=1.25 "${nb[@]}" > "$out/margin/spread-margin.csv" ;;
+    margin-auto)
+      mkdir -p "$out/margin"
+      ev --inputs "$all" --select select-rhm-margin=1.25 --setting auto > "$out/margin/auto-margin.csv"
+      /usr/bin/python3 scripts/margin-report.py "$out" ;;
     methods)
       { for m in l0 bnf-local bnf-global rhm tv; do
           ev --inputs "pair:fandisk-0.3,pair:block-0.4,pair:sharp_sphere-0.3,pair:nicolo-0.2,noise:fandisk:0.2:1,noise:fandisk:0.7:1" \

@@ -21,6 +21,11 @@ def read(path):
 off, on = read(f"{d}/auto.csv"), read(f"{d}/margin/auto-margin.csv")
 
 
+def cut(part, whole):
+    n = sum(k in part for k in whole)
+    return "" if n == len(whole) else f", stopped after the first {n} for time"
+
+
 def chosen(r):
     c = r["chosen"].replace(" iterations=100", "").replace(" iterations=70", "")
     return f"{r['method']}: {c}"
@@ -35,7 +40,8 @@ out = ["# The RHM margin (SelectOptions::rhm_margin), measured", "",
        "auto with the margin off (the default, `../auto.csv`) and with `select-rhm-margin` 1.25 "
        "(`auto-margin.csv` here: `build/bench/auto_eval ../shared/data --inputs ... --select "
        "select-rhm-margin=1.25 --setting auto`, one OpenMP thread, the inputs of "
-       "scripts/auto-results.sh in its order, stopped after the first 21 for time). With the "
+       f"scripts/auto-results.sh in its order{cut(on, off)}; `bash scripts/auto-results.sh build "
+       "margin-auto`). With the "
        "margin the method level also tries RHM at sigma-s 0.8 (radius 2 and 3) and judges every "
        "RHM contender by the worse of its score and that of sigma-s x 1.25. MSAE x 1e-3 rad^2. "
        "Made by `python3 scripts/margin-report.py docs/results/auto`.", "",
@@ -71,11 +77,12 @@ if s_on:
             "The spread stage's 8 neighbours (scripts/auto-results.sh `spread`: ASO's alpha and "
             "sigma or RHM's radius and sigma-s x 0.8 / 1 / 1.25) of the choice without the margin "
             "(`../spread.csv`) and with it (`spread-margin.csv`: the same settings with `--select "
-            "select-rhm-margin=1.25` on the inputs named; `bash scripts/auto-results.sh build "
-            "margin` runs all 13, cut here for time). worst / auto: the worst neighbour's MSAE "
+            f"select-rhm-margin=1.25`, `bash scripts/auto-results.sh build margin`{cut(s_on, s_off)}). "
+            "worst / auto: the worst neighbour's MSAE "
             "over the choice's.", "",
             "| input | margin off: choice, MSAE, worst neighbour (worst / auto) | margin 1.25: choice, "
             "MSAE, worst neighbour (worst / auto) |", "|---|---|---|"]
+    worst = {0: [], 1: []}
     for k, (a, nb) in s_on.items():
         cells = []
         for table in (s_off, s_on):
@@ -85,8 +92,14 @@ if s_on:
             a0, n0 = table[k]
             m = float(a0["msae"])
             w = max(n0, key=lambda r: float(r["msae"]))
+            worst[len(cells)].append(float(w["msae"]) / m)
             cells.append(f"{chosen(a0)}, {1e3 * m:.3g}, {1e3 * float(w['msae']):.3g} at "
                          f"{w['chosen'].replace(' iterations=100', '').replace(' iterations=70', '')} "
                          f"({float(w['msae']) / m:.2f})")
         out.append(f"| {name(k)} | {cells[0]} | {cells[1]} |")
+    if worst[0] and worst[1]:
+        med = lambda x: sorted(x)[len(x) // 2]
+        out += ["", f"Worst neighbour / choice over these {len(worst[1])} inputs: margin off median "
+                f"{med(worst[0]):.2f}, largest {max(worst[0]):.2f}; margin 1.25 median "
+                f"{med(worst[1]):.2f}, largest {max(worst[1]):.2f}."]
 open(f"{d}/margin/README.md", "w").write("\n".join(out) + "\n")
