@@ -12,6 +12,7 @@
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
+#include "../src/select_margin.h"
 
 using namespace meshdenoise;
 
@@ -262,4 +263,74 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
                    std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
   EXPECT_EQ(std::get<RhmOptions>(a.candidates[6].options).sigma_s, 1.0);
   EXPECT_EQ(std::get<RhmOptions>(a.candidates[7].options).radius, 3.0);
+}
+
+TEST(SelectOptions, RhmMarginAddsAStepBelowAndJudgesByTheUpperNeighbour) {
+  const TriMesh in = noisy(cube(16), 0.4, 2);
+  const MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  SelectOptions o;
+  o.rhm_margin = 1.25;
+  const Selection a = select_aso_options(in.V, in.F, e, rule, o);
+  ASSERT_GT(a.patches, 0);
+  // The ASO stage is untouched by the margin.
+  const Selection plain = select_aso_options(in.V, in.F, e, rule);
+  EXPECT_EQ(a.aso_chosen, plain.aso_chosen);
+  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(a.candidates[i].score, plain.candidates[i].score);
+  // Contenders: rhm (noise-scaled), rhm-mid (1 / 1.25 at radius 2), rhm-strong (1), rhm-wide-mid,
+  // rhm-wide (radius 3); then the probes.
+  const auto rhm = [&a](size_t i) { return std::get<RhmOptions>(a.candidates.at(i).options); };
+  ASSERT_GE(a.candidates.size(), 12u);
+  EXPECT_DOUBLE_EQ(rhm(5).sigma_s, std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
+  EXPECT_DOUBLE_EQ(rhm(6).sigma_s, 0.8);
+  EXPECT_EQ(rhm(7).sigma_s, 1.0);
+  EXPECT_DOUBLE_EQ(rhm(8).sigma_s, 0.8);
+  EXPECT_EQ(rhm(8).radius, 3.0);
+  EXPECT_EQ(rhm(9).sigma_s, 1.0);
+  EXPECT_EQ(rhm(9).radius, 3.0);
+  // The step below's neighbour is the contender at 1 (shared, not run twice); every contender has
+  // its upper neighbour (sigma-s x 1.25, the same radius); probes have none and never win.
+  EXPECT_EQ(a.candidates[6].neighbour, 7);
+  EXPECT_EQ(a.candidates[8].neighbour, 9);
+  for (size_t i = 5; i < a.candidates.size(); ++i) {
+    const SelectCandidate& t = a.candidates[i];
+    EXPECT_EQ(t.probe, i >= 10) << t.label;
+    EXPECT_EQ(t.method_renoise.size(), 5u) << t.label;
+    if (t.probe) {
+      EXPECT_EQ(t.neighbour, -1);
+      continue;
+    }
+    ASSERT_GE(t.neighbour, 5) << t.label;
+    const size_t up = static_cast<size_t>(t.neighbour);
+    EXPECT_NEAR(rhm(up).sigma_s, std::min(2.0, 1.25 * rhm(i).sigma_s), 1e-12);
+    EXPECT_EQ(rhm(up).radius, rhm(i).radius);
+    EXPECT_EQ(t.margin_score, std::max(t.method_score, a.candidates[up].method_score));
+  }
+  const SelectCandidate& won = a.candidates.at(static_cast<size_t>(a.chosen));
+  EXPECT_FALSE(won.probe);
+  for (size_t i = 5; i < a.candidates.size(); ++i)
+    if (!a.candidates[i].probe) EXPECT_GE(a.candidates[i].margin_score, won.margin_score);
+  // Deterministic; off (0) gives the plain three.
+  EXPECT_EQ(select_aso_options(in.V, in.F, e, rule, o).chosen, a.chosen);
+  EXPECT_EQ(plain.candidates.size(), 8u);
+  SelectOptions bad;
+  bad.rhm_margin = 0.9;
+  EXPECT_THROW(select_aso_options(in.V, in.F, e, rule, bad), InvalidParameterError);
+}
+
+TEST(SelectMargin, TheWorseOfAContenderAndItsUpperNeighbourDecides) {
+  // 0: ASO's winner; 1: RHM at sigma-s 1, best alone, but its neighbour 2 (a probe at 1.25)
+  // collapses; 3: RHM at 0.8, whose neighbour is 1. 3 wins with the margin, 1 without it.
+  const std::vector<double> score{1.0, 0.5, 3.0, 0.6};
+  const std::vector<int> neighbour{-1, 2, -1, 1};
+  const std::vector<char> probe{0, 0, 1, 0};
+  EXPECT_EQ(detail::margin_scores(score, neighbour), (std::vector<double>{1.0, 3.0, 3.0, 0.6}));
+  EXPECT_EQ(detail::pick_with_margin(score, neighbour, probe), 3u);
+  EXPECT_EQ(detail::pick_with_margin(score, {-1, -1, -1, -1}, probe), 1u);
+  // A probe never wins, however small its score; when every RHM point sits next to a cliff,
+  // ASO's winner (no neighbour) keeps the method.
+  EXPECT_EQ(detail::pick_with_margin({1.0, 0.9, 0.1}, {-1, 2, -1}, {0, 0, 1}), 1u);
+  EXPECT_EQ(detail::pick_with_margin({1.0, 0.5, 3.0, 0.6}, {-1, 2, -1, 2}, {0, 0, 1, 0}), 0u);
+  // Ties: the first (ASO's winner before RHM's candidates).
+  EXPECT_EQ(detail::pick_with_margin({0.7, 0.7}, {-1, -1}, {0, 0}), 0u);
 }

@@ -45,6 +45,7 @@ struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
   SelectMethods methods = SelectMethods::AsoAndRhm;
   double method_min_noise = 0.25;
+  double rhm_margin = 0;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -74,6 +75,14 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
                  .unit = "mean edge lengths",
                  .range = closed(0, 10)}),
+      parameter(&O::rhm_margin,
+                {.name = "select-rhm-margin",
+                 .doc = "0: off; else a step m > 1: the method level also tries RHM at sigma-s "
+                        "1 / m (radius 2 and 3) and judges each RHM contender by the worse of "
+                        "its score and that of sigma-s x m, a margin from RHM's collapse above "
+                        "the best sigma-s (on the held-out set m = 1.25 cut the worst neighbour "
+                        "but cost 1.05x on balance: off by default)",
+                 .range = closed(0, 2)}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -95,7 +104,9 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  std::string label;      ///< rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide
+  /// rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide; with a margin also
+  /// rhm-mid, rhm-wide-mid and probes (a contender's label + "-up")
+  std::string label;
   MethodOptions options;  ///< what it runs (ASO's options for the first five, RHM's after)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
@@ -108,6 +119,12 @@ struct SelectCandidate {
   /// and the score from them as `score` is from `renoise`; the smallest wins.
   std::vector<double> method_renoise;
   double method_score = 0;
+  /// Stage 2, RHM's candidates: the index of the one at 1.25 x this one's sigma-s and the same
+  /// radius (-1: none), and max(method_score, its method_score), what stage 2 compares (ASO's
+  /// winner: its method_score); a probe is only such a neighbour, scored but never chosen.
+  int neighbour = -1;
+  double margin_score = 0;
+  bool probe = false;
 };
 
 struct Selection {
@@ -132,11 +149,16 @@ struct Selection {
 /// removes or adds structure: lost features, staircasing). `e` is estimate(V, F).
 /// With options.methods AsoAndRhm (the default) and e.noise_level at least
 /// options.method_min_noise a second stage follows: the winner among ASO's
-/// five against RHM at three settings (sigma-s from e.noise_level), each scored the same way
-/// against all five ASO candidates' results; `chosen` may then be an RHM candidate.
+/// five against RHM at three settings (sigma-s from e.noise_level, or 1 at radius 2 and 3),
+/// each scored the same way against all five ASO candidates' results; `chosen` may then be an
+/// RHM candidate. With options.rhm_margin m > 0, RHM also runs at sigma-s 1 / m (radius 2 and
+/// 3), and each RHM contender is judged by the worse of its score and that of its upper
+/// neighbour (sigma-s x m, run as a probe when it is not a contender): a margin from RHM's
+/// collapse above the best sigma-s.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
-/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1).
+/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
+/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
