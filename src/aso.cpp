@@ -162,6 +162,9 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd fidelity =
       alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
+  // The P-step's proximal map: L1 shrinkage, or for the quadratic norm the scaling r / (r + 1).
+  const bool quadratic = o.norm == RegularizerNorm::Quadratic;
+  const double quadratic_scale = r / (r + 1.0);
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
   // all the next N-step needs of P, so P itself is never stored.
@@ -194,8 +197,6 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     // P-step: the proximal map of the norm at W = D N - lambda / r (L1: shrinkage with threshold
     // 1/r; quadratic: W r / (r + 1)); then the multiplier, and Y for the next N-step. Rows of
     // face t are contiguous.
-    const bool quadratic = o.norm == RegularizerNorm::Quadratic;
-    const double quadratic_scale = r / (r + 1.0);
     const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
       double s = 0;
       const int ti = static_cast<int>(t);
@@ -204,10 +205,14 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
       for (int i = system.row_begin(ti); i < system.row_begin(ti + 1); ++i) {
         const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
         const Eigen::RowVector3d W = DN - lambda.row(i) / r;
-        const double len = W.norm();
-        const Eigen::RowVector3d P = quadratic       ? Eigen::RowVector3d(quadratic_scale * W)
-                                     : len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                                                     : Eigen::RowVector3d::Zero();
+        Eigen::RowVector3d P;
+        if (quadratic) {
+          P = quadratic_scale * W;
+        } else {
+          const double len = W.norm();
+          P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                            : Eigen::RowVector3d::Zero();
+        }
         const Eigen::RowVector3d gap = P - DN;
         lambda.row(i) += r * gap;
         s += m(i) * gap.squaredNorm();
