@@ -167,17 +167,13 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     c.reason += buf;
     for (size_t i = n_aso; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
-      if (t.probe)
-        std::snprintf(buf, sizeof buf, ", probe %s (%s) %.3g", t.label.c_str(),
-                      describe(t.options).c_str(), t.method_score);
-      else if (t.neighbour >= 0)
-        std::snprintf(buf, sizeof buf, ", %s (%s) %.3g, with its upper neighbour %.3g",
-                      t.label.c_str(), describe(t.options).c_str(), t.method_score,
-                      t.margin_score);
-      else
-        std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(),
-                      describe(t.options).c_str(), t.method_score);
+      std::snprintf(buf, sizeof buf, ", %s%s (%s) %.3g", t.probe ? "probe " : "", t.label.c_str(),
+                    describe(t.options).c_str(), t.method_score);
       c.reason += buf;
+      if (!t.probe && t.neighbour >= 0) {
+        std::snprintf(buf, sizeof buf, ", with its upper neighbour %.3g", t.margin_score);
+        c.reason += buf;
+      }
     }
     if (&won == &aso_won) {
       c.reason += " -> " + won.label + " (aso kept)";
