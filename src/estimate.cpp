@@ -413,15 +413,17 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   // random-direction noise (whose tangential deviation equals its normal one). Gaussian noise
   // along the normals has none; features, detail and fits that fail where the noise exceeds the
   // local edge length add some (up to 0.8 at level 0.8), hence the margin.
-  double tangential = 0;
+  // The same pass sums every sample's square, outliers kept, for the impulsive-noise fields.
+  double tangential = 0, all2 = 0;
+  long long n = 0;  // samples within kTrim deviations
   if (s > 0) {
     double m2 = 0, m4 = 0, expected = 0;
-    long long n = 0;
     size_t k = 0;
     for (int i = 0; i < nv; ++i) {
       const VertexFits& f = fits[static_cast<size_t>(i)];
       if (!f.full.ok) continue;
       const double x = z[k++];
+      all2 += x * x;
       if (std::abs(x) >= kTrim * s) continue;
       m2 += x * x;
       m4 += x * x * x * x;
@@ -481,13 +483,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,
   // its large moves dropped as outliers; their share and the untrimmed RMS tell it apart.
   if (s > 0) {
-    double all2 = 0;
-    long long tail = 0;
-    for (const double x : z) {
-      all2 += x * x;
-      tail += std::abs(x) >= kTrim * s ? 1 : 0;
-    }
-    out.outlier_share = static_cast<double>(tail) / static_cast<double>(z.size());
+    const auto size = static_cast<long long>(z.size());
+    out.outlier_share = static_cast<double>(size - n) / static_cast<double>(size);
     out.rms_level = std::sqrt(all2 / static_cast<double>(z.size())) * L / clean_edge;
   }
 
