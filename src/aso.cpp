@@ -162,9 +162,13 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd fidelity =
       alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
-  // The P-step's proximal map: L1 shrinkage, or for the quadratic norm the scaling r / (r + 1).
-  const bool quadratic = o.norm == RegularizerNorm::Quadratic;
+  // The P-step's proximal map: L1 shrinkage with threshold 1/r; for the quadratic norm the
+  // scaling r / (r + 1); Huber's: the scaling r δ / (r δ + 1) up to |W| = δ + 1/r, shrinkage above
+  // (the two meet at |P| = δ).
+  const RegularizerNorm norm = o.norm;
   const double quadratic_scale = r / (r + 1.0);
+  const double huber_knee = o.huber_delta + 1.0 / r;
+  const double huber_scale = r * o.huber_delta / (r * o.huber_delta + 1.0);
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
   // all the next N-step needs of P, so P itself is never stored.
@@ -194,8 +198,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), AsoOptions::kCgFloor,
                                            AsoOptions::kCgCeiling));
 
-    // P-step: the proximal map of the norm at W = D N - lambda / r (L1: shrinkage with threshold
-    // 1/r; quadratic: W r / (r + 1)); then the multiplier, and Y for the next N-step. Rows of
+    // P-step: the proximal map of the norm at W = D N - lambda / r; then the multiplier, and Y for the next N-step. Rows of
     // face t are contiguous.
     const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
       double s = 0;
@@ -206,12 +209,15 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
         const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
         const Eigen::RowVector3d W = DN - lambda.row(i) / r;
         Eigen::RowVector3d P;
-        if (quadratic) {
+        if (norm == RegularizerNorm::Quadratic) {
           P = quadratic_scale * W;
         } else {
           const double len = W.norm();
-          P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                            : Eigen::RowVector3d::Zero();
+          if (norm == RegularizerNorm::Huber && len <= huber_knee)
+            P = huber_scale * W;
+          else
+            P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                              : Eigen::RowVector3d::Zero();
         }
         const Eigen::RowVector3d gap = P - DN;
         lambda.row(i) += r * gap;

@@ -220,6 +220,42 @@ TEST(Aso, QuadraticNormSmoothsASphere) {
   EXPECT_LT(r.residual, 0.05) << r.residual;
 }
 
+TEST(Aso, HuberNormWithLargeDeltaIsTheQuadraticNorm) {
+  // Every |W| below the knee: Huber(alpha, r, delta) runs the quadratic norm's iteration at
+  // alpha x delta, r x delta (the energy and the ALM's terms scale by delta; lambda by 1/delta).
+  const TriMesh clean = icosphere(3);
+  const TriMesh noisy = with_noise(clean, 5, 0.3);
+  AsoOptions q = AsoOptions::preset("smooth");
+  q.norm = RegularizerNorm::Quadratic;
+  q.alpha = 0.5;
+  AsoOptions h = q;
+  h.norm = RegularizerNorm::Huber;
+  h.huber_delta = 100;
+  h.alpha = q.alpha / h.huber_delta;
+  h.penalty = q.penalty / h.huber_delta;
+  const Topology topo = build_topology(noisy.F, static_cast<int>(noisy.V.rows()));
+  const NormalFilterResult a = aso_filter_normals(noisy.V, noisy.F, topo, q);
+  const NormalFilterResult b = aso_filter_normals(noisy.V, noisy.F, topo, h);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_LT(max_row_distance(a.normals, b.normals), 1e-9);
+}
+
+TEST(Aso, HuberNormWithSmallDeltaIsTheL1Model) {
+  // The proximal map differs from shrinkage by O(delta) where |W| < 1/r + delta.
+  const TriMesh m = noisy_cube();
+  AsoOptions l1 = AsoOptions::preset("cad");
+  l1.iterations = 10;
+  AsoOptions h = l1;
+  h.norm = RegularizerNorm::Huber;
+  h.huber_delta = 1e-10;
+  const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const NormalFilterResult a = aso_filter_normals(m.V, m.F, topo, l1);
+  const NormalFilterResult b = aso_filter_normals(m.V, m.F, topo, h);
+  EXPECT_LT(max_row_distance(a.normals, b.normals), 1e-7);
+  h.huber_delta = 0.3;  // and the option is not ignored
+  EXPECT_GT(max_row_distance(a.normals, aso_filter_normals(m.V, m.F, topo, h).normals), 1e-3);
+}
+
 TEST(Aso, ProgressReportsEveryIteration) {
   const TriMesh m = noisy_cube();
   int normal_calls = 0, vertex_calls = 0;

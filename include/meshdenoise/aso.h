@@ -31,11 +31,15 @@ enum class RegularizerNorm {
   /// crease but does not flatten curved regions into facets as the L1 term does on organic
   /// shapes; its alpha is a quarter or less of the L1 model's for the same smoothing.
   Quadratic,
+  /// sum_l len(l) H_δ(|D(N)_l|) (an extension), Huber's norm: |t|^2 / 2δ below δ, |t| - δ/2
+  /// above; quadratic where the normals vary smoothly (no facets), L1 across creases (kept sharp).
+  /// δ -> 0 is the L1 model; with δ above every |D(N)| it is the quadratic norm at alpha x δ.
+  Huber,
 };
 
 template <>
 struct EnumNames<RegularizerNorm> {
-  static constexpr std::array<std::string_view, 2> names{"l1", "quadratic"};
+  static constexpr std::array<std::string_view, 3> names{"l1", "quadratic", "huber"};
 };
 
 struct AsoOptions {
@@ -55,6 +59,7 @@ struct AsoOptions {
   double guide_sigma = 0.3;
   RegularizerOperator regularizer = RegularizerOperator::SecondOrder;
   RegularizerNorm norm = RegularizerNorm::L1;
+  double huber_delta = 0.1;
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 0.01;
   CgPreconditioner cg_preconditioner = CgPreconditioner::Automatic;
@@ -88,6 +93,13 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
         "versions), or auto: ichol from " + format_number(kIncompleteCholeskyRows) +
         " faces on, jacobi below; only with solver cg";
     using O = AsoOptions;
+    Parameter<O> huber_delta = parameter(
+        &O::huber_delta,
+        {.name = "huber-delta", .symbol = "δ",
+         .doc = "where Huber's norm turns from quadratic to L1, in |D(N)| (weighted second "
+                "differences of unit normals)",
+         .range = open_closed(0, 1e3), .applies_when = "norm huber"});
+    huber_delta.applies = [](const O& o) { return o.norm == RegularizerNorm::Huber; };
     std::vector<Parameter<O>> t{
         parameter(&O::alpha, {.name = "alpha", .symbol = "α",
                               .doc = "fidelity weight of model (3); larger keeps more of the input",
@@ -132,7 +144,9 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                   {.name = "norm",
                    .doc = "norm of the regularisation term: l1 (the paper's model 3, keeps sharp "
                           "features) or quadratic (an extension for smooth organic shapes: a "
-                          "low-pass of the normals without the L1 term's facets; alpha 0.5-2)"}),
+                          "low-pass of the normals without the L1 term's facets; alpha 0.5-2) "
+                          "or huber (quadratic below huber-delta, L1 above: both in one model)"}),
+        huber_delta,
         parameter(&O::solver, {.name = "solver", .doc = "linear solver of the normal step"}),
         parameter(&O::cg_tolerance, {.name = "cg-tolerance", .doc = cg_doc, .range = closed(0, 1)}),
         parameter(&O::cg_preconditioner, {.name = "cg-preconditioner", .doc = preconditioner_doc}),

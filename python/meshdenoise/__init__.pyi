@@ -106,7 +106,8 @@ def denoise(
     guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
-    norm: Optional[Literal['l1', 'quadratic']] = None,
+    norm: Optional[Literal['l1', 'quadratic', 'huber']] = None,
+    huber_delta: Optional[float] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
@@ -158,8 +159,10 @@ def denoise(
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
-      norm : str, default 'l1', one of 'l1', 'quadratic'
-          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2).
+      norm : str, default 'l1', one of 'l1', 'quadratic', 'huber'
+          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2) or huber (quadratic below huber-delta, L1 above: both in one model).
+      huber_delta : float, default 0.1, range (0, 1000]
+          (δ) where Huber's norm turns from quadratic to L1, in |D(N)| (weighted second differences of unit normals); only with norm='huber'.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
@@ -470,7 +473,8 @@ def filter_normals(
     guide_sigma: Optional[float] = None,
     isotropic: Optional[bool] = None,
     operator: Optional[Literal['second-order', 'gradient', 'laplace']] = None,
-    norm: Optional[Literal['l1', 'quadratic']] = None,
+    norm: Optional[Literal['l1', 'quadratic', 'huber']] = None,
+    huber_delta: Optional[float] = None,
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
@@ -508,8 +512,10 @@ def filter_normals(
           unweighted operator (w = 1 everywhere) instead of the anisotropic one.
       operator : str, default 'second-order', one of 'second-order', 'gradient', 'laplace'
           regulariser: ASO's second-order operator, or the section 4.3 ablations.
-      norm : str, default 'l1', one of 'l1', 'quadratic'
-          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2).
+      norm : str, default 'l1', one of 'l1', 'quadratic', 'huber'
+          norm of the regularisation term: l1 (the paper's model 3, keeps sharp features) or quadratic (an extension for smooth organic shapes: a low-pass of the normals without the L1 term's facets; alpha 0.5-2) or huber (quadratic below huber-delta, L1 above: both in one model).
+      huber_delta : float, default 0.1, range (0, 1000]
+          (δ) where Huber's norm turns from quadratic to L1, in |D(N)| (weighted second differences of unit normals); only with norm='huber'.
       solver : str, default 'cg', one of 'cg', 'cholesky'
           linear solver of the normal step.
       cg_tolerance : float, default 0.01, range [0, 1]
