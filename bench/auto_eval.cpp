@@ -106,6 +106,10 @@ int main(int argc, char** argv) {
             chosen += buf;
           }
         }
+      if (find_parameter(method_info(ran), "norm")) {  // ASO's norm where it is not the paper's
+        const std::string norm = std::get<std::string>(get_parameter(o, "norm"));
+        if (norm != "l1") chosen += " norm=" + norm;
+      }
       const DenoiseResult r = denoise(in.noisy, o);
       const NormalError err = normal_error(r.V, in.clean.V, in.clean.F);
       std::printf("%s,%s,%g,%d,%d,%.5f,%.5f,%s,%s,%s,%.6g,%d,%.3f,%.6g,%g\n", in.mesh.c_str(),

@@ -62,7 +62,8 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
 std::string describe(const MethodOptions& options) {
   char buf[96];
   if (const auto* a = std::get_if<AsoOptions>(&options))
-    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g", a->alpha, a->sigma);
+    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g%s", a->alpha, a->sigma,
+                  a->norm == RegularizerNorm::L1 ? "" : (", norm " + std::string(enum_name(a->norm))).c_str());
   else if (const auto* r = std::get_if<RhmOptions>(&options))
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
   else
@@ -144,9 +145,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                 s.patches, s.faces, std::string(enum_name(select.stand_in)).c_str(),
                 select.correlation_weight);
   c.reason += buf;
-  const size_t n_aso = static_cast<size_t>(std::count_if(
-      s.candidates.begin(), s.candidates.end(),
-      [](const SelectCandidate& t) { return std::holds_alternative<AsoOptions>(t.options); }));
+  const size_t n_aso = static_cast<size_t>(s.first_stage);
   const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
   for (size_t i = 0; i < n_aso; ++i) {
     const SelectCandidate& t = s.candidates[i];
@@ -160,7 +159,34 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                   select.method_min_noise);
     c.reason += buf;
   }
-  if (s.candidates.size() > n_aso) {
+  if (s.candidates.size() > n_aso && select.criterion == SelectCriterion::Sure) {
+    std::string rhm, sure;
+    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+      const SelectCandidate& t = s.candidates[i];
+      if (!std::holds_alternative<RhmOptions>(t.options)) continue;
+      std::snprintf(buf, sizeof buf, "%s%s (%s) %.3g", rhm.empty() ? "" : ", ", t.label.c_str(),
+                    describe(t.options).c_str(), t.method_score);
+      rhm += buf;
+    }
+    std::snprintf(buf, sizeof buf, "%s (%s) %.3g", aso_won.label.c_str(),
+                  describe(aso_won.options).c_str(), aso_won.sure);
+    sure = buf;
+    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+      const SelectCandidate& t = s.candidates[i];
+      if (t.sure == 0) continue;  // not a contender
+      std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
+                    t.sure);
+      sure += buf;
+    }
+    std::snprintf(buf, sizeof buf, "; RHM's settings by re-noised MSAE against each of the %zu ASO "
+                  "results / the best one's (geometric mean) x exp(%g x residual correlation): ",
+                  n_aso, select.correlation_weight);
+    c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
+                "vertex, in units of the noise variance): " + sure + " -> " + won.label +
+                (std::holds_alternative<AsoOptions>(won.options)
+                     ? " (aso kept)"
+                     : " (method " + std::string(method_name(won.options)) + " instead of aso)");
+  } else if (s.candidates.size() > n_aso) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
                   "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
                   n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);

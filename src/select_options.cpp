@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <random>
 #include <utility>
 
 #include "meshdenoise/denoise.h"
@@ -22,6 +23,9 @@ void SelectOptions::validate() const {
   if (rhm_margin != 0 && !(rhm_margin > 1))
     throw InvalidParameterError("select: select-rhm-margin = " + format_number(rhm_margin) +
                                 " must be 0 (off) or above 1");
+  if (rhm_margin != 0 && criterion == SelectCriterion::Sure)
+    throw InvalidParameterError("select: select-rhm-margin applies to select-criterion renoise "
+                                "only, not sure");
 }
 
 namespace {
@@ -80,6 +84,30 @@ constexpr RhmCandidate kRhmCandidates[] = {
     {"rhm-wide", 0, 1.0, 1.0, 3.0, false},
 };
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
+constexpr size_t kSmooth = 4;         // preset smooth among them
+
+// Stage 2 under SelectCriterion::Sure: ASO with the quadratic norm on preset smooth, sigma 1, at
+// the alphas that were best at noise 0.2-0.3 (2), 0.4 (1) and 0.7 (0.5) in
+// docs/results/studies/quadratic.
+struct QuadraticCandidate {
+  const char* label;
+  double alpha;
+};
+constexpr QuadraticCandidate kQuadraticCandidates[] = {
+    {"quadratic-light", 2.0}, {"quadratic", 1.0}, {"quadratic-strong", 0.5}};
+// The step of SURE's finite difference, in noise standard deviations: small enough to measure the
+// local slope, large enough for ASO's dynamic weights (0.05-0.3 agreed within 0.02 on fandisk-0.3
+// and gargoyle-0.4, docs/methods/auto.md).
+constexpr double kSureStep = 0.3;
+
+// Monte-Carlo SURE per vertex in units of s^2: D0 = f(y) for y = P.V, D1 = f(y + eps B).
+double sure_risk(const TriMesh& P, const Vertices& D0, const Vertices& D1, const Vertices& B,
+                 double s, double eps) {
+  const double nv = static_cast<double>(P.V.rows());
+  const double fit = (P.V - D0).squaredNorm();
+  const double divergence = (B.array() * (D1 - D0).array()).sum() / eps;
+  return (fit - nv * s * s + 2 * s * s * divergence) / (nv * s * s);
+}
 
 // Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
 MethodOptions exact(MethodOptions x) {
@@ -145,8 +173,18 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
                                        {"rule-smooth", rule_smooth}, {"cad", cad},
                                        {"smooth", smooth}})
     add(label, options);
+  s.first_stage = static_cast<int>(kAsoCandidates);
+  const bool sure = o.criterion == SelectCriterion::Sure;
   if (o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
       e.noise_level >= o.method_min_noise) {
+    if (sure)
+      for (const QuadraticCandidate& q : kQuadraticCandidates) {
+        AsoOptions x = smooth;
+        x.norm = RegularizerNorm::Quadratic;
+        x.sigma = 1.0;
+        x.alpha = q.alpha;
+        add(q.label, x);
+      }
     const double m = o.rhm_margin;
     for (const RhmCandidate& r : kRhmCandidates) {
       if (r.mid && m == 0) continue;
@@ -159,6 +197,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     // Each contender's upper neighbour: another contender when one is there, else a probe.
     const size_t contenders = m == 0 ? 0 : s.candidates.size();
     for (size_t i = kAsoCandidates; i < contenders; ++i) {
+      if (!std::holds_alternative<RhmOptions>(s.candidates[i].options)) continue;
       RhmOptions up = std::get<RhmOptions>(s.candidates[i].options);
       up.sigma_s = std::min(up.sigma_s * m, 2.0);
       for (size_t j = kAsoCandidates; j < s.candidates.size(); ++j) {
@@ -252,9 +291,11 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   if (n > kAsoCandidates) {
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
     // against all five ASO results (sharp and smooth regimes both), so that no stand-in is the
-    // output of the method being judged alone.
+    // output of the method being judged alone. (The quadratic norm's candidates of the SURE
+    // criterion are not scored here: the L1 stand-ins count its smooth results as error.)
     std::vector<size_t> contenders{static_cast<size_t>(s.chosen)};
-    for (size_t i = kAsoCandidates; i < n; ++i) contenders.push_back(i);
+    for (size_t i = kAsoCandidates; i < n; ++i)
+      if (std::holds_alternative<RhmOptions>(s.candidates[i].options)) contenders.push_back(i);
     std::vector<std::vector<double>> r2;
     std::vector<double> c2;
     std::vector<std::pair<size_t, size_t>> pairs2;
@@ -284,6 +325,47 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       s.candidates[contenders[j]].margin_score = margin[j];
     }
     s.chosen = static_cast<int>(contenders[detail::pick_with_margin(score2, neighbour, probe)]);
+  }
+  if (n > kAsoCandidates && sure) {
+    // Stage 2 by SURE, between the methods: ASO's winner, the quadratic norm and the RHM setting
+    // the re-noise score ranks first among RHM's (SURE of the positions cannot rank RHM's
+    // settings by their normals: on the held-out set it picked a worse one as often as a better).
+    size_t best_rhm = n;
+    for (size_t i = kAsoCandidates; i < n; ++i)
+      if (std::holds_alternative<RhmOptions>(s.candidates[i].options) &&
+          (best_rhm == n || s.candidates[i].method_score < s.candidates[best_rhm].method_score))
+        best_rhm = i;
+    std::vector<size_t> contenders{static_cast<size_t>(s.aso_chosen)};
+    for (size_t i = kAsoCandidates; i < n; ++i)
+      if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm)
+        contenders.push_back(i);
+    const double sd = e.noise_level * e.mean_edge_length, eps = kSureStep * sd;
+    std::vector<Vertices> B(np);
+    std::vector<TriMesh> Y(np);
+    for (size_t p = 0; p < np; ++p) {
+      const Vectors normals = vertex_normals(D[p][kSmooth], patches[p].F);
+      std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed) + p);
+      B[p] = normals;
+      for (Eigen::Index v = 0; v < B[p].rows(); ++v)
+        if (rng() >> 63) B[p].row(v) *= -1.0;
+      Y[p] = {patches[p].V + eps * B[p], patches[p].F};
+    }
+    const size_t nc = contenders.size();
+    std::vector<std::vector<double>> risk(np, std::vector<double>(nc, 0.0));
+    run_jobs(np * nc, [&](size_t j) {
+      const size_t p = j / nc, q = j % nc, i = contenders[q];
+      const Vertices D1 = denoise(Y[p], exact(s.candidates[i].options)).V;
+      risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps);
+    });
+    for (size_t q = 0; q < nc; ++q) {
+      double sum = 0;
+      for (size_t p = 0; p < np; ++p) sum += scale * risk[p][q];
+      s.candidates[contenders[q]].sure = sum;
+    }
+    s.chosen = s.aso_chosen;
+    for (size_t i : contenders)  // the first smallest; ASO's winner first
+      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
+        s.chosen = static_cast<int>(i);
   }
   s.seconds = clock.seconds();
   return s;

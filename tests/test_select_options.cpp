@@ -227,6 +227,57 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
             std::string::npos) << a.reason;
 }
 
+TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
+  // SURE needs no stand-in, so the quadratic norm's smooth results are not scored against the L1
+  // results' facets: the bumpy sphere at noise 0.35 gets the low-pass, where the re-noise score
+  // takes a sharper result (measured: quadratic alpha 1, 29.3e-3 rad^2, against 37.6e-3); the cube
+  // keeps RHM (rhm-wide, as the re-noise score), the one SURE compares with the others.
+  SelectOptions sure;
+  sure.criterion = SelectCriterion::Sure;
+  struct Case {
+    TriMesh clean;
+    double level;
+    std::uint64_t seed;
+    bool smooth;
+  };
+  const Case cases[] = {{bumpy_sphere(4), 0.35, 1, true}, {cube(24), 0.4, 3, false}};
+  for (const Case& c : cases) {
+    const TriMesh in = noisy(c.clean, c.level, c.seed);
+    const AutoChoice a = choose_options(in.V, in.F, "aso", sure);
+    const Selection& s = a.selection;
+    ASSERT_GT(s.patches, 0) << a.reason;
+    ASSERT_EQ(s.candidates.size(), 11u);  // ASO's five, three quadratic, RHM's three
+    const auto msae = [&](const MethodOptions& o) {
+      return normal_error(denoise(in, o).V, c.clean.V, c.clean.F).msae;
+    };
+    const AsoOptions* x = std::get_if<AsoOptions>(&a.options);
+    if (c.smooth) {
+      ASSERT_TRUE(x && x->norm == RegularizerNorm::Quadratic) << a.reason;
+      const AutoChoice r = choose_options(in.V, in.F, "aso");
+      const double got = msae(a.options), renoise = msae(r.options);
+      EXPECT_LT(got, 0.85 * renoise) << got << " " << renoise << "\n" << a.reason;
+    } else {
+      EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
+    }
+    // SURE's contenders (ASO's winner, the quadratic norm's, RHM's first by the re-noise score)
+    // carry one in a plausible range, the rest none.
+    size_t best_rhm = 8;
+    for (size_t i = 9; i < s.candidates.size(); ++i)
+      if (s.candidates[i].method_score < s.candidates[best_rhm].method_score) best_rhm = i;
+    for (size_t i = 0; i < s.candidates.size(); ++i) {
+      const bool contender = (i >= 5 && i < 8) || i == best_rhm || static_cast<int>(i) == s.aso_chosen;
+      if (!contender) EXPECT_EQ(s.candidates[i].sure, 0.0);
+      if (contender) EXPECT_GT(s.candidates[i].sure, -0.5) << s.candidates[i].label;
+      if (contender) EXPECT_LT(s.candidates[i].sure, 1.5) << s.candidates[i].label;
+      if (contender) EXPECT_GE(s.candidates[i].sure, chosen(s).sure);
+    }
+    EXPECT_NE(a.reason.find("SURE of the vertex positions"), std::string::npos) << a.reason;
+  }
+  SelectOptions bad = sure;
+  bad.rhm_margin = 1.25;
+  EXPECT_THROW(bad.validate(), InvalidParameterError);
+}
+
 TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   const TriMesh in = noisy(cube(24), 0.15, 3);
   const AutoChoice a = choose_options(in.V, in.F, "aso");

@@ -41,8 +41,23 @@ struct EnumNames<SelectMethods> {
   static constexpr std::array<std::string_view, 2> names{"aso", "aso-and-rhm"};
 };
 
+/// How the method level (stage 2) judges its contenders.
+enum class SelectCriterion {
+  /// Re-noised MSAE against ASO's five results, x exp(w x correlation).
+  Renoise,
+  /// Stein's unbiased estimate of the vertex positions' mean squared error (Monte-Carlo SURE),
+  /// which needs no stand-in; ASO with the quadratic norm joins the contenders.
+  Sure,
+};
+
+template <>
+struct EnumNames<SelectCriterion> {
+  static constexpr std::array<std::string_view, 2> names{"renoise", "sure"};
+};
+
 struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
+  SelectCriterion criterion = SelectCriterion::Renoise;
   SelectMethods methods = SelectMethods::AsoAndRhm;
   double method_min_noise = 0.25;
   double rhm_margin = 0;
@@ -68,6 +83,12 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                               .doc = "candidates tried: aso (ASO's five parameter sets) or "
                                      "aso-and-rhm (then ASO's winner against RHM at three "
                                      "settings: auto may switch method)"}),
+      parameter(&O::criterion,
+                {.name = "select-criterion",
+                 .doc = "score of the method level: renoise (re-noised MSAE against ASO's "
+                        "results) or sure (Monte-Carlo SURE of the vertex positions, no stand-in, "
+                        "between ASO's winner, ASO with the quadratic norm at alpha 2, 1 and 0.5, "
+                        "and the RHM setting the re-noise score ranks first; no RHM margin)"}),
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
                  .doc = "estimated noise level below which the method level is not tried (ASO "
@@ -125,12 +146,18 @@ struct SelectCandidate {
   int neighbour = -1;
   double margin_score = 0;
   bool probe = false;
+  /// Stage 2 with SelectCriterion::Sure, its contenders only (ASO's winner, the quadratic norm's,
+  /// the RHM setting with the smallest method_score; 0 for the rest): the mean over the patches of Stein's
+  /// unbiased estimate of the squared position error per vertex, in units of the noise variance
+  /// (1: no better than the input; can be below 0 by the estimate's scatter); the smallest wins.
+  double sure = 0;
 };
 
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
   int aso_chosen = 0;  ///< the winner of stage 1, among ASO's candidates (chosen unless RHM won)
+  int first_stage = 0; ///< candidates [0, first_stage) are stage 1's (ASO's five), the rest stage 2's
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
@@ -154,11 +181,18 @@ struct Selection {
 /// RHM candidate. With options.rhm_margin m > 0, RHM also runs at sigma-s 1 / m (radius 2 and
 /// 3), and each RHM contender is judged by the worse of its score and that of its upper
 /// neighbour (sigma-s x m, run as a probe when it is not a contender): a margin from RHM's
-/// collapse above the best sigma-s.
+/// collapse above the best sigma-s. With options.criterion Sure, RHM's three settings are ranked
+/// by the re-noise score as above, and then ASO's winner, ASO with the quadratic norm (preset
+/// smooth, sigma 1, alpha 2, 1, 0.5) and RHM's first are judged by Monte-Carlo SURE on the
+/// patches: y the patch, f(y) the contender's result,
+/// b = +-1 per vertex along the vertex normals of preset smooth's result (the clean normals'
+/// stand-in; the noise lies along the normals), and with s = e.noise_level x e.mean_edge_length,
+/// SURE = |y - f(y)|^2 - #V s^2 + 2 s^2 b . (f(y + eps b) - f(y)) / eps, eps = 0.3 s.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
-/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each.
+/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 3 quadratic and 3 RHM
+/// runs, the re-noise runs of RHM's, and one perturbed run of each of the 5 SURE contenders.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
