@@ -87,14 +87,15 @@ constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smo
 constexpr size_t kSmooth = 4;         // preset smooth among them
 
 // Stage 2 under SelectCriterion::Sure: ASO with the quadratic norm on preset smooth, sigma 1, at
-// the alphas that were best at noise 0.2-0.3 (2), 0.4 (1) and 0.7 (0.5) in
-// docs/results/studies/quadratic.
+// the alphas that were best at noise 0.4 (1) and 0.7 (0.5) in docs/results/studies/quadratic
+// (stage 2 runs from noise 0.25; alpha 2, best at 0.2-0.3, won 1 and lost 3 of its 4 picks on
+// the held-out and other meshes, docs/results/auto/sure).
 struct QuadraticCandidate {
   const char* label;
   double alpha;
 };
 constexpr QuadraticCandidate kQuadraticCandidates[] = {
-    {"quadratic-light", 2.0}, {"quadratic", 1.0}, {"quadratic-strong", 0.5}};
+    {"quadratic", 1.0}, {"quadratic-strong", 0.5}};
 // The step of SURE's finite difference, in noise standard deviations: small enough to measure the
 // local slope, large enough for ASO's dynamic weights (0.05-0.3 agreed within 0.02 on fandisk-0.3
 // and gargoyle-0.4, docs/methods/auto.md).

@@ -98,7 +98,9 @@ TEST(SelectOptions, DeterministicAndBoundedByThePatches) {
   EXPECT_EQ(a.chosen, b.chosen);
   for (size_t i = 0; i < a.candidates.size(); ++i) {
     EXPECT_EQ(a.candidates[i].score, b.candidates[i].score);  // bitwise
-    EXPECT_GT(a.candidates[i].renoise_msae, 0);
+    // ASO's five and RHM's are re-noised (the quadratic norm's only judged by SURE).
+    if (i < 5 || std::holds_alternative<RhmOptions>(a.candidates[i].options))
+      EXPECT_GT(a.candidates[i].renoise_msae, 0);
   }
   // The candidates: the rule, its alpha with each preset's sigma, the presets.
   EXPECT_EQ(aso(a, 0).alpha, rule.alpha);
@@ -200,24 +202,26 @@ TEST(SelectOptions, StandInsCombineAsRatiosToTheirBest) {
 
 TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
   // A cube of flat faces and sharp edges at noise 0.4 is RHM's case: its Tukey weight at
-  // sigma-s 0.7-1 averages the noise of each flat face away and keeps the edges. (The method
-  // level also switches where it should not: a bumpy sphere at noise 0.35 gets RHM at 1.4x ASO's
-  // MSAE; docs/methods/auto.md.)
+  // sigma-s 0.7-1 averages the noise of each flat face away and keeps the edges. (With the
+  // re-noise criterion the method level also switched where it should not: a bumpy sphere at
+  // noise 0.35 got RHM at 1.4x ASO's MSAE; SURE takes the low-pass there, test below.)
   const TriMesh clean = cube(24);
   const TriMesh in = noisy(clean, 0.4, 3);
   const AutoChoice a = choose_options(in.V, in.F, "aso");
   const Selection& s = a.selection;
   ASSERT_GT(s.patches, 0) << a.reason;
-  ASSERT_EQ(s.candidates.size(), 8u);  // ASO's five, RHM's three
+  ASSERT_EQ(s.candidates.size(), 10u);  // ASO's five, the quadratic norm's two, RHM's three
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(chosen(s).options)) << a.reason;
   const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(aso_won.options));
-  // The contenders, and only they, have a method-level score; the winner's is the smallest.
+  // ASO's winner and RHM's settings, and only they, have a re-noise score at the method level;
+  // the RHM setting chosen has the smallest of RHM's.
   for (size_t i = 0; i < s.candidates.size(); ++i) {
-    const bool contender = i >= 5 || static_cast<int>(i) == s.aso_chosen;
-    EXPECT_EQ(s.candidates[i].method_renoise.size(), contender ? 5u : 0u);
-    if (contender) EXPECT_GE(s.candidates[i].method_score, chosen(s).method_score);
+    const bool rhm = std::holds_alternative<RhmOptions>(s.candidates[i].options);
+    const bool scored = rhm || static_cast<int>(i) == s.aso_chosen;
+    EXPECT_EQ(s.candidates[i].method_renoise.size(), scored ? 5u : 0u);
+    if (rhm) EXPECT_GE(s.candidates[i].method_score, chosen(s).method_score);
   }
   // The switch pays on the ground truth, and the reason names it.
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
@@ -232,8 +236,9 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
   // results' facets: the bumpy sphere at noise 0.35 gets the low-pass, where the re-noise score
   // takes a sharper result (measured: quadratic alpha 1, 29.3e-3 rad^2, against 37.6e-3); the cube
   // keeps RHM (rhm-wide, as the re-noise score), the one SURE compares with the others.
-  SelectOptions sure;
-  sure.criterion = SelectCriterion::Sure;
+  const SelectOptions sure;  // the default
+  SelectOptions renoise;
+  renoise.criterion = SelectCriterion::Renoise;
   struct Case {
     TriMesh clean;
     double level;
@@ -246,14 +251,14 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
     const AutoChoice a = choose_options(in.V, in.F, "aso", sure);
     const Selection& s = a.selection;
     ASSERT_GT(s.patches, 0) << a.reason;
-    ASSERT_EQ(s.candidates.size(), 11u);  // ASO's five, three quadratic, RHM's three
+    ASSERT_EQ(s.candidates.size(), 10u);  // ASO's five, two quadratic, RHM's three
     const auto msae = [&](const MethodOptions& o) {
       return normal_error(denoise(in, o).V, c.clean.V, c.clean.F).msae;
     };
     const AsoOptions* x = std::get_if<AsoOptions>(&a.options);
     if (c.smooth) {
       ASSERT_TRUE(x && x->norm == RegularizerNorm::Quadratic) << a.reason;
-      const AutoChoice r = choose_options(in.V, in.F, "aso");
+      const AutoChoice r = choose_options(in.V, in.F, "aso", renoise);
       const double got = msae(a.options), renoise = msae(r.options);
       EXPECT_LT(got, 0.85 * renoise) << got << " " << renoise << "\n" << a.reason;
     } else {
@@ -261,11 +266,11 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
     }
     // SURE's contenders (ASO's winner, the quadratic norm's, RHM's first by the re-noise score)
     // carry one in a plausible range, the rest none.
-    size_t best_rhm = 8;
-    for (size_t i = 9; i < s.candidates.size(); ++i)
+    size_t best_rhm = 7;
+    for (size_t i = 8; i < s.candidates.size(); ++i)
       if (s.candidates[i].method_score < s.candidates[best_rhm].method_score) best_rhm = i;
     for (size_t i = 0; i < s.candidates.size(); ++i) {
-      const bool contender = (i >= 5 && i < 8) || i == best_rhm || static_cast<int>(i) == s.aso_chosen;
+      const bool contender = (i >= 5 && i < 7) || i == best_rhm || static_cast<int>(i) == s.aso_chosen;
       if (!contender) EXPECT_EQ(s.candidates[i].sure, 0.0);
       if (contender) EXPECT_GT(s.candidates[i].sure, -0.5) << s.candidates[i].label;
       if (contender) EXPECT_LT(s.candidates[i].sure, 1.5) << s.candidates[i].label;
@@ -288,7 +293,7 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   EXPECT_NE(a.reason.find("method level not tried"), std::string::npos) << a.reason;
   SelectOptions low;  // the threshold is the only thing that kept RHM out
   low.method_min_noise = 0;
-  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 8u);
+  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 10u);
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
@@ -300,32 +305,38 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
   SelectOptions aso_only;
   aso_only.methods = SelectMethods::Aso;
   const Selection c = select_aso_options(in.V, in.F, e, rule, aso_only);
-  ASSERT_EQ(a.candidates.size(), 8u);
+  ASSERT_EQ(a.candidates.size(), 10u);
   ASSERT_EQ(c.candidates.size(), 5u);
   EXPECT_EQ(a.chosen, b.chosen);
   EXPECT_EQ(a.aso_chosen, c.chosen);  // stage 1 is the ASO-only selection
   EXPECT_EQ(c.aso_chosen, c.chosen);
   for (size_t i = 0; i < a.candidates.size(); ++i) {
     EXPECT_EQ(a.candidates[i].method_score, b.candidates[i].method_score);  // bitwise
+    EXPECT_EQ(a.candidates[i].sure, b.candidates[i].sure);                  // bitwise
     if (i < 5) EXPECT_EQ(a.candidates[i].score, c.candidates[i].score);     // bitwise
   }
   // RHM's sigma-s follows the estimated noise level up to 1, the other two sit at 1.
-  EXPECT_DOUBLE_EQ(std::get<RhmOptions>(a.candidates[5].options).sigma_s,
+  // (After the quadratic norm's two.)
+  EXPECT_EQ(aso(a, 5).norm, RegularizerNorm::Quadratic);
+  EXPECT_EQ(aso(a, 6).alpha, 0.5);
+  EXPECT_DOUBLE_EQ(std::get<RhmOptions>(a.candidates[7].options).sigma_s,
                    std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
-  EXPECT_EQ(std::get<RhmOptions>(a.candidates[6].options).sigma_s, 1.0);
-  EXPECT_EQ(std::get<RhmOptions>(a.candidates[7].options).radius, 3.0);
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[8].options).sigma_s, 1.0);
+  EXPECT_EQ(std::get<RhmOptions>(a.candidates[9].options).radius, 3.0);
 }
 
 TEST(SelectOptions, RhmMarginAddsAStepBelowAndJudgesByTheUpperNeighbour) {
   const TriMesh in = noisy(cube(16), 0.4, 2);
   const MeshEstimate e = estimate(in.V, in.F);
   const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
-  SelectOptions o;
+  SelectOptions o;  // the margin is the re-noise criterion's
+  o.criterion = SelectCriterion::Renoise;
+  SelectOptions renoise = o;
   o.rhm_margin = 1.25;
   const Selection a = select_aso_options(in.V, in.F, e, rule, o);
   ASSERT_GT(a.patches, 0);
   // The ASO stage is untouched by the margin.
-  const Selection plain = select_aso_options(in.V, in.F, e, rule);
+  const Selection plain = select_aso_options(in.V, in.F, e, rule, renoise);
   EXPECT_EQ(a.aso_chosen, plain.aso_chosen);
   for (size_t i = 0; i < 5; ++i) EXPECT_EQ(a.candidates[i].score, plain.candidates[i].score);
   // Contenders: rhm (noise-scaled), rhm-mid (1 / 1.25 at radius 2), rhm-strong (1), rhm-wide-mid,
@@ -364,7 +375,7 @@ TEST(SelectOptions, RhmMarginAddsAStepBelowAndJudgesByTheUpperNeighbour) {
   // Deterministic; off (0) gives the plain three.
   EXPECT_EQ(select_aso_options(in.V, in.F, e, rule, o).chosen, a.chosen);
   EXPECT_EQ(plain.candidates.size(), 8u);
-  SelectOptions bad;
+  SelectOptions bad = renoise;
   bad.rhm_margin = 0.9;
   EXPECT_THROW(select_aso_options(in.V, in.F, e, rule, bad), InvalidParameterError);
 }

@@ -103,12 +103,13 @@ TEST(Threads, AutoTrialSameScoresAndChoice) {
       scores.push_back(c.score);
       scores.push_back(c.method_score);
       scores.push_back(c.correlation);
+      scores.push_back(c.sure);
     }
     return std::make_pair(s.chosen, scores);
   });
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
-  EXPECT_EQ(one.second.size(), 24u);  // eight candidates: the method level ran
+  EXPECT_EQ(one.second.size(), 40u);  // ten candidates: the method level ran
 }
 
 // 81920 faces: the incomplete Cholesky of the N-step (chosen: auto would take Jacobi below 150K

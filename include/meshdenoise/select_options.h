@@ -57,7 +57,7 @@ struct EnumNames<SelectCriterion> {
 
 struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
-  SelectCriterion criterion = SelectCriterion::Renoise;
+  SelectCriterion criterion = SelectCriterion::Sure;
   SelectMethods methods = SelectMethods::AsoAndRhm;
   double method_min_noise = 0.25;
   double rhm_margin = 0;
@@ -87,7 +87,7 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                 {.name = "select-criterion",
                  .doc = "score of the method level: renoise (re-noised MSAE against ASO's "
                         "results) or sure (Monte-Carlo SURE of the vertex positions, no stand-in, "
-                        "between ASO's winner, ASO with the quadratic norm at alpha 2, 1 and 0.5, "
+                        "between ASO's winner, ASO with the quadratic norm at alpha 1 and 0.5, "
                         "and the RHM setting the re-noise score ranks first; no RHM margin)"}),
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
@@ -183,7 +183,7 @@ struct Selection {
 /// neighbour (sigma-s x m, run as a probe when it is not a contender): a margin from RHM's
 /// collapse above the best sigma-s. With options.criterion Sure, RHM's three settings are ranked
 /// by the re-noise score as above, and then ASO's winner, ASO with the quadratic norm (preset
-/// smooth, sigma 1, alpha 2, 1, 0.5) and RHM's first are judged by Monte-Carlo SURE on the
+/// smooth, sigma 1, alpha 1 and 0.5) and RHM's first are judged by Monte-Carlo SURE on the
 /// patches: y the patch, f(y) the contender's result,
 /// b = +-1 per vertex along the vertex normals of preset smooth's result (the clean normals'
 /// stand-in; the noise lies along the normals), and with s = e.noise_level x e.mean_edge_length,
@@ -191,8 +191,8 @@ struct Selection {
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
-/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 3 quadratic and 3 RHM
-/// runs, the re-noise runs of RHM's, and one perturbed run of each of the 5 SURE contenders.
+/// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 2 quadratic and 3 RHM
+/// runs, the re-noise runs of RHM's, and one perturbed run of each of the 4 SURE contenders.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
