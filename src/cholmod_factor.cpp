@@ -94,9 +94,11 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
       throw InvalidMeshError(who_ + ": the system is not positive definite");
 }
 
-Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
-  if (!state_->numeric) throw std::logic_error("CholmodFactor: solve before factorize");
-  cholmod_common& c = state_->common;
+namespace {
+
+// CHOLMOD's A^-1 B (n x k, column-major) for the factor L; the caller frees it.
+cholmod_dense* cholmod_result(cholmod_factor* L, const Eigen::MatrixXd& B, cholmod_common& c) {
+  if (!L) throw std::logic_error("CholmodFactor: solve before factorize");
   cholmod_dense D{};
   D.nrow = static_cast<size_t>(B.rows());
   D.ncol = static_cast<size_t>(B.cols());
@@ -105,11 +107,27 @@ Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
   D.x = const_cast<double*>(B.data());
   D.xtype = CHOLMOD_REAL;
   D.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(CHOLMOD_A, state_->numeric, &D, &c);
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, &D, &c);
   if (!X) throw std::bad_alloc();
+  return X;
+}
+
+}  // namespace
+
+Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
+  cholmod_dense* X = cholmod_result(state_->numeric, B, state_->common);
   Eigen::MatrixXd result = Eigen::Map<const Eigen::MatrixXd>(static_cast<double*>(X->x), B.rows(), B.cols());
-  cholmod_free_dense(&X, &c);
+  cholmod_free_dense(&X, &state_->common);
   return result;
+}
+
+void CholmodFactor::solve(const Eigen::MatrixXd& B,
+                          Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
+  if (B.cols() != 3 || X.rows() != B.rows())
+    throw std::logic_error("CholmodFactor: solve into an n x 3 array of B's rows");
+  cholmod_dense* R = cholmod_result(state_->numeric, B, state_->common);
+  X = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>(static_cast<double*>(R->x), B.rows(), 3);
+  cholmod_free_dense(&R, &state_->common);
 }
 
 }  // namespace meshdenoise::detail

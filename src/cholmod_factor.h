@@ -34,6 +34,10 @@ class CholmodFactor {
   void factorize(const Eigen::SparseMatrix<double>& A);
   /// A^-1 B for the last factorize(); B n x k.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  /// The same for B n x 3, written into X (n x 3, row-major): one copy from CHOLMOD's result
+  /// instead of a temporary and a second, transposing copy.
+  void solve(const Eigen::MatrixXd& B,
+             Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const;
 
  private:
   struct State;

@@ -112,6 +112,27 @@ Eigen::SparseMatrix<double> vertex_system(const FacesRef& F, const Topology& top
   return M;
 }
 
+// The corner 3 f + k each entry of topo.vertex_faces stands for: the faces around a vertex are
+// listed once per corner at it, in face order and, within a face, in corner order. The
+// right-hand side then gathers B by these indices without reading F in every iteration, and a
+// face that repeats a vertex contributes each of its corners there once, as in the matrix.
+std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
+  std::vector<int> corners(topo.vertex_faces.size());
+  const Eigen::Index nv = static_cast<Eigen::Index>(topo.vertex_face_offsets.size()) - 1;
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    int k = 0;
+    for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i) {
+      const int f = topo.vertex_faces[static_cast<size_t>(i)];
+      // The next corner of f at v after the previous listing's (a new face starts at corner 0).
+      k = (i > topo.vertex_face_offsets[v] && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) ? k + 1 : 0;
+      while (k < 2 && F(f, k) != v) ++k;
+      corners[static_cast<size_t>(i)] = 3 * f + k;
+    }
+  }
+  return corners;
+}
+
 // Zhang et al. 2018: per face, the mean-centred corners P are projected onto the target plane; a
 // face flipped against its target is collapsed onto its best-fitting line in that plane, an
 // orientation-neutral target that lets the neighbours pull it back.
@@ -127,6 +148,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   solver.factorize(vertex_system(F, topo, nv, w));
   profile.add_seconds("factor", clock.lap());
 
+  const std::vector<int> corners = listed_corners(F, topo);
   RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
   Eigen::MatrixXd rhs(nv, 3);
@@ -154,15 +176,12 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
 #pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < nv; ++v) {
       Eigen::RowVector3d s = w * V0.row(v);
-      for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i) {
-        const int f = topo.vertex_faces[i];
-        for (int k = 0; k < 3; ++k)
-          if (F(f, k) == v) s += B.block<1, 3>(f, 3 * k);
-      }
+      for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i)
+        s += Eigen::Map<const Eigen::RowVector3d>(B.data() + 3 * static_cast<Eigen::Index>(corners[i]));
       rhs.row(v) = s;
     }
     profile.add_seconds("iterations/rhs", clock.lap());
-    X = solver.solve_factored(rhs);
+    solver.solve_factored(rhs, X);
     profile.add_seconds("iterations/solve", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation_rows(X, F, targets)});
     profile.add_seconds("iterations/progress", clock.lap());

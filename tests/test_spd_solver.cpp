@@ -185,3 +185,24 @@ TEST(CholmodFactor, SolvesRefactorsAndRejectsMatricesNotPositiveDefinite) {
   f.factorize(A);  // and back
   EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
 }
+
+// The vertex update's solve straight into its n x 3 row-major positions gives the bits of the
+// column-major solve, on both factor paths (below and from kLargeRows rows).
+TEST(CholmodFactor, SolveIntoRowsEqualsTheColumnMajorSolve) {
+  for (int side : {20, 450}) {
+    const Eigen::SparseMatrix<double> A = Eigen::SparseMatrix<double>(grid_matrix(side));
+    ASSERT_EQ(side == 450, A.rows() >= CholmodFactor::kLargeRows);
+    Eigen::MatrixXd B(A.rows(), 3);
+    for (Eigen::Index i = 0; i < B.rows(); ++i)
+      B.row(i) << std::sin(0.1 * static_cast<double>(i)), 1.0, std::cos(0.3 * static_cast<double>(i));
+    CholmodFactor f("test system");
+    f.factorize(A);
+    const Eigen::MatrixXd X = f.solve(B);
+    Block3 rows(A.rows(), 3);
+    f.solve(B, rows);
+    EXPECT_TRUE(Eigen::MatrixXd(rows) == X) << side;  // bitwise
+    EXPECT_LT((A * X - B).norm(), 1e-8 * B.norm()) << side;
+    Block3 wrong(A.rows() + 1, 3);
+    EXPECT_THROW(f.solve(B, wrong), std::logic_error);
+  }
+}
