@@ -116,17 +116,20 @@ cholmod_dense* cholmod_result(cholmod_factor* L, const Eigen::MatrixXd& B, cholm
 
 Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
   cholmod_dense* X = cholmod_result(state_->numeric, B, state_->common);
-  Eigen::MatrixXd result = Eigen::Map<const Eigen::MatrixXd>(static_cast<double*>(X->x), B.rows(), B.cols());
+  Eigen::MatrixXd result =
+      Eigen::Map<const Eigen::MatrixXd>(static_cast<double*>(X->x), B.rows(), B.cols());
   cholmod_free_dense(&X, &state_->common);
   return result;
 }
 
-void CholmodFactor::solve(const Eigen::MatrixXd& B,
-                          Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
+void CholmodFactor::solve(
+    const Eigen::MatrixXd& B,
+    Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
   if (B.cols() != 3 || X.rows() != B.rows())
     throw std::logic_error("CholmodFactor: solve into an n x 3 array of B's rows");
   cholmod_dense* R = cholmod_result(state_->numeric, B, state_->common);
-  X = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>(static_cast<double*>(R->x), B.rows(), 3);
+  X = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>(static_cast<double*>(R->x),
+                                                                 B.rows(), 3);
   cholmod_free_dense(&R, &state_->common);
 }
 

@@ -88,8 +88,9 @@ class SpdSolver {
   /// A^-1 B with the factorisation of the last factorize().
   Eigen::MatrixXd solve_factored(const Eigen::MatrixXd& B) const { return factor_.solve(B); }
   /// The same for B n x 3, into X (n x 3 row-major, sized), without a temporary.
-  void solve_factored(const Eigen::MatrixXd& B,
-                      Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
+  void solve_factored(
+      const Eigen::MatrixXd& B,
+      Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
     factor_.solve(B, X);
   }
 

@@ -121,11 +121,12 @@ std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
   const Eigen::Index nv = static_cast<Eigen::Index>(topo.vertex_face_offsets.size()) - 1;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index v = 0; v < nv; ++v) {
+    const int begin = topo.vertex_face_offsets[static_cast<size_t>(v)];
     int k = 0;
-    for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i) {
+    for (int i = begin; i < topo.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
       const int f = topo.vertex_faces[static_cast<size_t>(i)];
       // The next corner of f at v after the previous listing's (a new face starts at corner 0).
-      k = (i > topo.vertex_face_offsets[v] && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) ? k + 1 : 0;
+      k = (i > begin && topo.vertex_faces[static_cast<size_t>(i) - 1] == f) ? k + 1 : 0;
       while (k < 2 && F(f, k) != v) ++k;
       corners[static_cast<size_t>(i)] = 3 * f + k;
     }
@@ -177,7 +178,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
     for (Eigen::Index v = 0; v < nv; ++v) {
       Eigen::RowVector3d s = w * V0.row(v);
       for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i)
-        s += Eigen::Map<const Eigen::RowVector3d>(B.data() + 3 * static_cast<Eigen::Index>(corners[i]));
+        s += Eigen::Map<const Eigen::RowVector3d>(B.data() + 3 * Eigen::Index{corners[i]});
       rhs.row(v) = s;
     }
     profile.add_seconds("iterations/rhs", clock.lap());

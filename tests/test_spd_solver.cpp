@@ -194,7 +194,8 @@ TEST(CholmodFactor, SolveIntoRowsEqualsTheColumnMajorSolve) {
     ASSERT_EQ(side == 450, A.rows() >= CholmodFactor::kLargeRows);
     Eigen::MatrixXd B(A.rows(), 3);
     for (Eigen::Index i = 0; i < B.rows(); ++i)
-      B.row(i) << std::sin(0.1 * static_cast<double>(i)), 1.0, std::cos(0.3 * static_cast<double>(i));
+      B.row(i) << std::sin(0.1 * static_cast<double>(i)), 1.0,
+          std::cos(0.3 * static_cast<double>(i));
     CholmodFactor f("test system");
     f.factorize(A);
     const Eigen::MatrixXd X = f.solve(B);
