@@ -62,7 +62,11 @@ def test_keywords_match_cli_options(tmp_path, noisy, method):
 
 def test_preset_smooth_matches_cli(tmp_path, noisy):
     r = compare(tmp_path, *noisy, "aso", preset="smooth")
-    assert r.parameters == md.presets("aso")["smooth"]
+    expected = md.presets("aso")["smooth"]  # every value, applying or not
+    unused = {k for k, v in r.parameters.items() if v is None}
+    assert unused == {"huber_delta"}  # applies only with norm huber
+    assert {k: v for k, v in r.parameters.items() if k not in unused} == \
+        {k: v for k, v in expected.items() if k not in unused}
 
 
 @pytest.mark.parametrize("method", ["aso", "bnf-local", "tv"])
