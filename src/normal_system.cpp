@@ -146,6 +146,7 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
   std::copy(outer.begin(), outer.end(), M_.outerIndexPtr());
   slots_.resize(static_cast<size_t>(slot_start_.back()));
   diag_.resize(static_cast<size_t>(nf));
+  distinct_.resize(static_cast<size_t>(nf));
   int* inner = M_.innerIndexPtr();
   std::fill(M_.valuePtr(), M_.valuePtr() + nnz, 0.0);
 #pragma omp parallel for schedule(static)
@@ -159,6 +160,10 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
       return static_cast<std::uint8_t>(k);
     };
     diag_[static_cast<size_t>(i)] = local(i);
+    // Second order with every neighbour present: 3 + 6 touching rows; 10 distinct columns
+    // means that no two of them share a column other than where every face does.
+    distinct_[static_cast<size_t>(i)] =
+        second_order_ && slot_start_[static_cast<size_t>(i) + 1] - slot_start_[static_cast<size_t>(i)] == 27 && n == 10;
     std::uint8_t* out = slots_.data() + slot_start_[static_cast<size_t>(i)];
     for_each_touching_row(i, [&](int r, int s, int) {
       *out++ = local(s);
@@ -204,53 +209,141 @@ void NormalSystem::set_weights(const Eigen::VectorXd& w) {
 }
 
 template <int NS>
+[[gnu::always_inline]] inline void NormalSystem::assemble_face(
+    int i, double penalty, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+    const Block3& c_rhs_dir, const Block3& Y, Block3& rhs) {
+  const int* outer = M_.outerIndexPtr();
+  double* v = M_.valuePtr() + outer[i];
+  std::fill(v, M_.valuePtr() + outer[i + 1], 0.0);
+  v[diag_[static_cast<size_t>(i)]] = c(i);
+  double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
+         b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
+  const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
+  for_each_touching_row(i, [&](int r, int s, int role) {
+    // e: the row's entries, anchor first (D(r, s) = -sum of the side weights).
+    const unsigned list = row_sides_[static_cast<size_t>(r)];
+    double e[NS + 1];
+    e[0] = 0;
+    for (int q = 0; q < NS; ++q) {
+      e[1 + q] = side_weight_(s, static_cast<int>(list >> (2 * q) & 3u));
+      e[0] += e[1 + q];
+    }
+    e[0] = -e[0];
+    const double di = e[role + 1];  // D(r, i)
+    b0 += di * Y(r, 0);
+    b1 += di * Y(r, 1);
+    b2 += di * Y(r, 2);
+    const double a = (penalty * measure_(r)) * di;
+    for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
+    slot += 1 + NS;
+  });
+  rhs(i, 0) = b0;
+  rhs(i, 1) = b1;
+  rhs(i, 2) = b2;
+}
+
+// A face of distinct_: assemble_face<2>'s sums, each entry's in the same order, but in
+// registers (every row adds to each of its three columns once) and stored once, without the
+// zero fill or the slot scatter. Columns: 0 the face, 1 + j its neighbour across side j,
+// 4 + 2j and 5 + 2j the far columns of that neighbour's two touching rows.
+[[gnu::always_inline]] inline void NormalSystem::assemble_distinct_face(
+    int i, double penalty, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+    const Block3& c_rhs_dir, const Block3& Y, Block3& rhs) {
+  double acc[10] = {c(i), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double b[3] = {c_rhs_scale(i) * c_rhs_dir(i, 0), c_rhs_scale(i) * c_rhs_dir(i, 1),
+                 c_rhs_scale(i) * c_rhs_dir(i, 2)};
+  // Row r with side weights wa, wb (sides in increasing order), its D(r, i) at `role` (-1 the
+  // anchor, 0 or 1 a side), adding to the columns of its anchor and sides.
+  auto row = [&](int r, double wa, double wb, int role, int anchor, int side_a, int side_b) {
+    const double e0 = -((0.0 + wa) + wb);
+    const double di = role < 0 ? e0 : role == 0 ? wa : wb;
+    b[0] += di * Y(r, 0);
+    b[1] += di * Y(r, 1);
+    b[2] += di * Y(r, 2);
+    const double a = (penalty * measure_(r)) * di;
+    acc[anchor] += a * e0;
+    acc[side_a] += a * wa;
+    acc[side_b] += a * wb;
+  };
+  const double* w = side_weight_.data() + 3 * static_cast<Eigen::Index>(i);
+  // Own rows 3i + k: sides (1, 2), (0, 2), (0, 1).
+  row(3 * i, w[1], w[2], -1, 0, 2, 3);
+  row(3 * i + 1, w[0], w[2], -1, 0, 1, 3);
+  row(3 * i + 2, w[0], w[1], -1, 0, 1, 2);
+  const unsigned across = across_[static_cast<size_t>(i)];
+  for (int j = 0; j < 3; ++j) {
+    const int s = neighbor_(i, j);
+    const int js = static_cast<int>(across >> (2 * j) & 3u);
+    const double* ws = side_weight_.data() + 3 * static_cast<Eigen::Index>(s);
+    // Rows 3s + js+1 (sides js, js+2) and 3s + js+2 (sides js, js+1), as for_each_touching_row;
+    // the side js faces i, the other reaches the far column.
+    const int k1 = (js + 1) % 3, k2 = (js + 2) % 3;
+    const int far1 = k2, far2 = k1;  // the other side of each row
+    const int far_col1 = 4 + 2 * j, far_col2 = 5 + 2 * j;
+    if (js < far1) row(3 * s + k1, ws[js], ws[far1], 0, 1 + j, 0, far_col1);
+    else row(3 * s + k1, ws[far1], ws[js], 1, 1 + j, far_col1, 0);
+    if (js < far2) row(3 * s + k2, ws[js], ws[far2], 0, 1 + j, 0, far_col2);
+    else row(3 * s + k2, ws[far2], ws[js], 1, 1 + j, far_col2, 0);
+  }
+  // Positions in M's row, from the slots of the touching rows (own row k's sides, then per
+  // neighbour its two rows: anchor, side, side).
+  const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
+  double* v = M_.valuePtr() + M_.outerIndexPtr()[i];
+  v[slot[0]] = acc[0];
+  v[slot[4]] = acc[1];  // own row 1: sides 0, 2
+  v[slot[1]] = acc[2];  // own row 0: sides 1, 2
+  v[slot[2]] = acc[3];
+  for (int j = 0; j < 3; ++j) {
+    const int js = static_cast<int>(across >> (2 * j) & 3u);
+    const int k1 = (js + 1) % 3, k2 = (js + 2) % 3;
+    const std::uint8_t* rows = slot + 9 + 6 * j;
+    v[rows[js < k2 ? 2 : 1]] = acc[4 + 2 * j];
+    v[rows[3 + (js < k1 ? 2 : 1)]] = acc[5 + 2 * j];
+  }
+  rhs(i, 0) = b[0];
+  rhs(i, 1) = b[1];
+  rhs(i, 2) = b[2];
+}
+
+template <int NS>
 void NormalSystem::assemble_rows(double penalty, const Eigen::VectorXd& c,
                                  const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
-                                 const Block3& Y, Block3& rhs) {
+                                 const Block3& Y, Block3& rhs, bool general) {
   const int nf = static_cast<int>(c.size());
-  const int* outer = M_.outerIndexPtr();
-  double* values = M_.valuePtr();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
-    double* v = values + outer[i];
-    std::fill(v, values + outer[i + 1], 0.0);
-    v[diag_[static_cast<size_t>(i)]] = c(i);
-    double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
-           b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
-    const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
-    for_each_touching_row(i, [&](int r, int s, int role) {
-      // e: the row's entries, anchor first (D(r, s) = -sum of the side weights).
-      const unsigned list = row_sides_[static_cast<size_t>(r)];
-      double e[NS + 1];
-      e[0] = 0;
-      for (int q = 0; q < NS; ++q) {
-        e[1 + q] = side_weight_(s, static_cast<int>(list >> (2 * q) & 3u));
-        e[0] += e[1 + q];
-      }
-      e[0] = -e[0];
-      const double di = e[role + 1];  // D(r, i)
-      b0 += di * Y(r, 0);
-      b1 += di * Y(r, 1);
-      b2 += di * Y(r, 2);
-      const double a = (penalty * measure_(r)) * di;
-      for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
-      slot += 1 + NS;
-    });
-    rhs(i, 0) = b0;
-    rhs(i, 1) = b1;
-    rhs(i, 2) = b2;
+    if (NS == 2 && !general && distinct_[static_cast<size_t>(i)])
+      assemble_distinct_face(i, penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs);
+    else
+      assemble_face<NS>(i, penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs);
   }
 }
 
 void NormalSystem::assemble(double penalty, const Eigen::VectorXd& c,
                             const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
                             const Block3& Y, Block3& rhs) {
+  assemble_with(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, false);
+}
+
+void NormalSystem::assemble_general(double penalty, const Eigen::VectorXd& c,
+                                    const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                                    const Block3& Y, Block3& rhs) {
+  assemble_with(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, true);
+}
+
+void NormalSystem::assemble_with(double penalty, const Eigen::VectorXd& c,
+                                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                                 const Block3& Y, Block3& rhs, bool general) {
   rhs.resize(c.size(), 3);
   switch (sides_per_row_) {
-    case 1: assemble_rows<1>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    case 2: assemble_rows<2>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    default: assemble_rows<3>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    case 1: assemble_rows<1>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
+    case 2: assemble_rows<2>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
+    default: assemble_rows<3>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
   }
+}
+
+int NormalSystem::distinct_faces() const {
+  return static_cast<int>(std::count(distinct_.begin(), distinct_.end(), std::uint8_t{1}));
 }
 
 void NormalSystem::apply(const Block3& u, Block3& out) const {

@@ -69,6 +69,13 @@ class NormalSystem {
   void assemble(double r, const Eigen::VectorXd& c,
                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
                 Block3& rhs);
+  /// assemble() through the general path for every face; assemble() takes a shorter one, the
+  /// same sums in the same order, for the second-order faces whose touching rows reach 10
+  /// distinct faces (distinct_faces() of them: all but those near boundaries and valence-3
+  /// vertices). Tests compare the two bit for bit.
+  void assemble_general(double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                        const Block3& c_rhs_dir, const Block3& Y, Block3& rhs);
+  int distinct_faces() const;
   /// M for the last assemble(): both triangles, compressed, the same pattern every time.
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix() const { return M_; }
 
@@ -108,9 +115,17 @@ class NormalSystem {
   template <class Fn>
   void for_each_touching_row(int i, Fn&& f) const;
   template <int NS>
+  void assemble_face(int i, double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                     const Block3& c_rhs_dir, const Block3& Y, Block3& rhs);
+  void assemble_distinct_face(int i, double r, const Eigen::VectorXd& c,
+                              const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                              const Block3& Y, Block3& rhs);
+  void assemble_with(double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                     const Block3& c_rhs_dir, const Block3& Y, Block3& rhs, bool general);
+  template <int NS>
   void assemble_rows(double r, const Eigen::VectorXd& c,
                      const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
-                     Block3& rhs);
+                     Block3& rhs, bool general);
 
   const Topology& topo_;
   // topo.face_neighbors with the face itself where there is none: a missing term is then
@@ -126,6 +141,7 @@ class NormalSystem {
   std::vector<int> slot_start_;            // #F + 1 into slots_
   std::vector<std::uint8_t> slots_;        // per touching row: anchor, then its sides; in M row
   std::vector<std::uint8_t> diag_;         // #F: position of the diagonal in M's row
+  std::vector<std::uint8_t> distinct_;     // #F: 1 where assemble_distinct_face applies
   Eigen::VectorXd measure_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> M_;
 };

@@ -95,3 +95,90 @@ TEST(NormalSystem, MatchesFaceOperatorWithBoundaries) {
     compare(m, kind, INFINITY);
   }
 }
+
+namespace {
+
+// M's values and rhs of two systems' last assemble, bit for bit.
+void expect_same_bits(const detail::NormalSystem& a, const Block3& rhs_a,
+                      const detail::NormalSystem& b, const Block3& rhs_b) {
+  const auto& A = a.matrix();
+  const auto& B = b.matrix();
+  ASSERT_EQ(A.nonZeros(), B.nonZeros());
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k)
+    ASSERT_EQ(A.valuePtr()[k], B.valuePtr()[k]) << k;
+  ASSERT_EQ(rhs_a.rows(), rhs_b.rows());
+  for (Eigen::Index k = 0; k < rhs_a.size(); ++k) ASSERT_EQ(rhs_a.data()[k], rhs_b.data()[k]) << k;
+}
+
+struct Inputs {
+  Eigen::VectorXd c, scale;
+  Block3 N, N2, Y;
+};
+
+Inputs inputs(const TriMesh& m, int rows) {
+  Inputs in;
+  const Eigen::Index nf = m.F.rows();
+  in.c = Eigen::VectorXd::LinSpaced(nf, 1.0, 2.0);
+  in.scale = Eigen::VectorXd::LinSpaced(nf, 0.5, 1.5);
+  in.N = face_normals(m.V, m.F);
+  in.N2 = face_normals(with_noise(m, 9, 0.2).V, m.F);
+  in.Y.resize(rows, 3);
+  for (Eigen::Index i = 0; i < in.Y.size(); ++i) in.Y.data()[i] = std::sin(0.37 * static_cast<double>(i));
+  return in;
+}
+
+}  // namespace
+
+// assemble()'s register path for faces with 10 distinct columns against the general per-row
+// path: the same bits, on a closed shape (mostly such faces) and on the holed grid (boundary
+// faces take the general path inside the same assemble()).
+TEST(NormalSystem, DistinctFacePathSameBitsAsGeneral) {
+  for (const TriMesh& m : {with_noise(cube(3), 2, 0.3), holed_grid()}) {
+    const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+    detail::NormalSystem sys(RegularizerOperator::SecondOrder, m.V, m.F, topo);
+    detail::NormalSystem ref(RegularizerOperator::SecondOrder, m.V, m.F, topo);
+    EXPECT_GT(sys.distinct_faces(), 0);
+    const Inputs in = inputs(m, sys.rows());
+    for (double sigma : {0.4, static_cast<double>(INFINITY)}) {
+      sys.set_weights(in.N, sigma);
+      ref.set_weights(in.N, sigma);
+      Block3 rhs, rhs_ref;
+      sys.assemble(0.7, in.c, in.scale, in.N, in.Y, rhs);
+      ref.assemble_general(0.7, in.c, in.scale, in.N, in.Y, rhs_ref);
+      expect_same_bits(sys, rhs, ref, rhs_ref);
+    }
+  }
+  const TriMesh g = holed_grid();
+  const Topology topo = build_topology(g.F, static_cast<int>(g.V.rows()));
+  detail::NormalSystem sys(RegularizerOperator::SecondOrder, g.V, g.F, topo);
+  EXPECT_LT(sys.distinct_faces(), g.F.rows());
+}
+
+// Weights staged face by face (in reverse order here) leave the current ones in place until
+// commit_weights(), and are then those of set_weights(N, sigma), bit for bit.
+TEST(NormalSystem, StagedWeightsEqualSetWeights) {
+  const TriMesh m = holed_grid();
+  const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+  for (auto kind : {RegularizerOperator::SecondOrder, RegularizerOperator::Gradient,
+                    RegularizerOperator::Laplace}) {
+    detail::NormalSystem sys(kind, m.V, m.F, topo), ref(kind, m.V, m.F, topo);
+    Inputs in = inputs(m, sys.rows());
+    const double sigma = 0.4, inv = 1.0 / (2.0 * sigma * sigma);
+    sys.set_weights(in.N, sigma);
+    ref.set_weights(in.N, sigma);
+    sys.begin_staged_weights();
+    for (int round = 0; round < 2; ++round) {  // the second round stages into the old buffer
+      for (int t = static_cast<int>(m.F.rows()) - 1; t >= 0; --t) sys.stage_weights(t, in.N2, inv);
+      Block3 du, du_ref, rhs, rhs_ref;
+      sys.apply(in.N2, du);
+      ref.apply(in.N2, du_ref);
+      ASSERT_EQ(Eigen::MatrixXd(du), Eigen::MatrixXd(du_ref)) << "before commit";
+      sys.commit_weights();
+      ref.set_weights(in.N2, sigma);
+      sys.assemble(0.7, in.c, in.scale, in.N, in.Y, rhs);
+      ref.assemble(0.7, in.c, in.scale, in.N, in.Y, rhs_ref);
+      expect_same_bits(sys, rhs, ref, rhs_ref);
+      std::swap(in.N, in.N2);
+    }
+  }
+}
