@@ -124,7 +124,10 @@ class SpdSolver {
       for (Eigen::Index i = 0; i < n; ++i) {
         double d = 0;
         for (auto k = A.outerIndexPtr()[i]; k < A.outerIndexPtr()[i + 1]; ++k)
-          if (A.innerIndexPtr()[k] == i) d = A.valuePtr()[k];
+          if (A.innerIndexPtr()[k] == i) {  // a compressed row holds each column once
+            d = A.valuePtr()[k];
+            break;
+          }
         inv_diag_(i) = d != 0 ? 1.0 / d : 1.0;
       }
     }
