@@ -3,8 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace meshdenoise::detail {
+
+namespace {
+template <int K>
+using Int = std::integral_constant<int, K>;
+}  // namespace
 
 // Touching rows of face i, in a fixed order: its own rows, then for each side j with a
 // neighbour s the rows of s that have s's side facing i, in row order.
@@ -244,65 +250,77 @@ template <int NS>
 
 // A face of distinct_: assemble_face<2>'s sums, each entry's in the same order, but in
 // registers (every row adds to each of its three columns once) and stored once, without the
-// zero fill or the slot scatter. Columns: 0 the face, 1 + j its neighbour across side j,
-// 4 + 2j and 5 + 2j the far columns of that neighbour's two touching rows.
+// zero fill or the slot scatter; the side layout of each neighbour's rows is a compile-time
+// case of its side js facing i. Accumulated: the face's own column and those of its three
+// neighbours; each far column (a neighbour's neighbour) takes one term, stored at once.
 [[gnu::always_inline]] inline void NormalSystem::assemble_distinct_face(
     int i, double penalty, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
     const Block3& c_rhs_dir, const Block3& Y, Block3& rhs) {
-  double acc[10] = {c(i), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double b[3] = {c_rhs_scale(i) * c_rhs_dir(i, 0), c_rhs_scale(i) * c_rhs_dir(i, 1),
-                 c_rhs_scale(i) * c_rhs_dir(i, 2)};
-  // Row r with side weights wa, wb (sides in increasing order), its D(r, i) at `role` (-1 the
-  // anchor, 0 or 1 a side), adding to the columns of its anchor and sides.
-  auto row = [&](int r, double wa, double wb, int role, int anchor, int side_a, int side_b) {
+  double acc_i = c(i), acc_n[3] = {0.0, 0.0, 0.0};
+  double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
+         b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
+  auto add_rhs = [&](int r, double di) {
+    b0 += di * Y(r, 0);
+    b1 += di * Y(r, 1);
+    b2 += di * Y(r, 2);
+  };
+  // Own row r, sides A < B with weights wa, wb: D(r, i) is the anchor's entry.
+  auto own_row = [&](int r, double wa, double wb, auto A, auto B) {
     const double e0 = -((0.0 + wa) + wb);
-    const double di = role < 0 ? e0 : role == 0 ? wa : wb;
-    b[0] += di * Y(r, 0);
-    b[1] += di * Y(r, 1);
-    b[2] += di * Y(r, 2);
-    const double a = (penalty * measure_(r)) * di;
-    acc[anchor] += a * e0;
-    acc[side_a] += a * wa;
-    acc[side_b] += a * wb;
+    add_rhs(r, e0);
+    const double a = (penalty * measure_(r)) * e0;
+    acc_i += a * e0;
+    acc_n[A] += a * wa;
+    acc_n[B] += a * wb;
   };
   const double* w = side_weight_.data() + 3 * static_cast<Eigen::Index>(i);
-  // Own rows 3i + k: sides (1, 2), (0, 2), (0, 1).
-  row(3 * i, w[1], w[2], -1, 0, 2, 3);
-  row(3 * i + 1, w[0], w[2], -1, 0, 1, 3);
-  row(3 * i + 2, w[0], w[1], -1, 0, 1, 2);
-  const unsigned across = across_[static_cast<size_t>(i)];
-  for (int j = 0; j < 3; ++j) {
-    const int s = neighbor_(i, j);
-    const int js = static_cast<int>(across >> (2 * j) & 3u);
-    const double* ws = side_weight_.data() + 3 * static_cast<Eigen::Index>(s);
-    // Rows 3s + js+1 (sides js, js+2) and 3s + js+2 (sides js, js+1), as for_each_touching_row;
-    // the side js faces i, the other reaches the far column.
-    const int k1 = (js + 1) % 3, k2 = (js + 2) % 3;
-    const int far1 = k2, far2 = k1;  // the other side of each row
-    const int far_col1 = 4 + 2 * j, far_col2 = 5 + 2 * j;
-    if (js < far1) row(3 * s + k1, ws[js], ws[far1], 0, 1 + j, 0, far_col1);
-    else row(3 * s + k1, ws[far1], ws[js], 1, 1 + j, far_col1, 0);
-    if (js < far2) row(3 * s + k2, ws[js], ws[far2], 0, 1 + j, 0, far_col2);
-    else row(3 * s + k2, ws[far2], ws[js], 1, 1 + j, far_col2, 0);
-  }
-  // Positions in M's row, from the slots of the touching rows (own row k's sides, then per
-  // neighbour its two rows: anchor, side, side).
+  own_row(3 * i, w[1], w[2], Int<1>{}, Int<2>{});
+  own_row(3 * i + 1, w[0], w[2], Int<0>{}, Int<2>{});
+  own_row(3 * i + 2, w[0], w[1], Int<0>{}, Int<1>{});
   const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
   double* v = M_.valuePtr() + M_.outerIndexPtr()[i];
-  v[slot[0]] = acc[0];
-  v[slot[4]] = acc[1];  // own row 1: sides 0, 2
-  v[slot[1]] = acc[2];  // own row 0: sides 1, 2
-  v[slot[2]] = acc[3];
-  for (int j = 0; j < 3; ++j) {
-    const int js = static_cast<int>(across >> (2 * j) & 3u);
-    const int k1 = (js + 1) % 3, k2 = (js + 2) % 3;
-    const std::uint8_t* rows = slot + 9 + 6 * j;
-    v[rows[js < k2 ? 2 : 1]] = acc[4 + 2 * j];
-    v[rows[3 + (js < k1 ? 2 : 1)]] = acc[5 + 2 * j];
-  }
-  rhs(i, 0) = b[0];
-  rhs(i, 1) = b[1];
-  rhs(i, 2) = b[2];
+  // Row r of neighbour J, sides in increasing order with weights wa, wb; ROLE: which of them
+  // faces i (the other reaches the far column, at byte 2 - ROLE of the row's slots).
+  auto neighbour_row = [&](int r, double wa, double wb, auto J, auto ROLE, const std::uint8_t* row_slots) {
+    const double e0 = -((0.0 + wa) + wb);
+    const double di = ROLE == 0 ? wa : wb, far = ROLE == 0 ? wb : wa;
+    add_rhs(r, di);
+    const double a = (penalty * measure_(r)) * di;
+    acc_n[J] += a * e0;
+    acc_i += a * di;
+    v[row_slots[2 - ROLE]] = 0.0 + a * far;
+  };
+  // Neighbour J across side J, its side JS facing i: rows 3s + JS+1 (sides JS, JS+2) and
+  // 3s + JS+2 (sides JS, JS+1), as for_each_touching_row lists them.
+  auto neighbour = [&](auto J, auto JS) {
+    constexpr int js = JS, k1 = (js + 1) % 3, k2 = (js + 2) % 3;
+    const int s = neighbor_(i, static_cast<int>(J));
+    const double* ws = side_weight_.data() + 3 * static_cast<Eigen::Index>(s);
+    const std::uint8_t* rows = slot + 9 + 6 * J;
+    if constexpr (js < k2) neighbour_row(3 * s + k1, ws[js], ws[k2], J, Int<0>{}, rows);
+    else neighbour_row(3 * s + k1, ws[k2], ws[js], J, Int<1>{}, rows);
+    if constexpr (js < k1) neighbour_row(3 * s + k2, ws[js], ws[k1], J, Int<0>{}, rows + 3);
+    else neighbour_row(3 * s + k2, ws[k1], ws[js], J, Int<1>{}, rows + 3);
+  };
+  const unsigned across = across_[static_cast<size_t>(i)];
+  auto dispatch = [&](auto J) {
+    switch (across >> (2 * J) & 3u) {
+      case 0: neighbour(J, Int<0>{}); break;
+      case 1: neighbour(J, Int<1>{}); break;
+      default: neighbour(J, Int<2>{}); break;
+    }
+  };
+  dispatch(Int<0>{});
+  dispatch(Int<1>{});
+  dispatch(Int<2>{});
+  // Own row k's slots: the face, then its sides' neighbours (row 0: sides 1, 2; row 1: 0, 2).
+  v[slot[0]] = acc_i;
+  v[slot[4]] = acc_n[0];
+  v[slot[1]] = acc_n[1];
+  v[slot[2]] = acc_n[2];
+  rhs(i, 0) = b0;
+  rhs(i, 1) = b1;
+  rhs(i, 2) = b2;
 }
 
 template <int NS>
