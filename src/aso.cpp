@@ -170,7 +170,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
   // The P-step's proximal map: L1 shrinkage, or for the quadratic norm the scaling r / (r + 1).
   const bool quadratic = o.norm == RegularizerNorm::Quadratic;
-  const double quadratic_scale = r / (r + 1.0);
+  const double quadratic_scale = r / (r + 1.0), threshold = 1.0 / r;
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
   // all the next N-step needs of P, so P itself is never stored.
@@ -208,21 +208,26 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
       const int ti = static_cast<int>(t);
       Eigen::RowVector3d DN_rows[3];  // a face has at most 3 rows (second order, Laplace)
       system.apply_face(ti, N, DN_rows);
-      for (int i = system.row_begin(ti); i < system.row_begin(ti + 1); ++i) {
-        const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
-        const Eigen::RowVector3d W = DN - lambda.row(i) / r;
+      const int begin = system.row_begin(ti), count = system.row_begin(ti + 1) - begin;
+      for (int q = 0; q < count; ++q) {
+        const int i = begin + q;
+        // Fixed-size views of the row (element-wise the same operations as on lambda.row(i)).
+        Eigen::Map<Eigen::RowVector3d> L(lambda.data() + 3 * static_cast<Eigen::Index>(i));
+        Eigen::Map<Eigen::RowVector3d> Yi(Y.data() + 3 * static_cast<Eigen::Index>(i));
+        const Eigen::RowVector3d& DN = DN_rows[q];
+        const Eigen::RowVector3d W = DN - L / r;
         Eigen::RowVector3d P;
         if (quadratic) {
           P = quadratic_scale * W;
         } else {
           const double len = W.norm();
-          P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                            : Eigen::RowVector3d::Zero();
+          P = len > threshold ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                              : Eigen::RowVector3d::Zero();
         }
         const Eigen::RowVector3d gap = P - DN;
-        lambda.row(i) += r * gap;
+        L += r * gap;
         s += m(i) * gap.squaredNorm();
-        Y.row(i) = m(i) * (r * P + lambda.row(i));
+        Yi = m(i) * (r * P + L);
       }
       if (staged_weights) system.stage_weights(ti, N, weight_inv);
       return s;
