@@ -151,11 +151,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   };
   set_weights(Nin);
   // The paper's weights from the new normals are computed in the P-step's pass (which reads
-  // the old ones); guide normals need a pass of their own first.
+  // the old ones), staged in the right-hand side's array, dead from the solve to the next
+  // assembly; guide normals need a pass of their own first.
   const bool dynamic_weights = !o.fixed_weights && !o.isotropic;
   const bool staged_weights = dynamic_weights && !o.guided_weights;
   const double weight_inv = std::isinf(sigma) ? 0.0 : 1.0 / (2.0 * sigma * sigma);
-  if (staged_weights) system.begin_staged_weights();
   // Inexact N-steps: solve to a residual proportional to how far the normals still move
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale
@@ -229,10 +229,10 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
         s += m(i) * gap.squaredNorm();
         Yi = m(i) * (r * P + L);
       }
-      if (staged_weights) system.stage_weights(ti, N, weight_inv);
+      if (staged_weights) system.stage_weights(ti, N, weight_inv, rhs);  // rhs is dead here
       return s;
     });
-    if (staged_weights) system.commit_weights();
+    if (staged_weights) system.commit_weights(rhs);
     profile.add_seconds("shrinkage", clock.lap());
     if (dynamic_weights && !staged_weights) {
       set_weights(N);

@@ -202,10 +202,6 @@ void NormalSystem::set_weights(const Block3& N, double sigma) {
   }
 }
 
-void NormalSystem::begin_staged_weights() {
-  if (staged_.rows() != side_weight_.rows()) staged_ = Block3::Zero(side_weight_.rows(), 3);
-}
-
 void NormalSystem::set_weights(const Eigen::VectorXd& w) {
   const int nf = static_cast<int>(neighbor_.rows());
 #pragma omp parallel for schedule(static)

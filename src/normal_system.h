@@ -47,22 +47,24 @@ class NormalSystem {
 
   /// set_weights(N, sigma) split over a pass over the faces that still reads the current
   /// weights (ASO's P-step, which then need not be a pass of its own): stage_weights(t, ...)
-  /// for every face t, in any order or in parallel, computes the edges of t whose other face is
-  /// larger (inv = 1 / (2 sigma^2), 0 for sigma = inf) into a second buffer, written to both
-  /// sides; commit_weights() then makes them the current weights, the values of set_weights(N,
-  /// sigma) bit for bit. begin_staged_weights() allocates the buffer (#F x 3) once.
-  void begin_staged_weights();
-  void stage_weights(int t, const Block3& N, double inv) {
+  /// for every face t, in any order or in parallel, writes the sides of t without a neighbour
+  /// (0) and the edges of t whose other face is larger (inv = 1 / (2 sigma^2), 0 for sigma =
+  /// inf; written to both sides) into `next` (#F x 3, any values on entry: every entry is
+  /// written once); commit_weights(next) then swaps it with the current weights, the values of
+  /// set_weights(N, sigma) bit for bit, and leaves the old ones in `next`. The caller lends
+  /// `next`, so an array that is dead during the pass (ASO's right-hand side) costs no memory.
+  void stage_weights(int t, const Block3& N, double inv, Block3& next) const {
     const unsigned across = across_[static_cast<size_t>(t)];
     for (int j = 0; j < 3; ++j) {
       const int s = neighbor_(t, j);
-      if (s <= t) continue;  // no neighbour (its side stays 0), or the smaller face's edge
+      if (s == t) next(t, j) = 0;
+      if (s <= t) continue;  // no neighbour, or the smaller face's edge
       const double w = inv == 0 ? 1.0 : std::exp(-(N.row(t) - N.row(s)).squaredNorm() * inv);
-      staged_(t, j) = w;
-      staged_(s, static_cast<int>(across >> (2 * j) & 3u)) = w;
+      next(t, j) = w;
+      next(s, static_cast<int>(across >> (2 * j) & 3u)) = w;
     }
   }
-  void commit_weights() { side_weight_.swap(staged_); }
+  void commit_weights(Block3& next) { side_weight_.swap(next); }
 
   /// Writes M's values for the weights set last, and rhs = c_rhs + D^T Y, where c_rhs row t is
   /// c_rhs_scale(t) * c_rhs_dir(t) (#F x 3) and Y is #M x 3; m = measure(), c: #F.
@@ -132,7 +134,6 @@ class NormalSystem {
   // w (u(t) - u(t)) with w = 0, so every row has the same number of sides, present or not.
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> neighbor_;
   Block3 side_weight_;  // #F x 3: w of side j's edge, 0 where there is no neighbour
-  Block3 staged_;       // the same for stage_weights(); empty until begin_staged_weights()
   int sides_per_row_ = 2;  // second order 2, Laplace 3, gradient 1
   bool second_order_ = false;
   std::vector<int> row_start_;             // #F + 1

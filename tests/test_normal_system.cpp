@@ -154,8 +154,9 @@ TEST(NormalSystem, DistinctFacePathSameBitsAsGeneral) {
   EXPECT_LT(sys.distinct_faces(), g.F.rows());
 }
 
-// Weights staged face by face (in reverse order here) leave the current ones in place until
-// commit_weights(), and are then those of set_weights(N, sigma), bit for bit.
+// Weights staged face by face (in reverse order here) into a lent array of other values leave
+// the current ones in place until commit_weights(), and are then those of set_weights(N, sigma),
+// bit for bit.
 TEST(NormalSystem, StagedWeightsEqualSetWeights) {
   const TriMesh m = holed_grid();
   const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
@@ -166,14 +167,15 @@ TEST(NormalSystem, StagedWeightsEqualSetWeights) {
     const double sigma = 0.4, inv = 1.0 / (2.0 * sigma * sigma);
     sys.set_weights(in.N, sigma);
     ref.set_weights(in.N, sigma);
-    sys.begin_staged_weights();
-    for (int round = 0; round < 2; ++round) {  // the second round stages into the old buffer
-      for (int t = static_cast<int>(m.F.rows()) - 1; t >= 0; --t) sys.stage_weights(t, in.N2, inv);
+    Block3 next = Block3::Constant(m.F.rows(), 3, 7.0);
+    for (int round = 0; round < 2; ++round) {  // the second round stages into the old weights
+      for (int t = static_cast<int>(m.F.rows()) - 1; t >= 0; --t)
+        sys.stage_weights(t, in.N2, inv, next);
       Block3 du, du_ref, rhs, rhs_ref;
       sys.apply(in.N2, du);
       ref.apply(in.N2, du_ref);
       ASSERT_EQ(Eigen::MatrixXd(du), Eigen::MatrixXd(du_ref)) << "before commit";
-      sys.commit_weights();
+      sys.commit_weights(next);
       ref.set_weights(in.N2, sigma);
       sys.assemble(0.7, in.c, in.scale, in.N, in.Y, rhs);
       ref.assemble(0.7, in.c, in.scale, in.N, in.Y, rhs_ref);
