@@ -73,8 +73,9 @@ class NormalSystem {
                 Block3& rhs);
   /// assemble() through the general path for every face; assemble() takes a shorter one, the
   /// same sums in the same order, for the second-order faces whose touching rows reach 10
-  /// distinct faces (distinct_faces() of them: all but those near boundaries and valence-3
-  /// vertices). Tests compare the two bit for bit.
+  /// distinct faces (distinct_faces() of them: all but those with a missing neighbour or a
+  /// vertex of valence 3 or 4, where two of those faces coincide). Tests compare the two bit
+  /// for bit.
   void assemble_general(double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
                         const Block3& c_rhs_dir, const Block3& Y, Block3& rhs);
   int distinct_faces() const;
