@@ -150,6 +150,12 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     system.set_weights(guide, sigma);
   };
   set_weights(Nin);
+  // The paper's weights from the new normals are computed in the P-step's pass (which reads
+  // the old ones), staged in the right-hand side's array, dead from the solve to the next
+  // assembly; guide normals need a pass of their own first.
+  const bool dynamic_weights = !o.fixed_weights && !o.isotropic;
+  const bool staged_weights = dynamic_weights && !o.guided_weights;
+  const double weight_inv = std::isinf(sigma) ? 0.0 : 1.0 / (2.0 * sigma * sigma);
   // Inexact N-steps: solve to a residual proportional to how far the normals still move
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale
@@ -166,7 +172,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   // scaling r / (r + 1); Huber's: the scaling r δ / (r δ + 1) up to |W| = δ + 1/r, shrinkage above
   // (the two meet at |P| = δ).
   const RegularizerNorm norm = o.norm;
-  const double quadratic_scale = r / (r + 1.0);
+  const double quadratic_scale = r / (r + 1.0), threshold = 1.0 / r;
   const double huber_knee = o.huber_delta + 1.0 / r;
   const double huber_scale = r * o.huber_delta / (r * o.huber_delta + 1.0);
 
@@ -198,16 +204,21 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     solver.set_cg_tolerance(std::clamp(o.cg_tolerance * std::sqrt(change), AsoOptions::kCgFloor,
                                            AsoOptions::kCgCeiling));
 
-    // P-step: the proximal map of the norm at W = D N - lambda / r; then the multiplier, and Y for the next N-step. Rows of
-    // face t are contiguous.
+    // P-step: the proximal map of the norm at W = D N - lambda / r; then the multiplier, and Y
+    // for the next N-step. Rows of face t are contiguous.
     const double res2 = blocked_sum(nf, [&](Eigen::Index t) {
       double s = 0;
       const int ti = static_cast<int>(t);
       Eigen::RowVector3d DN_rows[3];  // a face has at most 3 rows (second order, Laplace)
       system.apply_face(ti, N, DN_rows);
-      for (int i = system.row_begin(ti); i < system.row_begin(ti + 1); ++i) {
-        const Eigen::RowVector3d& DN = DN_rows[i - system.row_begin(ti)];
-        const Eigen::RowVector3d W = DN - lambda.row(i) / r;
+      const int begin = system.row_begin(ti), count = system.row_begin(ti + 1) - begin;
+      for (int q = 0; q < count; ++q) {
+        const int i = begin + q;
+        // Fixed-size views of the row (element-wise the same operations as on lambda.row(i)).
+        Eigen::Map<Eigen::RowVector3d> L(lambda.data() + 3 * static_cast<Eigen::Index>(i));
+        Eigen::Map<Eigen::RowVector3d> Yi(Y.data() + 3 * static_cast<Eigen::Index>(i));
+        const Eigen::RowVector3d& DN = DN_rows[q];
+        const Eigen::RowVector3d W = DN - L / r;
         Eigen::RowVector3d P;
         if (norm == RegularizerNorm::Quadratic) {
           P = quadratic_scale * W;
@@ -216,18 +227,20 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
           if (norm == RegularizerNorm::Huber && len <= huber_knee)
             P = huber_scale * W;
           else
-            P = len > 1.0 / r ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                              : Eigen::RowVector3d::Zero();
+            P = len > threshold ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
+                                : Eigen::RowVector3d::Zero();
         }
         const Eigen::RowVector3d gap = P - DN;
-        lambda.row(i) += r * gap;
+        L += r * gap;
         s += m(i) * gap.squaredNorm();
-        Y.row(i) = m(i) * (r * P + lambda.row(i));
+        Yi = m(i) * (r * P + L);
       }
+      if (staged_weights) system.stage_weights(ti, N, weight_inv, rhs);  // rhs is dead here
       return s;
     });
+    if (staged_weights) system.commit_weights(rhs);
     profile.add_seconds("shrinkage", clock.lap());
-    if (!o.fixed_weights && !o.isotropic) {
+    if (dynamic_weights && !staged_weights) {
       set_weights(N);
       profile.add_seconds("weights", clock.lap());
     }

@@ -3,8 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace meshdenoise::detail {
+
+namespace {
+template <int K>
+using Int = std::integral_constant<int, K>;
+}  // namespace
 
 // Touching rows of face i, in a fixed order: its own rows, then for each side j with a
 // neighbour s the rows of s that have s's side facing i, in row order.
@@ -146,6 +152,7 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
   std::copy(outer.begin(), outer.end(), M_.outerIndexPtr());
   slots_.resize(static_cast<size_t>(slot_start_.back()));
   diag_.resize(static_cast<size_t>(nf));
+  distinct_.resize(static_cast<size_t>(nf));
   int* inner = M_.innerIndexPtr();
   std::fill(M_.valuePtr(), M_.valuePtr() + nnz, 0.0);
 #pragma omp parallel for schedule(static)
@@ -159,6 +166,10 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
       return static_cast<std::uint8_t>(k);
     };
     diag_[static_cast<size_t>(i)] = local(i);
+    // Second order with every neighbour present: 3 + 6 touching rows; 10 distinct columns
+    // means that no two of them share a column other than where every face does.
+    distinct_[static_cast<size_t>(i)] =
+        second_order_ && slot_start_[static_cast<size_t>(i) + 1] - slot_start_[static_cast<size_t>(i)] == 27 && n == 10;
     std::uint8_t* out = slots_.data() + slot_start_[static_cast<size_t>(i)];
     for_each_touching_row(i, [&](int r, int s, int) {
       *out++ = local(s);
@@ -200,53 +211,153 @@ void NormalSystem::set_weights(const Eigen::VectorXd& w) {
 }
 
 template <int NS>
+[[gnu::always_inline]] inline void NormalSystem::assemble_face(
+    int i, double penalty, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+    const Block3& c_rhs_dir, const Block3& Y, Block3& rhs) {
+  const int* outer = M_.outerIndexPtr();
+  double* v = M_.valuePtr() + outer[i];
+  std::fill(v, M_.valuePtr() + outer[i + 1], 0.0);
+  v[diag_[static_cast<size_t>(i)]] = c(i);
+  double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
+         b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
+  const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
+  for_each_touching_row(i, [&](int r, int s, int role) {
+    // e: the row's entries, anchor first (D(r, s) = -sum of the side weights).
+    const unsigned list = row_sides_[static_cast<size_t>(r)];
+    double e[NS + 1];
+    e[0] = 0;
+    for (int q = 0; q < NS; ++q) {
+      e[1 + q] = side_weight_(s, static_cast<int>(list >> (2 * q) & 3u));
+      e[0] += e[1 + q];
+    }
+    e[0] = -e[0];
+    const double di = e[role + 1];  // D(r, i)
+    b0 += di * Y(r, 0);
+    b1 += di * Y(r, 1);
+    b2 += di * Y(r, 2);
+    const double a = (penalty * measure_(r)) * di;
+    for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
+    slot += 1 + NS;
+  });
+  rhs(i, 0) = b0;
+  rhs(i, 1) = b1;
+  rhs(i, 2) = b2;
+}
+
+// A face of distinct_: assemble_face<2>'s sums, each entry's in the same order, but in
+// registers (every row adds to each of its three columns once) and stored once, without the
+// zero fill or the slot scatter; the side layout of each neighbour's rows is a compile-time
+// case of its side js facing i. Accumulated: the face's own column and those of its three
+// neighbours; each far column (a neighbour's neighbour) takes one term, stored at once.
+[[gnu::always_inline]] inline void NormalSystem::assemble_distinct_face(
+    int i, double penalty, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+    const Block3& c_rhs_dir, const Block3& Y, Block3& rhs) {
+  double acc_i = c(i), acc_n[3] = {0.0, 0.0, 0.0};
+  double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
+         b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
+  auto add_rhs = [&](int r, double di) {
+    b0 += di * Y(r, 0);
+    b1 += di * Y(r, 1);
+    b2 += di * Y(r, 2);
+  };
+  // Own row r, sides A < B with weights wa, wb: D(r, i) is the anchor's entry.
+  auto own_row = [&](int r, double wa, double wb, auto A, auto B) {
+    const double e0 = -((0.0 + wa) + wb);
+    add_rhs(r, e0);
+    const double a = (penalty * measure_(r)) * e0;
+    acc_i += a * e0;
+    acc_n[A] += a * wa;
+    acc_n[B] += a * wb;
+  };
+  const double* w = side_weight_.data() + 3 * static_cast<Eigen::Index>(i);
+  own_row(3 * i, w[1], w[2], Int<1>{}, Int<2>{});
+  own_row(3 * i + 1, w[0], w[2], Int<0>{}, Int<2>{});
+  own_row(3 * i + 2, w[0], w[1], Int<0>{}, Int<1>{});
+  const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
+  double* v = M_.valuePtr() + M_.outerIndexPtr()[i];
+  // Row r of neighbour J, sides in increasing order with weights wa, wb; ROLE: which of them
+  // faces i (the other reaches the far column, at byte 2 - ROLE of the row's slots).
+  auto neighbour_row = [&](int r, double wa, double wb, auto J, auto ROLE, const std::uint8_t* row_slots) {
+    const double e0 = -((0.0 + wa) + wb);
+    const double di = ROLE == 0 ? wa : wb, far = ROLE == 0 ? wb : wa;
+    add_rhs(r, di);
+    const double a = (penalty * measure_(r)) * di;
+    acc_n[J] += a * e0;
+    acc_i += a * di;
+    v[row_slots[2 - ROLE]] = 0.0 + a * far;
+  };
+  // Neighbour J across side J, its side JS facing i: rows 3s + JS+1 (sides JS, JS+2) and
+  // 3s + JS+2 (sides JS, JS+1), as for_each_touching_row lists them.
+  auto neighbour = [&](auto J, auto JS) {
+    constexpr int js = JS, k1 = (js + 1) % 3, k2 = (js + 2) % 3;
+    const int s = neighbor_(i, static_cast<int>(J));
+    const double* ws = side_weight_.data() + 3 * static_cast<Eigen::Index>(s);
+    const std::uint8_t* rows = slot + 9 + 6 * J;
+    if constexpr (js < k2) neighbour_row(3 * s + k1, ws[js], ws[k2], J, Int<0>{}, rows);
+    else neighbour_row(3 * s + k1, ws[k2], ws[js], J, Int<1>{}, rows);
+    if constexpr (js < k1) neighbour_row(3 * s + k2, ws[js], ws[k1], J, Int<0>{}, rows + 3);
+    else neighbour_row(3 * s + k2, ws[k1], ws[js], J, Int<1>{}, rows + 3);
+  };
+  const unsigned across = across_[static_cast<size_t>(i)];
+  auto dispatch = [&](auto J) {
+    switch (across >> (2 * J) & 3u) {
+      case 0: neighbour(J, Int<0>{}); break;
+      case 1: neighbour(J, Int<1>{}); break;
+      default: neighbour(J, Int<2>{}); break;
+    }
+  };
+  dispatch(Int<0>{});
+  dispatch(Int<1>{});
+  dispatch(Int<2>{});
+  // Own row k's slots: the face, then its sides' neighbours (row 0: sides 1, 2; row 1: 0, 2).
+  v[slot[0]] = acc_i;
+  v[slot[4]] = acc_n[0];
+  v[slot[1]] = acc_n[1];
+  v[slot[2]] = acc_n[2];
+  rhs(i, 0) = b0;
+  rhs(i, 1) = b1;
+  rhs(i, 2) = b2;
+}
+
+template <int NS>
 void NormalSystem::assemble_rows(double penalty, const Eigen::VectorXd& c,
                                  const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
-                                 const Block3& Y, Block3& rhs) {
+                                 const Block3& Y, Block3& rhs, bool general) {
   const int nf = static_cast<int>(c.size());
-  const int* outer = M_.outerIndexPtr();
-  double* values = M_.valuePtr();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
-    double* v = values + outer[i];
-    std::fill(v, values + outer[i + 1], 0.0);
-    v[diag_[static_cast<size_t>(i)]] = c(i);
-    double b0 = c_rhs_scale(i) * c_rhs_dir(i, 0), b1 = c_rhs_scale(i) * c_rhs_dir(i, 1),
-           b2 = c_rhs_scale(i) * c_rhs_dir(i, 2);
-    const std::uint8_t* slot = slots_.data() + slot_start_[static_cast<size_t>(i)];
-    for_each_touching_row(i, [&](int r, int s, int role) {
-      // e: the row's entries, anchor first (D(r, s) = -sum of the side weights).
-      const unsigned list = row_sides_[static_cast<size_t>(r)];
-      double e[NS + 1];
-      e[0] = 0;
-      for (int q = 0; q < NS; ++q) {
-        e[1 + q] = side_weight_(s, static_cast<int>(list >> (2 * q) & 3u));
-        e[0] += e[1 + q];
-      }
-      e[0] = -e[0];
-      const double di = e[role + 1];  // D(r, i)
-      b0 += di * Y(r, 0);
-      b1 += di * Y(r, 1);
-      b2 += di * Y(r, 2);
-      const double a = (penalty * measure_(r)) * di;
-      for (int q = 0; q <= NS; ++q) v[slot[q]] += a * e[q];
-      slot += 1 + NS;
-    });
-    rhs(i, 0) = b0;
-    rhs(i, 1) = b1;
-    rhs(i, 2) = b2;
+    if (NS == 2 && !general && distinct_[static_cast<size_t>(i)])
+      assemble_distinct_face(i, penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs);
+    else
+      assemble_face<NS>(i, penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs);
   }
 }
 
 void NormalSystem::assemble(double penalty, const Eigen::VectorXd& c,
                             const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
                             const Block3& Y, Block3& rhs) {
+  assemble_with(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, false);
+}
+
+void NormalSystem::assemble_general(double penalty, const Eigen::VectorXd& c,
+                                    const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                                    const Block3& Y, Block3& rhs) {
+  assemble_with(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, true);
+}
+
+void NormalSystem::assemble_with(double penalty, const Eigen::VectorXd& c,
+                                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                                 const Block3& Y, Block3& rhs, bool general) {
   rhs.resize(c.size(), 3);
   switch (sides_per_row_) {
-    case 1: assemble_rows<1>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    case 2: assemble_rows<2>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
-    default: assemble_rows<3>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs); break;
+    case 1: assemble_rows<1>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
+    case 2: assemble_rows<2>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
+    default: assemble_rows<3>(penalty, c, c_rhs_scale, c_rhs_dir, Y, rhs, general); break;
   }
+}
+
+int NormalSystem::distinct_faces() const {
+  return static_cast<int>(std::count(distinct_.begin(), distinct_.end(), std::uint8_t{1}));
 }
 
 void NormalSystem::apply(const Block3& u, Block3& out) const {

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Sparse>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -44,11 +45,40 @@ class NormalSystem {
   /// Sets the edge weights to w (#E, as from edge_weights()).
   void set_weights(const Eigen::VectorXd& w);
 
+  /// set_weights(N, sigma) split over a pass over the faces that still reads the current
+  /// weights (ASO's P-step, which then need not be a pass of its own): stage_weights(t, ...)
+  /// for every face t, in any order or in parallel, writes the sides of t without a neighbour
+  /// (0) and the edges of t whose other face is larger (inv = 1 / (2 sigma^2), 0 for sigma =
+  /// inf; written to both sides) into `next` (#F x 3, any values on entry: every entry is
+  /// written once); commit_weights(next) then swaps it with the current weights, the values of
+  /// set_weights(N, sigma) bit for bit, and leaves the old ones in `next`. The caller lends
+  /// `next`, so an array that is dead during the pass (ASO's right-hand side) costs no memory.
+  void stage_weights(int t, const Block3& N, double inv, Block3& next) const {
+    const unsigned across = across_[static_cast<size_t>(t)];
+    for (int j = 0; j < 3; ++j) {
+      const int s = neighbor_(t, j);
+      if (s == t) next(t, j) = 0;
+      if (s <= t) continue;  // no neighbour, or the smaller face's edge
+      const double w = inv == 0 ? 1.0 : std::exp(-(N.row(t) - N.row(s)).squaredNorm() * inv);
+      next(t, j) = w;
+      next(s, static_cast<int>(across >> (2 * j) & 3u)) = w;
+    }
+  }
+  void commit_weights(Block3& next) { side_weight_.swap(next); }
+
   /// Writes M's values for the weights set last, and rhs = c_rhs + D^T Y, where c_rhs row t is
   /// c_rhs_scale(t) * c_rhs_dir(t) (#F x 3) and Y is #M x 3; m = measure(), c: #F.
   void assemble(double r, const Eigen::VectorXd& c,
                 const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
                 Block3& rhs);
+  /// assemble() through the general path for every face; assemble() takes a shorter one, the
+  /// same sums in the same order, for the second-order faces whose touching rows reach 10
+  /// distinct faces (distinct_faces() of them: all but those with a missing neighbour or a
+  /// vertex of valence 3 or 4, where two of those faces coincide). Tests compare the two bit
+  /// for bit.
+  void assemble_general(double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                        const Block3& c_rhs_dir, const Block3& Y, Block3& rhs);
+  int distinct_faces() const;
   /// M for the last assemble(): both triangles, compressed, the same pattern every time.
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix() const { return M_; }
 
@@ -88,9 +118,17 @@ class NormalSystem {
   template <class Fn>
   void for_each_touching_row(int i, Fn&& f) const;
   template <int NS>
+  void assemble_face(int i, double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                     const Block3& c_rhs_dir, const Block3& Y, Block3& rhs);
+  void assemble_distinct_face(int i, double r, const Eigen::VectorXd& c,
+                              const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir,
+                              const Block3& Y, Block3& rhs);
+  void assemble_with(double r, const Eigen::VectorXd& c, const Eigen::VectorXd& c_rhs_scale,
+                     const Block3& c_rhs_dir, const Block3& Y, Block3& rhs, bool general);
+  template <int NS>
   void assemble_rows(double r, const Eigen::VectorXd& c,
                      const Eigen::VectorXd& c_rhs_scale, const Block3& c_rhs_dir, const Block3& Y,
-                     Block3& rhs);
+                     Block3& rhs, bool general);
 
   const Topology& topo_;
   // topo.face_neighbors with the face itself where there is none: a missing term is then
@@ -105,6 +143,7 @@ class NormalSystem {
   std::vector<int> slot_start_;            // #F + 1 into slots_
   std::vector<std::uint8_t> slots_;        // per touching row: anchor, then its sides; in M row
   std::vector<std::uint8_t> diag_;         // #F: position of the diagonal in M's row
+  std::vector<std::uint8_t> distinct_;     // #F: 1 where assemble_distinct_face applies
   Eigen::VectorXd measure_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> M_;
 };
