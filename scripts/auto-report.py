@@ -32,6 +32,8 @@ def candidate(kv, rule_row):
         return "rhm-wide" if float(kv["radius"]) == 3 else \
             ("rhm-strong" if float(kv["sigma-s"]) == 1 else "rhm")
     a, s = float(kv["alpha"]), float(kv["sigma"])
+    if kv.get("norm") == "quadratic":  # the method level's low-pass (alpha 1 or 0.5)
+        return "quadratic" if a == 1 else "quadratic-strong"
     if rule_row:
         rk = dict(t.split("=") for t in rule_row["chosen"].split())
         if abs(a - float(rk["alpha"])) < 1e-3 * a and abs(s - float(rk["sigma"])) < 1e-3 * s:
@@ -80,8 +82,10 @@ def main():
       "auto's trial on patches picked (select_aso_options: rule, rule-sharp / rule-smooth = the "
       "rule's alpha with cad's / smooth's sigma, cad, smooth; from estimated noise 0.25 up, the "
       "method level then puts the winner against RHM: rhm = sigma-s 1.75 x noise level, "
-      "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3; auto parameters then are "
-      "RHM's). Targets: auto <= 1.05 x "
+      "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3, the first of them by the "
+      "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
+      "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
+      "then are RHM's or the quadratic norm's). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "
@@ -154,10 +158,10 @@ def main():
         w("## Where auto and the better preset differ most")
         w("")
         w("Face normal error against the ground truth (`meshdenoise render --error-against`, "
-          "0-20 degrees) of the two inputs where auto and the better preset differ most: gargoyle at "
-          "noise 0.4, where auto (cad chosen) loses most to smooth, and bunny at noise 0.7, where "
-          "auto (the rule's alpha with sigma 3) wins most over cad (seed 1 both); rendered at "
-          "ecb4120, before the method level (not rerun).")
+          "0-20 degrees) of two inputs where auto and the better preset differ most (seed 1 both): "
+          "gargoyle at noise 0.4, where auto lost most to smooth before the SURE criterion (1.56x "
+          "with RHM) and now takes the quadratic norm (0.71x smooth's MSAE), and bunny at noise "
+          "0.7, where auto (RHM) wins most over cad; rendered with the auto of this commit.")
         w("")
         for f in sheets:
             w(f"![{f}](sheets/{f})")

@@ -52,7 +52,11 @@ if logs:
     lines += ['', f'{len(logs)} inputs; geometric mean of after / before {math.exp(sum(logs) / len(logs)):.3f}; '
               f'{sum(x < -0.0488 for x in logs)} better and {sum(x > 0.0488 for x in logs)} worse by more than 5 %.', '']
 lines += ['## Other shared clean meshes (other-meshes.csv)', '',
-          'add_noise at 0.4 and 0.7, seed 1; not in the held-out set.', '',
+          'add_noise at 0.4 and 0.7, seed 1; not in the held-out set. From other-meshes-renoise.csv',
+          '(`OMP_NUM_THREADS=1 build/bench/auto_eval ../shared/data --inputs noise:MESH:LEVEL:1,... --setting auto',
+          '--setting preset=cad --setting preset=smooth`, run while renoise was the default; now',
+          '`--select select-criterion=renoise`) and other-meshes-sure.csv (the same, `--setting auto`, at the',
+          'default).', '',
           '| mesh | level | before (re-noise) | MSAE | after (SURE) | MSAE | after / before | cad | smooth |',
           '|---|---:|---|---:|---|---:|---:|---:|---:|']
 logs = []
