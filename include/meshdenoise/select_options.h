@@ -102,7 +102,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "1 / m (radius 2 and 3) and judges each RHM contender by the worse of "
                         "its score and that of sigma-s x m, a margin from RHM's collapse above "
                         "the best sigma-s (on the held-out set m = 1.25 cut the worst neighbour "
-                        "but cost 1.05x on balance: off by default)",
+                        "but cost 1.05x on balance: off by default); only with select-criterion "
+                        "renoise",
                  .range = closed(0, 2)}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
