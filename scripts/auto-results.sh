@@ -50,10 +50,10 @@ for stage in "${stages[@]}"; do
         nb+=(--setting "auto alpha?*=$fa radius?*=$fa sigma?*=$fs sigma-s?*=$fs")
       done; done
       mkdir -p "$out/margin"
-      ev --inputs "$spread_inputs" --select select-rhm-margin=1.25 "${nb[@]}" > "$out/margin/spread-margin.csv" ;;
+      ev --inputs "$spread_inputs" --select select-criterion=renoise --select select-rhm-margin=1.25 "${nb[@]}" > "$out/margin/spread-margin.csv" ;;
     margin-auto)
       mkdir -p "$out/margin"
-      ev --inputs "$all" --select select-rhm-margin=1.25 --setting auto > "$out/margin/auto-margin.csv"
+      ev --inputs "$all" --select select-criterion=renoise --select select-rhm-margin=1.25 --setting auto > "$out/margin/auto-margin.csv"
       /usr/bin/python3 scripts/margin-report.py "$out" ;;
     methods)
       { for m in l0 bnf-local bnf-global rhm tv; do

@@ -173,7 +173,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     sure = buf;
     for (size_t i = n_aso; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
-      if (t.sure == 0) continue;  // not a contender
+      if (!t.sure_contender) continue;
       std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
                     t.sure);
       sure += buf;
@@ -184,7 +184,9 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
                 "vertex, in units of the noise variance): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)
-                     ? " (aso kept)"
+                     ? (std::get<AsoOptions>(won.options).norm == RegularizerNorm::L1
+                            ? " (aso kept)"
+                            : " (aso kept, norm quadratic)")
                      : " (method " + std::string(method_name(won.options)) + " instead of aso)");
   } else if (s.candidates.size() > n_aso) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "

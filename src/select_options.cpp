@@ -202,8 +202,9 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       RhmOptions up = std::get<RhmOptions>(s.candidates[i].options);
       up.sigma_s = std::min(up.sigma_s * m, 2.0);
       for (size_t j = kAsoCandidates; j < s.candidates.size(); ++j) {
-        const RhmOptions& y = std::get<RhmOptions>(s.candidates[j].options);
-        if (y.radius == up.radius && std::abs(y.sigma_s - up.sigma_s) <= 1e-9 * up.sigma_s)
+        const RhmOptions* y = std::get_if<RhmOptions>(&s.candidates[j].options);
+        if (!y) continue;
+        if (y->radius == up.radius && std::abs(y->sigma_s - up.sigma_s) <= 1e-9 * up.sigma_s)
           s.candidates[i].neighbour = static_cast<int>(j);
       }
       if (s.candidates[i].neighbour < 0) {
@@ -293,8 +294,11 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
     // against all five ASO results (sharp and smooth regimes both), so that no stand-in is the
     // output of the method being judged alone. (The quadratic norm's candidates of the SURE
-    // criterion are not scored here: the L1 stand-ins count its smooth results as error.)
-    std::vector<size_t> contenders{static_cast<size_t>(s.chosen)};
+    // criterion are not scored here: the L1 stand-ins count its smooth results as error. Under
+    // it, only RHM's settings are ranked here, so ASO's winner is left out: a contender more or
+    // less scales every other one's score by the same factor per stand-in.)
+    std::vector<size_t> contenders;
+    if (!sure) contenders.push_back(static_cast<size_t>(s.chosen));
     for (size_t i = kAsoCandidates; i < n; ++i)
       if (std::holds_alternative<RhmOptions>(s.candidates[i].options)) contenders.push_back(i);
     std::vector<std::vector<double>> r2;
@@ -317,15 +321,18 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     for (size_t j = 0; j < contenders.size(); ++j) {
       const SelectCandidate& c = s.candidates[contenders[j]];
       probe[j] = c.probe;
-      if (c.neighbour >= 0)
-        neighbour[j] = static_cast<int>(c.neighbour - static_cast<int>(kAsoCandidates) + 1);
+      const auto at = std::find(contenders.begin(), contenders.end(),
+                                static_cast<size_t>(std::max(c.neighbour, 0)));
+      if (c.neighbour >= 0 && at != contenders.end())
+        neighbour[j] = static_cast<int>(at - contenders.begin());
     }
     const std::vector<double> margin = detail::margin_scores(score2, neighbour);
     for (size_t j = 0; j < contenders.size(); ++j) {
       s.candidates[contenders[j]].method_score = score2[j];
       s.candidates[contenders[j]].margin_score = margin[j];
     }
-    s.chosen = static_cast<int>(contenders[detail::pick_with_margin(score2, neighbour, probe)]);
+    if (!sure)
+      s.chosen = static_cast<int>(contenders[detail::pick_with_margin(score2, neighbour, probe)]);
   }
   if (n > kAsoCandidates && sure) {
     // Stage 2 by SURE, between the methods: ASO's winner, the quadratic norm and the RHM setting
@@ -362,6 +369,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       double sum = 0;
       for (size_t p = 0; p < np; ++p) sum += scale * risk[p][q];
       s.candidates[contenders[q]].sure = sum;
+      s.candidates[contenders[q]].sure_contender = true;
     }
     s.chosen = s.aso_chosen;
     for (size_t i : contenders)  // the first smallest; ASO's winner first

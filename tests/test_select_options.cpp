@@ -215,11 +215,11 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(chosen(s).options)) << a.reason;
   const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(aso_won.options));
-  // ASO's winner and RHM's settings, and only they, have a re-noise score at the method level;
-  // the RHM setting chosen has the smallest of RHM's.
+  // RHM's settings, and only they, have a re-noise score at the method level; the RHM setting
+  // chosen has the smallest of them.
   for (size_t i = 0; i < s.candidates.size(); ++i) {
     const bool rhm = std::holds_alternative<RhmOptions>(s.candidates[i].options);
-    const bool scored = rhm || static_cast<int>(i) == s.aso_chosen;
+    const bool scored = rhm;  // ASO's winner is not re-noised under the SURE criterion
     EXPECT_EQ(s.candidates[i].method_renoise.size(), scored ? 5u : 0u);
     if (rhm) EXPECT_GE(s.candidates[i].method_score, chosen(s).method_score);
   }
@@ -261,6 +261,15 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
       const AutoChoice r = choose_options(in.V, in.F, "aso", renoise);
       const double got = msae(a.options), renoise = msae(r.options);
       EXPECT_LT(got, 0.85 * renoise) << got << " " << renoise << "\n" << a.reason;
+      // The sphere is one patch, the whole mesh: SURE estimates the chosen result's true squared
+      // position error (the trial solves to 1e-6, cg_tolerance 0). Measured: 0.141 against 0.188.
+      ASSERT_EQ(s.faces, in.F.rows());
+      AsoOptions trial = *x;
+      trial.cg_tolerance = 0;
+      const Vertices f = denoise(in, trial).V;
+      const double sd = a.estimate.noise_level * a.estimate.mean_edge_length;
+      const double truth = (f - c.clean.V).squaredNorm() / (static_cast<double>(f.rows()) * sd * sd);
+      EXPECT_NEAR(chosen(s).sure, truth, 0.1) << truth;
     } else {
       EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
     }
@@ -271,6 +280,7 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
       if (s.candidates[i].method_score < s.candidates[best_rhm].method_score) best_rhm = i;
     for (size_t i = 0; i < s.candidates.size(); ++i) {
       const bool contender = (i >= 5 && i < 7) || i == best_rhm || static_cast<int>(i) == s.aso_chosen;
+      EXPECT_EQ(s.candidates[i].sure_contender, contender) << s.candidates[i].label;
       if (!contender) EXPECT_EQ(s.candidates[i].sure, 0.0);
       if (contender) EXPECT_GT(s.candidates[i].sure, -0.5) << s.candidates[i].label;
       if (contender) EXPECT_LT(s.candidates[i].sure, 1.5) << s.candidates[i].label;

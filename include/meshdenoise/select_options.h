@@ -126,19 +126,21 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 }
 
 struct SelectCandidate {
-  /// rule, rule-sharp, rule-smooth, cad, smooth; rhm, rhm-strong, rhm-wide; with a margin also
-  /// rhm-mid, rhm-wide-mid and probes (a contender's label + "-up")
+  /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
+  /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
+  /// probes (a contender's label + "-up")
   std::string label;
-  MethodOptions options;  ///< what it runs (ASO's options for the first five, RHM's after)
+  MethodOptions options;  ///< what it runs (ASO's for the first five and the quadratic ones, then RHM's)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
   double score = 0;
   double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in (the rule's result), mean over patches
   std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins); ASO's only
   double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
-  /// Stage 2 (SelectMethods::AsoAndRhm), for ASO's winner and RHM's candidates only (0 and
-  /// empty for the rest): the re-noise MSAEs against each of the five ASO candidates' results,
-  /// and the score from them as `score` is from `renoise`; the smallest wins.
+  /// Stage 2 (SelectMethods::AsoAndRhm), for ASO's winner (re-noise criterion only) and RHM's
+  /// candidates (0 and empty for the rest): the re-noise MSAEs against each of the five ASO
+  /// candidates' results, and the score from them as `score` is from `renoise`; the smallest
+  /// wins (with the SURE criterion: the smallest among RHM's is SURE's RHM contender).
   std::vector<double> method_renoise;
   double method_score = 0;
   /// Stage 2, RHM's candidates: the index of the one at 1.25 x this one's sigma-s and the same
@@ -148,16 +150,17 @@ struct SelectCandidate {
   double margin_score = 0;
   bool probe = false;
   /// Stage 2 with SelectCriterion::Sure, its contenders only (ASO's winner, the quadratic norm's,
-  /// the RHM setting with the smallest method_score; 0 for the rest): the mean over the patches of Stein's
+  /// the RHM setting with the smallest method_score; 0 for the rest, sure_contender false): the mean over the patches of Stein's
   /// unbiased estimate of the squared position error per vertex, in units of the noise variance
   /// (1: no better than the input; can be below 0 by the estimate's scatter); the smallest wins.
   double sure = 0;
+  bool sure_contender = false;
 };
 
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
-  int aso_chosen = 0;  ///< the winner of stage 1, among ASO's candidates (chosen unless RHM won)
+  int aso_chosen = 0;  ///< the winner of stage 1, among ASO's five (chosen unless stage 2 took another)
   int first_stage = 0; ///< candidates [0, first_stage) are stage 1's (ASO's five), the rest stage 2's
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
@@ -193,7 +196,8 @@ struct Selection {
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
 /// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 2 quadratic and 3 RHM
-/// runs, the re-noise runs of RHM's, and one perturbed run of each of the 4 SURE contenders.
+/// runs, the re-noise runs of RHM's settings (ASO's winner is not re-noised there), and one
+/// perturbed run of each of the 4 SURE contenders.
 /// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
 /// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.

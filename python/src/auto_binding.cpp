@@ -1,6 +1,7 @@
 // md.denoise(preset="auto"): a choose_options() result as Python values. Returns {"method": the
 // method chosen (another than the one asked for where the trial switched), "parameters":
-// {snake_name: value} of the fields auto set (those that differ from its defaults), "reason":
+// {snake_name: value} of the fields auto set (those that differ from its defaults: numbers, and
+// ASO's norm where the method level took the quadratic one), "reason":
 // str, "noise_level", "feature_score" (None when the mesh was too small to measure)}; md.denoise
 // passes the parameters as keywords under the caller's own.
 #include <pybind11/pybind11.h>
@@ -24,10 +25,12 @@ py::dict auto_choice_dict(const AutoChoice& c) {
   for (const ParameterInfo& p : method_info(method).parameters) {
     const ParameterValue v = get_parameter(c.options, p.name);
     if (v == get_parameter(defaults, p.name)) continue;
-    // Auto sets numbers only (integers as whole doubles).
-    const double d = std::get<double>(v);
-    if (p.kind == ParameterKind::Integer) chosen[py::str(snake_name(p.name))] = static_cast<long>(d);
-    else chosen[py::str(snake_name(p.name))] = d;
+    // Numbers (integers as whole doubles) and, at the method level, ASO's norm (a choice).
+    const py::str key(snake_name(p.name));
+    if (const std::string* s = std::get_if<std::string>(&v)) chosen[key] = *s;
+    else if (const bool* b = std::get_if<bool>(&v)) chosen[key] = *b;
+    else if (p.kind == ParameterKind::Integer) chosen[key] = static_cast<long>(std::get<double>(v));
+    else chosen[key] = std::get<double>(v);
   }
   const bool measured = c.estimate.samples > 0;
   py::dict out;

@@ -118,3 +118,21 @@ def test_no_method_may_switch_as_the_cli_without_method(tmp_path):
     assert r.parameters == j["parameters"]
     pinned = md.denoise(*md.read(src), method="aso")
     assert pinned.method == "aso" and "method level" not in pinned.auto["reason"]
+
+
+def test_auto_low_pass_matches_the_cli(tmp_path):
+    # A bumpy sphere at noise 0.35: SURE takes ASO's quadratic norm, a choice parameter among
+    # the numbers auto sets; both front ends alike.
+    s = md.shape("icosphere", 4)
+    p = s.V
+    V0 = p * (1 + 0.04 * np.sin(12 * p[:, :1]) * np.sin(12 * p[:, 1:2]) * np.sin(12 * p[:, 2:]))
+    V = md.add_noise(V0, s.F, level=0.35, seed=1)
+    src, out = tmp_path / "in.obj", tmp_path / "out.obj"
+    md.write(src, V, s.F)
+    j = json.loads(run_cli("denoise", src, "-o", out, "--json").stdout)
+    r = md.denoise(*md.read(src))
+    assert r.method == j["method"] == "aso"
+    assert r.parameters["norm"] == j["parameters"]["norm"] == "quadratic", r.auto["reason"]
+    assert "SURE of the vertex positions" in r.auto["reason"] and r.auto["reason"] == j["auto_reason"]
+    assert np.array_equal(md.read(out).V, r.V)
+    assert r.parameters == j["parameters"]
