@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "normal_system.h"
+#include "proximal_map.h"
 #include "spd_solver.h"
 #include "timer.h"
 #include "meshdenoise/errors.h"
@@ -168,13 +169,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::VectorXd fidelity =
       alpha_area.array() + 1e-10 * o.alpha * std::max(area.mean(), 1e-300);
   const double r = o.penalty, measure_sum = std::max(m.sum(), 1e-300);
-  // The P-step's proximal map: L1 shrinkage with threshold 1/r; for the quadratic norm the
-  // scaling r / (r + 1); Huber's: the scaling r δ / (r δ + 1) up to |W| = δ + 1/r, shrinkage above
-  // (the two meet at |P| = δ).
-  const RegularizerNorm norm = o.norm;
-  const double quadratic_scale = r / (r + 1.0), threshold = 1.0 / r;
-  const double huber_knee = o.huber_delta + 1.0 / r;
-  const double huber_scale = r * o.huber_delta / (r * o.huber_delta + 1.0);
+  const detail::ProximalMap prox(o.norm, r, o.huber_delta);  // the P-step's, per row
 
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
   // all the next N-step needs of P, so P itself is never stored.
@@ -219,17 +214,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
         Eigen::Map<Eigen::RowVector3d> Yi(Y.data() + 3 * static_cast<Eigen::Index>(i));
         const Eigen::RowVector3d& DN = DN_rows[q];
         const Eigen::RowVector3d W = DN - L / r;
-        Eigen::RowVector3d P;
-        if (norm == RegularizerNorm::Quadratic) {
-          P = quadratic_scale * W;
-        } else {
-          const double len = W.norm();
-          if (norm == RegularizerNorm::Huber && len <= huber_knee)
-            P = huber_scale * W;
-          else
-            P = len > threshold ? Eigen::RowVector3d((1.0 - 1.0 / (r * len)) * W)
-                                : Eigen::RowVector3d::Zero();
-        }
+        const Eigen::RowVector3d P = prox(W);
         const Eigen::RowVector3d gap = P - DN;
         L += r * gap;
         s += m(i) * gap.squaredNorm();
