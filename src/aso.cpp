@@ -156,7 +156,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   // assembly; guide normals need a pass of their own first.
   const bool dynamic_weights = !o.fixed_weights && !o.isotropic;
   const bool staged_weights = dynamic_weights && !o.guided_weights;
-  const double weight_inv = std::isinf(sigma) ? 0.0 : 1.0 / (2.0 * sigma * sigma);
+  const double weight_inv = detail::NormalSystem::weight_inverse(sigma);
   // Inexact N-steps: solve to a residual proportional to how far the normals still move
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale

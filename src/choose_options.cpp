@@ -185,8 +185,9 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                 "vertex, in units of the noise variance): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)
                      ? (std::get<AsoOptions>(won.options).norm == RegularizerNorm::L1
-                            ? " (aso kept)"
-                            : " (aso kept, norm quadratic)")
+                            ? std::string(" (aso kept)")
+                            : " (aso kept, norm " +
+                                  std::string(enum_name(std::get<AsoOptions>(won.options).norm)) + ")")
                      : " (method " + std::string(method_name(won.options)) + " instead of aso)");
   } else if (s.candidates.size() > n_aso) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "

@@ -181,25 +181,11 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
 
 void NormalSystem::set_weights(const Block3& N, double sigma) {
   const int nf = static_cast<int>(neighbor_.rows());
-  const bool uniform = std::isinf(sigma);
-  const double inv = uniform ? 0.0 : 1.0 / (2.0 * sigma * sigma);
+  const double inv = weight_inverse(sigma);
   // Each edge once, by its smaller face, written to both sides: the expression of
-  // edge_weights(), whose first face is the smaller one.
+  // edge_weights(), whose first face is the smaller one. No face reads the weights it writes.
 #pragma omp parallel for schedule(static)
-  for (int t = 0; t < nf; ++t) {
-    const unsigned across = across_[static_cast<size_t>(t)];
-    for (int j = 0; j < 3; ++j) {
-      const int s = neighbor_(t, j);
-      if (s == t) {
-        side_weight_(t, j) = 0;
-        continue;
-      }
-      if (s < t) continue;
-      const double w = uniform ? 1.0 : std::exp(-(N.row(t) - N.row(s)).squaredNorm() * inv);
-      side_weight_(t, j) = w;
-      side_weight_(s, static_cast<int>(across >> (2 * j) & 3u)) = w;
-    }
-  }
+  for (int t = 0; t < nf; ++t) stage_weights(t, N, inv, side_weight_);
 }
 
 void NormalSystem::set_weights(const Eigen::VectorXd& w) {

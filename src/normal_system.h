@@ -45,11 +45,15 @@ class NormalSystem {
   /// Sets the edge weights to w (#E, as from edge_weights()).
   void set_weights(const Eigen::VectorXd& w);
 
+  /// 1 / (2 sigma^2), the weights' exponent factor; 0 for sigma = inf (every weight 1).
+  static double weight_inverse(double sigma) {
+    return std::isinf(sigma) ? 0.0 : 1.0 / (2.0 * sigma * sigma);
+  }
   /// set_weights(N, sigma) split over a pass over the faces that still reads the current
   /// weights (ASO's P-step, which then need not be a pass of its own): stage_weights(t, ...)
   /// for every face t, in any order or in parallel, writes the sides of t without a neighbour
-  /// (0) and the edges of t whose other face is larger (inv = 1 / (2 sigma^2), 0 for sigma =
-  /// inf; written to both sides) into `next` (#F x 3, any values on entry: every entry is
+  /// (0) and the edges of t whose other face is larger (inv = weight_inverse(sigma); written to
+  /// both sides) into `next` (#F x 3, any values on entry: every entry is
   /// written once); commit_weights(next) then swaps it with the current weights, the values of
   /// set_weights(N, sigma) bit for bit, and leaves the old ones in `next`. The caller lends
   /// `next`, so an array that is dead during the pass (ASO's right-hand side) costs no memory.

@@ -221,7 +221,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   const size_t n = s.candidates.size();
   switch (o.stand_in) {
     case SelectStandIn::Rule: s.stand_ins = {0}; break;
-    case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, 4}; break;  // 4: preset smooth
+    case SelectStandIn::RuleAndSmooth: s.stand_ins = {0, kSmooth}; break;
     case SelectStandIn::Every: s.stand_ins = {0, 1, 2, 3, 4}; break;
   }
   // The trial solves every N-step to 1e-6 (cg_tolerance 0, exact()): candidates differ by a few
@@ -290,6 +290,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     if (score1[i] < score1[static_cast<size_t>(s.chosen)]) s.chosen = static_cast<int>(i);
   }
   s.aso_chosen = s.chosen;
+  size_t best_rhm = n;  // stage 2 under SURE: the re-noise score's first RHM setting
   if (n > kAsoCandidates) {
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
     // against all five ASO results (sharp and smooth regimes both), so that no stand-in is the
@@ -321,28 +322,27 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     for (size_t j = 0; j < contenders.size(); ++j) {
       const SelectCandidate& c = s.candidates[contenders[j]];
       probe[j] = c.probe;
+      if (c.neighbour < 0) continue;
       const auto at = std::find(contenders.begin(), contenders.end(),
-                                static_cast<size_t>(std::max(c.neighbour, 0)));
-      if (c.neighbour >= 0 && at != contenders.end())
-        neighbour[j] = static_cast<int>(at - contenders.begin());
+                                static_cast<size_t>(c.neighbour));
+      if (at != contenders.end()) neighbour[j] = static_cast<int>(at - contenders.begin());
     }
     const std::vector<double> margin = detail::margin_scores(score2, neighbour);
     for (size_t j = 0; j < contenders.size(); ++j) {
       s.candidates[contenders[j]].method_score = score2[j];
       s.candidates[contenders[j]].margin_score = margin[j];
     }
-    if (!sure)
-      s.chosen = static_cast<int>(contenders[detail::pick_with_margin(score2, neighbour, probe)]);
+    // Under SURE the pick is RHM's first, one of SURE's contenders (no margin, no probe).
+    if (!contenders.empty()) {
+      const size_t pick = contenders[detail::pick_with_margin(score2, neighbour, probe)];
+      if (sure) best_rhm = pick;
+      else s.chosen = static_cast<int>(pick);
+    }
   }
   if (n > kAsoCandidates && sure) {
     // Stage 2 by SURE, between the methods: ASO's winner, the quadratic norm and the RHM setting
     // the re-noise score ranks first among RHM's (SURE of the positions cannot rank RHM's
     // settings by their normals: on the held-out set it picked a worse one as often as a better).
-    size_t best_rhm = n;
-    for (size_t i = kAsoCandidates; i < n; ++i)
-      if (std::holds_alternative<RhmOptions>(s.candidates[i].options) &&
-          (best_rhm == n || s.candidates[i].method_score < s.candidates[best_rhm].method_score))
-        best_rhm = i;
     std::vector<size_t> contenders{static_cast<size_t>(s.aso_chosen)};
     for (size_t i = kAsoCandidates; i < n; ++i)
       if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm)
