@@ -19,6 +19,17 @@ namespace {
 
 using detail::Block3;
 
+// The stall rule (AsoOptions::stall_window): true when the smallest of the last W changes is not
+// below half the smallest of the W before. With dynamic weights the change can settle on a plateau
+// above the tolerance, and then the iterations after it move the result by no trend
+// (docs/methods/aso.md, "Stopping").
+bool stalled(const std::vector<double>& changes, int window) {
+  const size_t W = static_cast<size_t>(window);
+  if (W == 0 || changes.size() < 2 * W) return false;
+  const auto end = changes.end();
+  return *std::min_element(end - W, end) >= 0.5 * *std::min_element(end - 2 * W, end - W);
+}
+
 // Sums f(i) over 0 <= i < n in fixed blocks, in parallel, then the blocks in order: the result
 // does not depend on the number of threads.
 template <class Fn>
@@ -93,6 +104,7 @@ const std::vector<Preset<AsoOptions>>& AsoOptions::presets() {
     smooth.alpha = 8.0;
     smooth.sigma = 3.0;
     smooth.penalty = 0.8;
+    smooth.stall_window = 10;  // measured on 65 held-out inputs (docs/methods/aso.md, "Stopping")
     return std::vector<Preset<AsoOptions>>{
         {"cad", "sharp features (CAD parts): the defaults", AsoOptions{}},
         {"smooth", "organic shapes and scans", smooth}};
@@ -177,6 +189,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   Block3 X = Nin, rhs(nf, 3), lambda = Block3::Zero(rows, 3), Y = Block3::Zero(rows, 3);
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
+  std::vector<double> changes;  // per iteration, for the stall rule
   for (int k = 1; k <= o.iterations; ++k) {
     system.assemble(o.penalty, fidelity, alpha_area, Nin, Y, rhs);
     profile.add_seconds("assembly", clock.lap());
@@ -236,6 +249,8 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     if (progress) progress({"normals", k, o.iterations, result.change});
     clock.lap();
     if (result.change < o.tolerance) break;
+    changes.push_back(change);
+    if (stalled(changes, o.stall_window)) break;
   }
   result.normals = N;
   return result;

@@ -267,6 +267,35 @@ TEST(Aso, ProgressReportsEveryIteration) {
   EXPECT_EQ(vertex_calls, o.vertex.iterations);
 }
 
+// The stall rule only chooses where to stop: the run equals the paper's rule run for as many
+// iterations, bit for bit, and it stops at the first iteration where the rule holds.
+TEST(Aso, StallRuleStopsAtTheFirstPlateauAndOnlyTruncates) {
+  const TriMesh m = noisy_cube();
+  AsoOptions o = AsoOptions::preset("cad");
+  o.stall_window = 3;
+  std::vector<double> changes;
+  const DenoiseResult r = denoise(m, o, [&](const Progress& p) {
+    if (p.stage == "normals") changes.push_back(p.residual);
+  });
+  ASSERT_EQ(static_cast<int>(changes.size()), r.iterations);
+  ASSERT_LT(r.iterations, o.iterations);  // the cube's change plateaus above the tolerance
+  ASSERT_GT(changes.back(), o.tolerance);
+  auto holds = [&](size_t k) {  // the rule after iteration k (1-based)
+    if (k < 6) return false;
+    const auto end = changes.begin() + static_cast<std::ptrdiff_t>(k);
+    return *std::min_element(end - 3, end) >= 0.5 * *std::min_element(end - 6, end - 3);
+  };
+  for (size_t k = 1; k < changes.size(); ++k) EXPECT_FALSE(holds(k)) << k;
+  EXPECT_TRUE(holds(changes.size()));
+
+  AsoOptions paper = o;
+  paper.stall_window = 0;
+  paper.iterations = r.iterations;
+  const DenoiseResult p = denoise(m, paper);
+  EXPECT_EQ(p.iterations, r.iterations);
+  EXPECT_EQ(max_row_distance(p.V, r.V), 0.0);
+}
+
 TEST(Aso, InvalidParametersAreRejected) {
   const TriMesh m = cube(2);
   AsoOptions o;

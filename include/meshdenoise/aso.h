@@ -53,6 +53,7 @@ struct AsoOptions {
   double penalty = 1.0;
   int iterations = 70;
   double tolerance = 1e-5;
+  int stall_window = 0;
   bool fixed_weights = false;
   bool isotropic = false;
   bool guided_weights = false;
@@ -117,6 +118,13 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
                   {.name = "tolerance", .symbol = "ε",
                    .doc = "stop when the area-weighted mean squared normal change is below this",
                    .range = closed_open(0, 1)}),
+        parameter(&O::stall_window,
+                  {.name = "stall-window", .symbol = "W",
+                   .doc = "also stop when the smallest change of the last W iterations is not "
+                          "below half the smallest of the W before: the dynamic weights keep the "
+                          "change on a plateau above the tolerance (an extension, on in preset "
+                          "smooth; 0: the paper's rule only)",
+                   .range = closed(0, 100000)}),
         parameter(&O::fixed_weights,
                   {.name = "fixed-weights",
                    .doc = "weights from the input normals only, no dynamic re-weighting (the "
