@@ -101,6 +101,7 @@ def denoise(
     penalty: Optional[float] = None,
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
+    stall_window: Optional[int] = None,
     fixed_weights: Optional[bool] = None,
     guided_weights: Optional[bool] = None,
     guide_sigma: Optional[float] = None,
@@ -149,6 +150,8 @@ def denoise(
           (K) maximum ALM iterations.
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
+      stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
+          (W) also stop when the smallest change of the last W iterations is not below half the smallest of the W before: the dynamic weights keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
@@ -468,6 +471,7 @@ def filter_normals(
     penalty: Optional[float] = None,
     iterations: Optional[int] = None,
     tolerance: Optional[float] = None,
+    stall_window: Optional[int] = None,
     fixed_weights: Optional[bool] = None,
     guided_weights: Optional[bool] = None,
     guide_sigma: Optional[float] = None,
@@ -502,6 +506,8 @@ def filter_normals(
           (K) maximum ALM iterations.
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
+      stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
+          (W) also stop when the smallest change of the last W iterations is not below half the smallest of the W before: the dynamic weights keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
