@@ -20,14 +20,15 @@ namespace {
 using detail::Block3;
 
 // The stall rule (AsoOptions::stall_window): true when the smallest of the last W changes is not
-// below half the smallest of the W before. With dynamic weights the change can settle on a plateau
-// above the tolerance, and then the iterations after it move the result by no trend
-// (docs/methods/aso.md, "Stopping").
+// 10% below the smallest of the W before. With dynamic weights the change can settle on a plateau
+// above the tolerance, where further iterations move the result without a trend; a slow but
+// steady fall (large meshes) goes on (docs/methods/aso.md, "Stopping").
+constexpr double kStallRatio = 0.9;
 bool stalled(const std::vector<double>& changes, int window) {
   const size_t W = static_cast<size_t>(window);
   if (W == 0 || changes.size() < 2 * W) return false;
   const auto end = changes.end();
-  return *std::min_element(end - W, end) >= 0.5 * *std::min_element(end - 2 * W, end - W);
+  return *std::min_element(end - W, end) >= kStallRatio * *std::min_element(end - 2 * W, end - W);
 }
 
 // Sums f(i) over 0 <= i < n in fixed blocks, in parallel, then the blocks in order: the result

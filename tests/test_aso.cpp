@@ -283,7 +283,7 @@ TEST(Aso, StallRuleStopsAtTheFirstPlateauAndOnlyTruncates) {
   auto holds = [&](size_t k) {  // the rule after iteration k (1-based)
     if (k < 6) return false;
     const auto end = changes.begin() + static_cast<std::ptrdiff_t>(k);
-    return *std::min_element(end - 3, end) >= 0.5 * *std::min_element(end - 6, end - 3);
+    return *std::min_element(end - 3, end) >= 0.9 * *std::min_element(end - 6, end - 3);
   };
   for (size_t k = 1; k < changes.size(); ++k) EXPECT_FALSE(holds(k)) << k;
   EXPECT_TRUE(holds(changes.size()));

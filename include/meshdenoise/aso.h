@@ -121,9 +121,9 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
         parameter(&O::stall_window,
                   {.name = "stall-window", .symbol = "W",
                    .doc = "also stop when the smallest change of the last W iterations is not "
-                          "below half the smallest of the W before: the dynamic weights keep the "
-                          "change on a plateau above the tolerance (an extension, on in preset "
-                          "smooth; 0: the paper's rule only)",
+                          "10% below the smallest of the W before: the dynamic weights can keep "
+                          "the change on a plateau above the tolerance (an extension, on in "
+                          "preset smooth; 0: the paper's rule only)",
                    .range = closed(0, 100000)}),
         parameter(&O::fixed_weights,
                   {.name = "fixed-weights",

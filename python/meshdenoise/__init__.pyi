@@ -151,7 +151,7 @@ def denoise(
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
       stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
-          (W) also stop when the smallest change of the last W iterations is not below half the smallest of the W before: the dynamic weights keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
+          (W) also stop when the smallest change of the last W iterations is not 10% below the smallest of the W before: the dynamic weights can keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
@@ -507,7 +507,7 @@ def filter_normals(
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
       stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
-          (W) also stop when the smallest change of the last W iterations is not below half the smallest of the W before: the dynamic weights keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
+          (W) also stop when the smallest change of the last W iterations is not 10% below the smallest of the W before: the dynamic weights can keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
       guided_weights : bool, default False
