@@ -45,6 +45,8 @@ target_compile_options(meshdenoise PRIVATE -Wall -Wextra)
 # parallelises coarser loops itself.
 target_compile_definitions(meshdenoise PRIVATE EIGEN_DONT_PARALLELIZE)
 set_target_properties(meshdenoise PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The subtree solve must round as CHOLMOD's own kernels: no fused multiply-adds.
+set_source_files_properties(src/ldl_solve.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # tools/: the shared CLI pieces, the renderer (MESHDENOISE_BUILD_RENDER) and the benchmark
 # harness, as static libraries for the CLI and the tests.

@@ -12,8 +12,9 @@
 //                 [--set NAME=VALUE]... [--repeat R] [--phases]
 // --max-faces caps the largest size (default 1.2e6: 70K, 280K, 1.1M; 5e6 adds 4.4M);
 // --set changes one ASO parameter (e.g. cg-preconditioner=jacobi); --repeat runs each case R
-// times and keeps the fastest; --phases prints every profile entry. MSAE (rad^2) is that of the
-// result against the subdivided clean mesh.
+// times and keeps the fastest; --phases prints every profile entry, the MSAE to 17 digits and
+// an FNV-1a hash of the result's bytes (equal hashes: the same bits, for practical purposes).
+// MSAE (rad^2) is that of the result against the subdivided clean mesh.
 #include <omp.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -53,10 +54,21 @@ double cpu_user_seconds() {
   return static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec);
 }
 
+// FNV-1a over bytes.
+unsigned long long fnv1a(const void* data, size_t size) {
+  unsigned long long h = 1469598103934665603ull;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= static_cast<const unsigned char*>(data)[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 struct CaseResult {
   long faces = 0, vertices = 0;
   int iterations = 0;
   double seconds = 0, user = 0, peak_mib = 0, msae = 0;
+  unsigned long long v_hash = 0;  // of the result's bytes: two builds agree bit for bit
   std::vector<std::pair<std::string, double>> phases;
 };
 
@@ -64,7 +76,7 @@ std::string serialise(const CaseResult& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.faces << ' ' << r.vertices << ' ' << r.iterations << ' ' << r.seconds << ' ' << r.user
-    << ' ' << r.peak_mib << ' ' << r.msae << ' ' << r.phases.size();
+    << ' ' << r.peak_mib << ' ' << r.msae << ' ' << r.v_hash << ' ' << r.phases.size();
   for (auto [name, sec] : r.phases) {
     for (char& c : name) c = c == ' ' ? '_' : c;  // the format is space-separated
     s << ' ' << name << ' ' << sec;
@@ -76,7 +88,8 @@ CaseResult parse(const std::string& text) {
   std::istringstream s(text);
   CaseResult r;
   size_t n = 0;
-  s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> r.msae >> n;
+  s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> r.msae >>
+      r.v_hash >> n;
   for (size_t i = 0; i < n; ++i) {
     std::string name;
     double sec = 0;
@@ -98,6 +111,7 @@ CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const AsoOptions
   r.iterations = d.iterations;
   r.seconds = d.seconds;
   r.msae = normal_error(d.V, clean, mesh.F).msae;
+  r.v_hash = fnv1a(d.V.data(), static_cast<size_t>(d.V.size()) * sizeof(double));
 #ifndef BENCH_SCALING_NO_PROFILE
   for (const auto& [name, sec] : d.profile.seconds) r.phases.emplace_back(name, sec);
   for (const auto& [name, n] : d.profile.counts)
@@ -230,6 +244,8 @@ int main(int argc, char** argv) {
                     1e6 * r.seconds / static_cast<double>(r.faces), r.msae);
       std::cout << line << std::endl;
       if (all_phases) {
+        std::printf("|   msae %.17g\n|   result hash %016llx\n", r.msae, r.v_hash);
+        std::fflush(stdout);
         for (const auto& [name, sec] : r.phases) std::cout << "|   " << name << " " << sec << "\n";
       }
     }

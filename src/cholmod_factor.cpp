@@ -1,11 +1,15 @@
 #include "cholmod_factor.h"
 
 #include <cholmod.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <new>
+#include <optional>
 #include <stdexcept>
 
+#include "ldl_solve.h"
 #include "meshdenoise/errors.h"
 
 namespace meshdenoise::detail {
@@ -14,6 +18,9 @@ struct CholmodFactor::State {
   cholmod_common common{};
   cholmod_factor* symbolic = nullptr;  // the analysis, kept for refactorisations
   cholmod_factor* numeric = nullptr;   // simplicial LDL^T of the last factorize()
+  std::optional<SubtreeLdlSolve> subtrees;  // the solves' split for `subtree_threads` threads
+  int subtree_threads = 0;
+  int last_parts = 0;
 
   State() {
     cholmod_start(&common);
@@ -72,6 +79,7 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
     }
   }
   cholmod_free_factor(&state_->numeric, &c);
+  state_->subtrees.reset();
   state_->numeric = cholmod_copy_factor(state_->symbolic, &c);
   if (!state_->numeric) throw std::bad_alloc();
   cholmod_factorize(&S, state_->numeric, &c);
@@ -96,6 +104,34 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
 
 namespace {
 
+LdlFactorView view(const cholmod_factor& L) {
+  return {static_cast<int>(L.n), static_cast<const int*>(L.p), static_cast<const int*>(L.i),
+          static_cast<const double*>(L.x), static_cast<const int*>(L.nz),
+          static_cast<const int*>(L.Perm)};
+}
+
+}  // namespace
+
+bool CholmodFactor::solve_on_subtrees(const Eigen::MatrixXd& B, double* X) const {
+  const cholmod_factor* L = state_->numeric;
+  if (!L) throw std::logic_error("CholmodFactor: solve before factorize");
+  state_->last_parts = 1;
+  const int threads = omp_in_parallel() ? 1 : omp_get_max_threads();
+  if (threads < 2 || B.cols() < 1 || B.cols() > 3 || B.rows() < kParallelSolveRows) return false;
+  if (!state_->subtrees || state_->subtree_threads != threads) {
+    state_->subtrees.emplace(view(*L), threads);  // depends on the pattern only
+    state_->subtree_threads = threads;
+  }
+  if (state_->subtrees->parts() < 2) return false;
+  state_->subtrees->solve(view(*L), B.data(), static_cast<int>(B.cols()), X);
+  state_->last_parts = state_->subtrees->parts();
+  return true;
+}
+
+int CholmodFactor::last_solve_parts() const { return state_->last_parts; }
+
+namespace {
+
 // CHOLMOD's A^-1 B (n x k, column-major) for the factor L; the caller frees it.
 cholmod_dense* cholmod_result(cholmod_factor* L, const Eigen::MatrixXd& B, cholmod_common& c) {
   if (!L) throw std::logic_error("CholmodFactor: solve before factorize");
@@ -115,6 +151,8 @@ cholmod_dense* cholmod_result(cholmod_factor* L, const Eigen::MatrixXd& B, cholm
 }  // namespace
 
 Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows(B.rows(), B.cols());
+  if (solve_on_subtrees(B, rows.data())) return rows;
   cholmod_dense* X = cholmod_result(state_->numeric, B, state_->common);
   Eigen::MatrixXd result =
       Eigen::Map<const Eigen::MatrixXd>(static_cast<double*>(X->x), B.rows(), B.cols());
@@ -127,6 +165,7 @@ void CholmodFactor::solve(
     Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const {
   if (B.cols() != 3 || X.rows() != B.rows())
     throw std::logic_error("CholmodFactor: solve into an n x 3 array of B's rows");
+  if (X.outerStride() == 3 && solve_on_subtrees(B, X.data())) return;
   cholmod_dense* R = cholmod_result(state_->numeric, B, state_->common);
   X = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>>(static_cast<double*>(R->x),
                                                                  B.rows(), 3);

@@ -21,6 +21,9 @@ namespace meshdenoise::detail {
 class CholmodFactor {
  public:
   static constexpr long kLargeRows = 200000;
+  /// From this many rows, on more than one thread, solves of 1 to 3 columns run on subtrees of
+  /// the elimination tree side by side (ldl_solve.h; the same bits as one thread).
+  static constexpr long kParallelSolveRows = 20000;
 
   explicit CholmodFactor(std::string who);
   ~CholmodFactor();
@@ -38,8 +41,14 @@ class CholmodFactor {
   /// instead of a temporary and a second, transposing copy.
   void solve(const Eigen::MatrixXd& B,
              Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X) const;
+  /// Threads the last solve ran on (1: cholmod_solve itself); for tests.
+  int last_solve_parts() const;
 
  private:
+  // A^-1 B into X (n x k row-major) by SubtreeLdlSolve; false (X untouched) where that does not
+  // apply: one thread, a small system, more than 3 columns, no useful split.
+  bool solve_on_subtrees(const Eigen::MatrixXd& B, double* X) const;
+
   struct State;
   std::unique_ptr<State> state_;
   std::string who_;

@@ -186,6 +186,54 @@ TEST(CholmodFactor, SolvesRefactorsAndRejectsMatricesNotPositiveDefinite) {
   EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
 }
 
+// From kParallelSolveRows rows on more than one thread, solves run on subtrees of the
+// elimination tree side by side (src/ldl_solve.h): the bits of cholmod_solve on one thread, for
+// 1 to 3 columns, both factor paths, a forest (two unconnected blocks) and 2 to 4 threads.
+TEST(CholmodFactor, SubtreeSolvesGiveTheBitsOfOneThread) {
+  auto block_diagonal = [](const Matrix& a, const Matrix& b) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int k = 0; k < a.outerSize(); ++k)
+      for (Matrix::InnerIterator it(a, k); it; ++it) t.emplace_back(it.row(), it.col(), it.value());
+    for (int k = 0; k < b.outerSize(); ++k)
+      for (Matrix::InnerIterator it(b, k); it; ++it)
+        t.emplace_back(a.rows() + it.row(), a.cols() + it.col(), 2 * it.value());
+    Eigen::SparseMatrix<double> M(a.rows() + b.rows(), a.cols() + b.cols());
+    M.setFromTriplets(t.begin(), t.end());
+    return M;
+  };
+  const std::vector<Eigen::SparseMatrix<double>> systems{
+      Eigen::SparseMatrix<double>(grid_matrix(160)), block_diagonal(grid_matrix(110), grid_matrix(97)),
+      Eigen::SparseMatrix<double>(grid_matrix(450))};
+  ASSERT_LT(systems[0].rows(), CholmodFactor::kLargeRows);
+  ASSERT_GE(systems[0].rows(), CholmodFactor::kParallelSolveRows);
+  ASSERT_GE(systems[2].rows(), CholmodFactor::kLargeRows);
+  for (const Eigen::SparseMatrix<double>& A : systems) {
+    CholmodFactor f("test system");
+    f.factorize(A);
+    const Eigen::MatrixXd B = Eigen::MatrixXd(rhs(A.rows()));
+    for (int nc = 1; nc <= 3; ++nc) {
+      const Eigen::MatrixXd Bc = B.leftCols(nc);
+      const Eigen::MatrixXd one = on_threads(1, [&] { return f.solve(Bc); });
+      ASSERT_EQ(f.last_solve_parts(), 1);
+      EXPECT_LT((A * one - Bc).norm(), 1e-8 * Bc.norm());
+      for (int threads = 2; threads <= 4; ++threads) {
+        const Eigen::MatrixXd many = on_threads(threads, [&] { return f.solve(Bc); });
+        EXPECT_GE(f.last_solve_parts(), 2) << A.rows() << " rows, " << threads << " threads";
+        EXPECT_TRUE(many == one) << A.rows() << " rows, " << nc << " columns, " << threads
+                                 << " threads";  // bitwise
+      }
+    }
+    const Eigen::MatrixXd one = on_threads(1, [&] { return f.solve(B); });
+    const Block3 rows = on_threads(2, [&] {
+      Block3 X(A.rows(), 3);
+      f.solve(B, X);
+      return X;
+    });
+    EXPECT_GE(f.last_solve_parts(), 2);
+    EXPECT_TRUE(Eigen::MatrixXd(rows) == one) << A.rows();
+  }
+}
+
 // The vertex update's solve straight into its n x 3 row-major positions gives the bits of the
 // column-major solve, on both factor paths (below and from kLargeRows rows).
 TEST(CholmodFactor, SolveIntoRowsEqualsTheColumnMajorSolve) {

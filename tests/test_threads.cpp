@@ -1,8 +1,9 @@
 // Thread-count independence: ASO's guide normals (--guided-weights) and its N-step with the
 // incomplete Cholesky CG (factorisation and sweeps over 8 parts above 32768 faces), the parallel loops of RHM (neighbourhood growth and its
 // per-face cache, fairing), L0 (coefficients, threshold, gathered right-hand side and matrix values, CG)
-// and the bilateral filters (rings, weights, CG) give the same bits on one thread and on two; so
-// does the auto trial, whose runs are spread over the threads.
+// and the bilateral filters (rings, weights, CG) and the vertex update's subtree solves give the
+// same bits on one thread and on two; so does the auto trial, whose runs are spread over the
+// threads.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -17,6 +18,7 @@
 #include "meshdenoise/rhm.h"
 #include "meshdenoise/select_options.h"
 #include "meshdenoise/shapes.h"
+#include "meshdenoise/vertex_update.h"
 #include "test_support.h"
 
 using namespace meshdenoise;
@@ -132,4 +134,16 @@ TEST(Threads, AsoIncompleteCholeskySameBits) {
   const auto [one, two] =
       on_one_and_two([&] { return aso_filter_normals(m.V, m.F, t, o).normals; });
   EXPECT_TRUE(one == two);
+}
+
+// 40962 vertices: the vertex update's 30 solves run on subtrees of the elimination tree on two
+// threads (from CholmodFactor::kParallelSolveRows rows), with the bits of one thread.
+TEST(Threads, VertexUpdateSameBits) {
+  static const TriMesh m = test::with_noise(icosphere(6), 5, 0.3);
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const Vectors targets = face_normals(icosphere(6).V, m.F);
+  const auto [one, two] = on_one_and_two(
+      [&] { return update_vertices(m.V, m.F, t, targets, VertexUpdateOptions{}).V; });
+  EXPECT_TRUE(one == two);
+  EXPECT_FALSE(one == m.V);
 }
