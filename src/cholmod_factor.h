@@ -22,8 +22,10 @@ class CholmodFactor {
  public:
   static constexpr long kLargeRows = 200000;
   /// From this many rows, on more than one thread, solves of 1 to 3 columns run on subtrees of
-  /// the elimination tree side by side (ldl_solve.h; the same bits as one thread).
-  static constexpr long kParallelSolveRows = 20000;
+  /// the elimination tree side by side (ldl_solve.h; the same bits as one thread). Below, a
+  /// solve takes a few milliseconds (35K rows: 3.3 ms on one thread, 1.9 ms on two, idle), and
+  /// when another process holds a core its two barriers can cost more than that.
+  static constexpr long kParallelSolveRows = 100000;
 
   explicit CholmodFactor(std::string who);
   ~CholmodFactor();

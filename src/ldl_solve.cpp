@@ -267,11 +267,17 @@ void SubtreeLdlSolve::solve_columns(const LdlFactorView& L, const double* B, dou
   y_.resize(static_cast<size_t>(n) * NC);
   double* Y = y_.data();
   const int* perm = L.perm;
-#pragma omp parallel for schedule(static) num_threads(parts)
-  for (int k = 0; k < n; ++k)
-    for (int c = 0; c < NC; ++c)
-      Y[static_cast<long>(NC) * k + c] = B[static_cast<long>(n) * c + (perm ? perm[k] : k)];
-
+  // Rows begin .. end - 1 of P B into Y, and of Y into X = P^T Y.
+  auto permute_in = [&](int begin, int end) {
+    for (int k = begin; k < end; ++k)
+      for (int c = 0; c < NC; ++c)
+        Y[static_cast<long>(NC) * k + c] = B[static_cast<long>(n) * c + (perm ? perm[k] : k)];
+  };
+  auto permute_out = [&](int begin, int end) {
+    for (int k = begin; k < end; ++k)
+      for (int c = 0; c < NC; ++c)
+        X[static_cast<long>(NC) * (perm ? perm[k] : k) + c] = Y[static_cast<long>(NC) * k + c];
+  };
   const int groups = static_cast<int>(forward_.size()) - 1;
   auto forward = [&](int k, Entries which) {
     const int j = forward_[static_cast<size_t>(k)];
@@ -283,31 +289,38 @@ void SubtreeLdlSolve::solve_columns(const LdlFactorView& L, const double* B, dou
     backward_group<NC>(L, Y, j, j + 1 - backward_[static_cast<size_t>(k) + 1]);
   };
   if (parts == 1) {
+    permute_in(0, n);
     for (int k = 0; k < groups; ++k) forward(k, Entries::All);
     for (int k = 0; k < static_cast<int>(backward_.size()) - 1; ++k) backward(k);
-  } else {
-    // Forward: the parts side by side (the first one's updates of the top as it goes, the
-    // others' held back), the held-back updates part by part, then the top.
-    const std::vector<int>& f = forward_first_;
-#pragma omp parallel for schedule(static, 1) num_threads(parts)
-    for (int t = 0; t < parts; ++t)
-      for (int k = f[static_cast<size_t>(t)]; k < f[static_cast<size_t>(t) + 1]; ++k)
-        forward(k, t == 0 ? Entries::All : Entries::Head);
-    for (int t = 1; t < parts; ++t)
-      for (int k = f[static_cast<size_t>(t)]; k < f[static_cast<size_t>(t) + 1]; ++k)
-        forward(k, Entries::Tail);
-    for (int k = f.back(); k < groups; ++k) forward(k, Entries::All);
-    // Backward: the top, then the parts side by side.
-    const std::vector<int>& b = backward_first_;
-    for (int k = 0; k < b.back(); ++k) backward(k);
-#pragma omp parallel for schedule(static, 1) num_threads(parts)
-    for (int t = 0; t < parts; ++t)
-      for (int k = b[static_cast<size_t>(t) + 1]; k < b[static_cast<size_t>(t)]; ++k) backward(k);
+    permute_out(0, n);
+    return;
   }
-#pragma omp parallel for schedule(static) num_threads(parts)
-  for (int k = 0; k < n; ++k)
-    for (int c = 0; c < NC; ++c)
-      X[static_cast<long>(NC) * (perm ? perm[k] : k) + c] = Y[static_cast<long>(NC) * k + c];
+  // Two parallel regions a solve (each a barrier, which costs most when another process holds
+  // a core). Forward: the parts side by side, each permuting its own rows in first (the first
+  // part the top's too, which it updates as it goes; the others' updates of the top are held
+  // back), then the held-back updates part by part, then the top.
+  const std::vector<int>& f = forward_first_;
+  const int top = cuts_.back();
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+  for (int t = 0; t < parts; ++t) {
+    permute_in(cuts_[static_cast<size_t>(t)], cuts_[static_cast<size_t>(t) + 1]);
+    if (t == 0) permute_in(top, n);
+    for (int k = f[static_cast<size_t>(t)]; k < f[static_cast<size_t>(t) + 1]; ++k)
+      forward(k, t == 0 ? Entries::All : Entries::Head);
+  }
+  for (int t = 1; t < parts; ++t)
+    for (int k = f[static_cast<size_t>(t)]; k < f[static_cast<size_t>(t) + 1]; ++k)
+      forward(k, Entries::Tail);
+  for (int k = f.back(); k < groups; ++k) forward(k, Entries::All);
+  // Backward: the top, then the parts side by side, each permuting its rows out.
+  const std::vector<int>& b = backward_first_;
+  for (int k = 0; k < b.back(); ++k) backward(k);
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+  for (int t = 0; t < parts; ++t) {
+    for (int k = b[static_cast<size_t>(t) + 1]; k < b[static_cast<size_t>(t)]; ++k) backward(k);
+    permute_out(cuts_[static_cast<size_t>(t)], cuts_[static_cast<size_t>(t) + 1]);
+    if (t == 0) permute_out(top, n);
+  }
 }
 
 }  // namespace meshdenoise::detail

@@ -202,7 +202,7 @@ TEST(CholmodFactor, SubtreeSolvesGiveTheBitsOfOneThread) {
     return M;
   };
   const std::vector<Eigen::SparseMatrix<double>> systems{
-      Eigen::SparseMatrix<double>(grid_matrix(160)), block_diagonal(grid_matrix(110), grid_matrix(97)),
+      Eigen::SparseMatrix<double>(grid_matrix(320)), block_diagonal(grid_matrix(230), grid_matrix(224)),
       Eigen::SparseMatrix<double>(grid_matrix(450))};
   ASSERT_LT(systems[0].rows(), CholmodFactor::kLargeRows);
   ASSERT_GE(systems[0].rows(), CholmodFactor::kParallelSolveRows);

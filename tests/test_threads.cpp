@@ -21,6 +21,8 @@
 #include "meshdenoise/vertex_update.h"
 #include "test_support.h"
 
+#include "../src/cholmod_factor.h"
+
 using namespace meshdenoise;
 
 namespace {
@@ -136,14 +138,18 @@ TEST(Threads, AsoIncompleteCholeskySameBits) {
   EXPECT_TRUE(one == two);
 }
 
-// 40962 vertices: the vertex update's 30 solves run on subtrees of the elimination tree on two
+// 163842 vertices: the vertex update's solves run on subtrees of the elimination tree on two
 // threads (from CholmodFactor::kParallelSolveRows rows), with the bits of one thread.
 TEST(Threads, VertexUpdateSameBits) {
-  static const TriMesh m = test::with_noise(icosphere(6), 5, 0.3);
+  const TriMesh clean = icosphere(7);
+  const TriMesh m = test::with_noise(clean, 5, 0.3);
+  ASSERT_GE(m.V.rows(), detail::CholmodFactor::kParallelSolveRows);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
-  const Vectors targets = face_normals(icosphere(6).V, m.F);
-  const auto [one, two] = on_one_and_two(
-      [&] { return update_vertices(m.V, m.F, t, targets, VertexUpdateOptions{}).V; });
+  const Vectors targets = face_normals(clean.V, m.F);
+  VertexUpdateOptions o;
+  o.iterations = 3;
+  const auto [one, two] =
+      on_one_and_two([&] { return update_vertices(m.V, m.F, t, targets, o).V; });
   EXPECT_TRUE(one == two);
   EXPECT_FALSE(one == m.V);
 }
