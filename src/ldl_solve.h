@@ -3,10 +3,11 @@
 //
 // Why: the vertex update solves 30 times with one factor of ~30M entries at 1.1M faces, and
 // each solve streams the factor from memory twice (forward, backward), on one thread in
-// cholmod_solve. Splitting B's columns over threads does not help: every thread streams the
-// whole factor, which costs about as much for one column as for three (measured: 81 ms for one
-// column, 115 ms for three, 185 ms for 2 + 1 on two threads). Subtrees of the elimination tree
-// are independent in both triangular solves, so each thread streams its own part.
+// cholmod_solve. Splitting B's columns over threads gains little: every thread streams the
+// whole factor, which costs nearly as much for one column as for three (556K rows, idle: 81-86
+// ms for one column, 113-117 for three, 96-98 for 2 + 1 on two threads). Subtrees of the
+// elimination tree are independent in both triangular solves, so each thread streams its own
+// part: 68 ms on two.
 //
 // Same bits as cholmod_solve(CHOLMOD_A): per column, every operation of CHOLMOD's kernels for 1
 // to 3 right-hand sides (t_cholmod_lsolve.c, t_cholmod_ltsolve.c of SuiteSparse 5) in the same
@@ -36,7 +37,8 @@ struct LdlFactorView {
 class SubtreeLdlSolve {
  public:
   /// Splits the columns of L for `parts` threads (depends on L's pattern only). parts() may be
-  /// smaller than asked, 1 when the tree has no useful split.
+  /// smaller than asked (all parts share one top, so on a nested-dissection ordering more than
+  /// two rarely fit), 1 when the tree has no split worth a thread.
   SubtreeLdlSolve(const LdlFactorView& L, int parts);
 
   int parts() const { return static_cast<int>(cuts_.size()) - 1; }
