@@ -122,7 +122,8 @@ Command register_denoise(CLI::App& parent) {
             .add("mean_edge_length", choice->estimate.mean_edge_length)
             .add("outlier_share", choice->estimate.outlier_share)
             .add("rms_level", choice->estimate.rms_level)
-            .add("samples", choice->estimate.samples);
+            .add("samples", choice->estimate.samples)
+            .add("faces", choice->estimate.faces_measured);
         if (choice->estimate.samples > 0) j.add("estimate", e);
         else j.add_null("estimate");  // too small to measure: auto used the defaults
         j.add("auto_reason", choice->reason).add("seconds_auto", seconds_auto);

@@ -70,10 +70,11 @@ Command register_info(CLI::App& parent) {
           .add("bbox_diagonal", diagonal);
       if (est) {
         j.add("noise_level", est->noise_level).add("feature_score", est->feature_score)
-            .add("outlier_share", est->outlier_share).add("rms_level", est->rms_level);
+            .add("outlier_share", est->outlier_share).add("rms_level", est->rms_level)
+            .add("estimate_faces", est->faces_measured);
       } else {
         j.add_null("noise_level").add_null("feature_score").add_null("outlier_share")
-            .add_null("rms_level");
+            .add_null("rms_level").add_null("estimate_faces");
       }
       JsonObject attrs;
       for (const AttributeInfo& at : attributes) {
@@ -108,7 +109,12 @@ Command register_info(CLI::App& parent) {
         std::cout << "  noise level             " << fmt(est->noise_level, 3)
                   << " (std along normals / mean edge length)\n"
                   << "  feature score           " << fmt(est->feature_score, 3)
-                  << " (share of edges that stay sharp)" << std::endl;
+                  << " (share of edges that stay sharp)\n"
+                  << "  estimated on            "
+                  << (est->faces_measured < F ? std::to_string(est->faces_measured) +
+                                                    " faces of patches spread over the mesh"
+                                              : std::string("every face"))
+                  << std::endl;
       else
         std::cout << "  noise level             n/a (too few vertices with a neighbourhood to fit)"
                   << std::endl;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
 
 namespace meshdenoise {
@@ -289,10 +290,45 @@ void EstimateOptions::validate() const {
   if (!(smoothing_sigma > 0 && smoothing_sigma <= 10))
     throw InvalidParameterError("smoothing_sigma = " + std::to_string(smoothing_sigma) +
                                 " is out of range (0, 10]");
+  if (max_faces != 0 && !(max_faces >= 10000 && max_faces <= 1000000000))
+    throw InvalidParameterError("max_faces = " + std::to_string(max_faces) +
+                                " is out of range: 0 or [10000, 1e9]");
   if (!(feature_angle_deg >= 5 && feature_angle_deg <= 85))
     throw InvalidParameterError("feature_angle_deg = " + std::to_string(feature_angle_deg) +
                                 " is out of range [5, 85]");
 }
+
+namespace {
+
+// The patches of a sampled estimate as one mesh of disjoint components (two patches that meet
+// both keep the faces they share). Patches cut short by a small component are kept: debris is
+// part of what is measured. Empty when the patches hold fewer than half the faces asked for
+// (a mesh of many tiny components), where the whole mesh is measured instead.
+TriMesh estimate_patches(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                         int max_faces) {
+  const long long nf = F.rows();
+  const int per_patch = max_faces / kEstimatePatches;
+  std::vector<TriMesh> parts;
+  Eigen::Index nv = 0, total = 0;
+  for (int p = 0; p < kEstimatePatches; ++p) {
+    const int seed = static_cast<int>((2LL * p + 1) * nf / (2LL * kEstimatePatches));
+    parts.push_back(connected_patch(V, F, topo, seed, per_patch));
+    nv += parts.back().V.rows();
+    total += parts.back().F.rows();
+  }
+  if (2 * total < max_faces) return {};
+  TriMesh out{Vertices(nv, 3), Faces(total, 3)};
+  Eigen::Index v = 0, f = 0;
+  for (const TriMesh& m : parts) {
+    out.V.middleRows(v, m.V.rows()) = m.V;
+    out.F.middleRows(f, m.F.rows()) = m.F.array() + static_cast<int>(v);
+    v += m.V.rows();
+    f += m.F.rows();
+  }
+  return out;
+}
+
+}  // namespace
 
 MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options) {
   options.validate();
@@ -301,6 +337,16 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   if (!(L > 0)) throw InvalidMeshError("estimate: the mesh's mean edge length is zero");
   const int nv = static_cast<int>(V.rows());
   const Topology topo = build_topology(F, nv);
+  if (options.max_faces > 0 && F.rows() > options.max_faces) {
+    const TriMesh sample = estimate_patches(V, F, topo, options.max_faces);
+    if (sample.F.rows() > 0) {
+      EstimateOptions whole = options;
+      whole.max_faces = 0;
+      MeshEstimate out = estimate(sample.V, sample.F, whole);
+      out.input_mean_edge_length = L;
+      return out;
+    }
+  }
 
   // Consistent orientation (a copy, only for the normals): aligning signs locally instead turns
   // heavy noise into a swirl of normals.
@@ -477,6 +523,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   MeshEstimate out;
   out.input_mean_edge_length = L;
   out.samples = static_cast<int>(z.size());
+  out.faces_measured = static_cast<int>(F.rows());
   out.noise_std = s * L;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;

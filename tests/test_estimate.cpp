@@ -98,6 +98,41 @@ TEST(Estimate, Deterministic) {
   EXPECT_EQ(a.feature_score, b.feature_score);
 }
 
+// Above max_faces the estimate is made on patches: the statistics stay those of the whole.
+TEST(Estimate, LargeMeshesAreMeasuredOnPatches) {
+  const TriMesh m = noisy(icosphere(6), 0.3);  // 81,920 faces
+  EstimateOptions all, sampled;
+  all.max_faces = 0;
+  sampled.max_faces = 40000;
+  const MeshEstimate a = estimate(m.V, m.F, all), b = estimate(m.V, m.F, sampled);
+  EXPECT_EQ(a.faces_measured, m.F.rows());
+  EXPECT_LE(b.faces_measured, 40000);
+  EXPECT_GE(b.faces_measured, 20000);
+  EXPECT_NEAR(b.noise_level, a.noise_level, 0.03 * a.noise_level);
+  EXPECT_NEAR(b.noise_level, 0.3, 0.06);
+  EXPECT_EQ(b.input_mean_edge_length, a.input_mean_edge_length);
+  EXPECT_EQ(estimate(m.V, m.F).faces_measured, m.F.rows());  // the default: below 250,000
+}
+
+// Patches that stop short in small components and hold less than half of max_faces: the whole
+// mesh is measured instead.
+TEST(Estimate, ManySmallComponentsAreMeasuredWhole) {
+  const TriMesh ball = icosphere(1);  // 80 faces
+  TriMesh m = ball;
+  for (int k = 1; k < 150; ++k) {
+    TriMesh next = ball;
+    next.V.col(0).array() += 3.0 * k;
+    m = join(m, next);
+  }
+  m = noisy(m, 0.2);
+  EstimateOptions o;
+  o.max_faces = 10000;  // 50 patches of 200 faces asked, 80 found in each
+  ASSERT_GT(m.F.rows(), o.max_faces);
+  EXPECT_EQ(estimate(m.V, m.F, o).faces_measured, m.F.rows());
+  o.max_faces = 5000;
+  EXPECT_THROW(estimate(m.V, m.F, o), InvalidParameterError);
+}
+
 TEST(Estimate, ImpulsiveNoiseDoesNotBlowUp) {
   const TriMesh base = cad_part(40);
   // A fraction f of the vertices displaced by level 0.5: reads about 0.5 sqrt(f), the deviation

@@ -6,6 +6,9 @@
 
 namespace meshdenoise {
 
+/// Patches of a sampled estimate (EstimateOptions::max_faces).
+inline constexpr int kEstimatePatches = 50;
+
 struct EstimateOptions {
   /// Passes of the light bilateral smoothing of the face normals that separates the sides of
   /// sharp features for the local fits. The feature score smooths 6 passes more, at a width
@@ -17,6 +20,11 @@ struct EstimateOptions {
   /// Smoothed normals more than this many degrees apart lie on different sides of a sharp feature;
   /// an edge whose two faces are further apart counts as sharp. Default 30. Range [5, 85].
   double feature_angle_deg = 30.0;
+  /// Meshes with more faces are measured on kEstimatePatches connected patches of
+  /// max_faces / kEstimatePatches faces each, grown from evenly spaced faces: the estimates are
+  /// statistics over the whole surface, and the whole of a 1.1M-face mesh took 4.5 s. 0: always
+  /// the whole mesh. Default 250000. Range 0 or [10000, 1e9].
+  int max_faces = 250000;
 
   /// Throws InvalidParameterError naming the field and its range.
   void validate() const;
@@ -55,6 +63,9 @@ struct MeshEstimate {
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;
+  /// Faces the estimate was made on: all of the mesh's, or those of the patches when it has more
+  /// than EstimateOptions::max_faces.
+  int faces_measured = 0;
 };
 
 /// Estimates noise level and feature score of (V, F) in time linear in its size. Works on open,
