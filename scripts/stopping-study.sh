@@ -4,7 +4,7 @@
 # noise 0.2 / 0.4 / 0.7 (seeds 1-3 on fandisk and block, 1 on the others) and ten more shared
 # clean meshes at the same levels (seed 1), normal direction. Presets cad and smooth, and the
 # quadratic norm as auto runs it; each with the options given after the preset.
-# Usage: scripts/stopping-study.sh [BUILD_DIR]   (about 15 minutes on one core)
+# Usage: scripts/stopping-study.sh [BUILD_DIR]   (about 20 minutes on one core)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -20,7 +20,7 @@ ev() { OMP_NUM_THREADS=1 nice -n 10 "$build/bench/auto_eval" ../shared/data --in
 settings=()
 for p in "preset=cad" "preset=smooth" "preset=smooth norm=quadratic sigma=1 alpha=1" \
          "preset=smooth norm=quadratic sigma=1 alpha=0.5"; do
-  for w in 0 10; do settings+=(--setting "$p stall-window=$w"); done
+  for w in 0 10 15; do settings+=(--setting "$p stall-window=$w"); done
 done
 ev "${settings[@]}" > "$out/results.csv"
 python3 scripts/stopping-report.py "$out/results.csv" > "$out/README.md"

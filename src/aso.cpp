@@ -105,7 +105,7 @@ const std::vector<Preset<AsoOptions>>& AsoOptions::presets() {
     smooth.alpha = 8.0;
     smooth.sigma = 3.0;
     smooth.penalty = 0.8;
-    smooth.stall_window = 10;  // chosen on 65 inputs and the 1.1M recipe (aso.md, "Stopping")
+    smooth.stall_window = 15;  // chosen on 65 inputs and the 1.1M recipe (aso.md, "Stopping")
     return std::vector<Preset<AsoOptions>>{
         {"cad", "sharp features (CAD parts): the defaults", AsoOptions{}},
         {"smooth", "organic shapes and scans", smooth}};

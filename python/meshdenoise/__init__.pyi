@@ -150,7 +150,7 @@ def denoise(
           (K) maximum ALM iterations.
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
-      stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
+      stall_window : int, default 0 (cad), 15 (smooth), range [0, 100000]
           (W) also stop when the smallest change of the last W iterations is not 10% below the smallest of the W before: the dynamic weights can keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
@@ -506,7 +506,7 @@ def filter_normals(
           (K) maximum ALM iterations.
       tolerance : float, default 1e-05, range [0, 1)
           (ε) stop when the area-weighted mean squared normal change is below this.
-      stall_window : int, default 0 (cad), 10 (smooth), range [0, 100000]
+      stall_window : int, default 0 (cad), 15 (smooth), range [0, 100000]
           (W) also stop when the smallest change of the last W iterations is not 10% below the smallest of the W before: the dynamic weights can keep the change on a plateau above the tolerance (an extension, on in preset smooth; 0: the paper's rule only).
       fixed_weights : bool, default False
           weights from the input normals only, no dynamic re-weighting (the paper's Fig. 2 ablation).
