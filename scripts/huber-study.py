@@ -7,25 +7,18 @@ docs/results/studies/quadratic/results.csv. MSAE in rad^2 against the clean mesh
 inputs are `add_noise` (normal direction, seed 1) of the shared clean meshes.
 usage: huber-study.py [--build DIR] [--data DIR] [--out DIR]  (one OpenMP thread is advised)
 """
-import argparse, collections, csv, glob, itertools, os, sys, time
+import collections, csv, itertools, os, sys, time
 
-ap = argparse.ArgumentParser()
-ap.add_argument('--build', default='build')
-ap.add_argument('--data', default='../shared/data')
-ap.add_argument('--out', default='docs/results/studies/huber')
-ap.add_argument('--quadratic', default='docs/results/studies/quadratic/results.csv')
-args = ap.parse_args()
-sys.path.insert(0, os.path.join(args.build, 'python'))
-import meshdenoise as md  # noqa: E402
+import study_inputs
+
+args, md = study_inputs.parse(
+    'docs/results/studies/huber',
+    lambda ap: ap.add_argument('--quadratic', default='docs/results/studies/quadratic/results.csv'))
 
 PAIRS = ['bunny-0.2', 'nicolo-0.2', 'fandisk-0.3', 'sharp_sphere-0.3', 'block-0.4']
 GENERATED = [('gargoyle', 0.4), ('camel', 0.4), ('lion-head', 0.3), ('bunny', 0.4), ('gargoyle', 0.7),
              ('fandisk', 0.7)]
 SIGMAS, DELTAS, ALPHAS = [0.7, 2.0], [0.03, 0.1, 0.3], [1, 2, 4, 8, 16]
-
-
-def one(path):
-    return md.read(glob.glob(path + '.*')[0])
 
 
 os.makedirs(args.out, exist_ok=True)
@@ -43,13 +36,8 @@ with open(path, 'a', newline='') as f:
         grid = [g for g in itertools.product(SIGMAS, DELTAS, ALPHAS) if (name, *map(float, g)) not in done]
         if not grid:
             continue
-        if name in PAIRS:
-            d = os.path.join(args.data, 'pairs', name)
-            noisy, clean = one(d + '/noisy'), one(d + '/clean')
-        else:
-            m, level = name.rsplit('-', 1)
-            clean = one(os.path.join(args.data, 'clean', m))
-            noisy = md.Mesh(md.add_noise(clean.V, clean.F, level=float(level), seed=1), clean.F)
+        noisy, clean = (study_inputs.pair(md, args.data, name) if name in PAIRS else
+                        study_inputs.generated(md, args.data, *name.rsplit('-', 1)))
         for s, dl, a in grid:
             t = time.time()
             r = md.denoise(noisy.V, noisy.F, method='aso', preset='cad', norm='huber', huber_delta=dl,

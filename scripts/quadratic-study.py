@@ -5,15 +5,11 @@ Writes docs/results/studies/quadratic/README.md and results.csv. MSAE in rad^2 a
 mesh; the generated inputs are `add_noise` (normal direction, seed 1) of the shared clean meshes.
 usage: quadratic-study.py [--build DIR] [--data DIR] [--out DIR]  (one OpenMP thread is advised)
 """
-import argparse, csv, glob, os, sys, time
+import csv, os, sys, time
 
-ap = argparse.ArgumentParser()
-ap.add_argument('--build', default='build')
-ap.add_argument('--data', default='../shared/data')
-ap.add_argument('--out', default='docs/results/studies/quadratic')
-args = ap.parse_args()
-sys.path.insert(0, os.path.join(args.build, 'python'))
-import meshdenoise as md  # noqa: E402
+import study_inputs
+
+args, md = study_inputs.parse('docs/results/studies/quadratic')
 
 PAIRS = ['bunny-0.2', 'nicolo-0.2', 'fandisk-0.3', 'sharp_sphere-0.3', 'block-0.4']
 GENERATED = [('gargoyle', 0.2), ('gargoyle', 0.4), ('gargoyle', 0.7), ('bunny', 0.4), ('bunny', 0.7),
@@ -24,18 +20,9 @@ SETTINGS = [('auto', {}), ('cad', dict(method='aso', preset='cad')),
            [(f'quadratic alpha {a}', dict(method='aso', preset='smooth', norm='quadratic', alpha=a,
                                           sigma=1.0)) for a in ALPHAS]
 
-
-def one(path):
-    return md.read(glob.glob(path + '.*')[0])
-
-
-cases = []
-for p in PAIRS:
-    d = os.path.join(args.data, 'pairs', p)
-    cases.append((p, 'pair', one(d + '/noisy'), one(d + '/clean')))
-for m, level in GENERATED:
-    c = one(os.path.join(args.data, 'clean', m))
-    cases.append((f'{m}-{level}', 'add_noise seed 1', md.Mesh(md.add_noise(c.V, c.F, level=level, seed=1), c.F), c))
+cases = [(p, 'pair', *study_inputs.pair(md, args.data, p)) for p in PAIRS]
+cases += [(f'{m}-{level}', 'add_noise seed 1', *study_inputs.generated(md, args.data, m, level))
+          for m, level in GENERATED]
 
 os.makedirs(args.out, exist_ok=True)
 rows = []

@@ -10,21 +10,13 @@ eps = 0.3 s, b = +-1 per vertex (seed 7) along the vertex normals of the noisy i
 term onto those normals). Writes docs/results/auto/sure/prototype.csv.
 usage: sure-study.py [--build DIR] [--data DIR] [--out FILE] INPUTS  (pair:NAME or MESH:LEVEL)
 """
-import argparse, csv, glob, os, sys
+import csv, sys
 import numpy as np
 
-ap = argparse.ArgumentParser()
-ap.add_argument('--build', default='build')
-ap.add_argument('--data', default='../shared/data')
-ap.add_argument('--out', default='docs/results/auto/sure/prototype.csv')
-ap.add_argument('inputs')
-args = ap.parse_args()
-sys.path.insert(0, os.path.join(args.build, 'python'))
-import meshdenoise as md  # noqa: E402
+import study_inputs
 
-
-def one(path):
-    return md.read(glob.glob(path + '.*')[0])
+args, md = study_inputs.parse('docs/results/auto/sure/prototype.csv',
+                              lambda ap: ap.add_argument('inputs'))
 
 
 def vnormals(V, F):
@@ -40,12 +32,11 @@ out.writerow(['input', 'candidate', 'msae', 'pos_mse', 'nrm_mse', 'sure_noisy', 
 for spec in args.inputs.split(','):
     if spec.startswith('pair:'):
         name = spec[5:]
-        noisy, clean = one(f'{args.data}/pairs/{name}/noisy'), one(f'{args.data}/pairs/{name}/clean')
+        noisy, clean = study_inputs.pair(md, args.data, name)
     else:
         m, level = spec.split(':')
         name = f'{m}-{level}'
-        clean = one(f'{args.data}/clean/{m}')
-        noisy = md.Mesh(md.add_noise(clean.V, clean.F, level=float(level), seed=1), clean.F)
+        noisy, clean = study_inputs.generated(md, args.data, m, level)
     V, F = noisy.V, noisy.F
     nv = len(V)
     level = md.info(noisy)['noise_level']
