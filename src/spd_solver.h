@@ -5,14 +5,13 @@
 // CG: Jacobi-preconditioned and warm-started. Per column it is exactly Eigen's
 // ConjugateGradient: the same start, recurrences, stopping test |r|^2 < max(tol^2 |b|^2, DBL_MIN)
 // and iteration count; a converged column stops moving while others go on. The columns of a
-// group advance together, so each iteration reads A once for all of them. Small systems: the
-// columns are split over the threads ({0, 1} and {2} on two), which meet once per solve: on this
-// shared 2-core machine row-parallel CG on bunny (three barriers per iteration, each pass a
-// fraction of a millisecond) ran 7x slower than one thread whenever another process held a core.
-// Systems of kRowParallelRows rows or more: one group whose passes are split over the threads,
-// which then share each read of A from memory (twice the bandwidth of one core here). Sums are
-// taken over fixed blocks of rows in order, so results depend neither on the number of threads
-// nor on the path.
+// group advance together, so each iteration reads A once for all of them. Systems of
+// kRowParallelRows rows or more: one group whose passes are split over the threads, which then
+// share each read of A (twice the bandwidth of one core here). Smaller ones: the columns split
+// over the threads ({0, 1} and {2} on two), which meet once per solve; at 13K rows (fandisk) the
+// two paths take the same time, from 20K on the row split wins (bunny-0.2, 69K faces, cad, two
+// idle threads: 2.0 -> 1.5 s). Sums are taken over fixed blocks of rows in order, so results
+// depend neither on the number of threads nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
 // Cholesky: CholmodFactor (supernodal factor where it pays, simplicial solves); the symbolic
@@ -96,7 +95,7 @@ class SpdSolver {
 
  private:
   static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
-  static constexpr Eigen::Index kRowParallelRows = 150000;  // see solve_cg
+  static constexpr Eigen::Index kRowParallelRows = 20000;  // see solve_cg
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B
