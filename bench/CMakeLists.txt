@@ -30,3 +30,8 @@ add_executable(method_timing ${CMAKE_CURRENT_SOURCE_DIR}/method_timing.cpp)
 target_link_libraries(method_timing PRIVATE meshdenoise)
 get_filename_component(MESHDENOISE_TIMING_DATA ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 target_compile_definitions(method_timing PRIVATE MESHDENOISE_DATA_DIR="${MESHDENOISE_TIMING_DATA}")
+
+# The thread guard's signal beside a run, and the cost of one read (src/thread_budget.h):
+# contention_signal MESH [--preset P] [--window-ms W] [--guard].
+add_executable(contention_signal ${CMAKE_CURRENT_SOURCE_DIR}/contention_signal.cpp)
+target_link_libraries(contention_signal PRIVATE meshdenoise)

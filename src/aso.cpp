@@ -10,6 +10,7 @@
 #include "normal_system.h"
 #include "proximal_map.h"
 #include "spd_solver.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "meshdenoise/errors.h"
 #include "reorder.h"
@@ -191,6 +192,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
   std::vector<double> changes;  // per iteration, for the stall rule
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   for (int k = 1; k <= o.iterations; ++k) {
     system.assemble(o.penalty, fidelity, alpha_area, Nin, Y, rhs);
     profile.add_seconds("assembly", clock.lap());
@@ -248,6 +250,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     result.residual = std::sqrt(res2 / measure_sum);
     result.iterations = k;
     if (progress) progress({"normals", k, o.iterations, result.change});
+    threads.step();
     clock.lap();
     if (result.change < o.tolerance) break;
     changes.push_back(change);

@@ -10,6 +10,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/neighborhoods.h"
 #include "reorder.h"
+#include "thread_budget.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -72,6 +73,7 @@ NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef
 
   std::vector<Vec3> N = rows_of(face_normals(V, F)), next(N.size());
   NormalFilterResult result;
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nf; ++i) {
@@ -89,6 +91,7 @@ NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef
     result.iterations = it + 1;
     result.change = result.residual = change / area_sum;
     if (progress) progress({"normals", it + 1, o.iterations, result.residual});
+    threads.step();
   }
   result.normals = matrix_of(N);
   return result;
@@ -238,6 +241,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   const int blocks = block_count(nf);
   std::vector<double> rz_part(blocks), rr_part(blocks);
   int cg_iterations = 0;
+  detail::ThreadBudget threads;  // per CG iteration: its checks are rate-limited (window_ns)
   for (int it = 0; it < kMaxCgIterations && rr > kCgTolerance * kCgTolerance * b_norm2; ++it) {
     cg_iterations = it + 1;
     const double pq = sys.direction_product(z, p, beta, p_next, q);
@@ -266,6 +270,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
     beta = rz_next / rz;
     rz = rz_next;
     if (progress) progress({"normals", it + 1, kMaxCgIterations, std::sqrt(rr / b_norm2)});
+    threads.step();
   }
 
   profile.add_count("cg iterations", cg_iterations);

@@ -11,6 +11,7 @@
 #include "spd_solver.h"
 #include "meshdenoise/errors.h"
 #include "reorder.h"
+#include "thread_budget.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -297,6 +298,9 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   double beta = options.beta_min;
   double a = options.regularizer * gamma;
   profile.add_seconds("setup", clock.lap());
+  // One thread while the cores are contended (same bits: the matrix's column ranges, fixed
+  // above, are walked by however many threads run).
+  detail::ThreadBudget threads;
   for (int round = 0; round < total; ++round, beta *= options.beta_rate, a *= 0.5) {
     if (!options.fixed_operator && round > 0) compute_coefficients(P, quads, coef);
     profile.add_seconds("coefficients", clock.lap());
@@ -359,6 +363,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     result.residual = residual;
     profile.add_seconds("record", clock.lap());
     if (progress) progress(Progress{"positions", round + 1, total, residual});
+    threads.step();
   }
   result.V = (P * lbar).rowwise() + centre;
   return result;

@@ -15,6 +15,7 @@
 #include "meshdenoise/vertex_update.h"
 #include "neighborhoods_detail.h"
 #include "reorder.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "vertex_update_detail.h"
 
@@ -102,6 +103,9 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   Vectors targets(nf, 3);
   double factor = o.fairing;
   profile.add_seconds("rings", clock.lap());
+  // One thread while the cores are contended (same bits; the scratch above is per thread of
+  // the caller's count, which the guard never exceeds).
+  detail::ThreadBudget budget;
   for (int it = 0; it < o.iterations; ++it) {
     // Centroids, unit normals and areas: the expressions of face_centroids, face_normals and
     // face_areas, in one parallel pass.
@@ -241,6 +245,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
     result.iterations = it + 1;
     result.residual = change / std::max(area_sum, 1e-300);
     if (progress) progress({"normals", it + 1, o.iterations, result.residual});
+    budget.step();
   }
   result.V = std::move(V);
   return result;

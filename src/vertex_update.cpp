@@ -9,6 +9,7 @@
 
 #include "meshdenoise/errors.h"
 #include "spd_solver.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "reorder.h"
 #include "vertex_update_detail.h"
@@ -153,6 +154,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
   Eigen::MatrixXd rhs(nv, 3);
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index f = 0; f < nf; ++f) {
@@ -185,6 +187,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
     solver.solve_factored(rhs, X);
     profile.add_seconds("iterations/solve", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation_rows(X, F, targets)});
+    threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
@@ -197,6 +200,7 @@ Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
   detail::Timer clock;
   Vertices X = V0, next = V0;
   const Eigen::Index nv = V0.rows();
+  detail::ThreadBudget threads;
   for (int it = 0; it < o.iterations; ++it) {
     const Vectors c = face_centroids(X, F);
 #pragma omp parallel for schedule(static)
@@ -215,6 +219,7 @@ Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
     X.swap(next);
     profile.add_seconds("iterations", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
+    threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;

@@ -22,6 +22,7 @@
 #include "test_support.h"
 
 #include "../src/cholmod_factor.h"
+#include "../src/thread_budget.h"
 
 using namespace meshdenoise;
 
@@ -38,9 +39,11 @@ const Topology& topology() {
   return t;
 }
 
-// f() on one thread, then on two; restores the thread count.
+// f() on one thread, then on two; restores the thread count. The thread guard is off, so a
+// busy machine does not turn the two into one.
 template <class Fn>
 auto on_one_and_two(Fn&& f) {
+  detail::ScopedThreadBudgetOverride no_guard;
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
   auto one = f();
