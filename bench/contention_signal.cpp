@@ -4,7 +4,8 @@
 // Runs ASO (the preset, default cad) with its vertex update on the current OpenMP threads, with
 // the guard off unless --guard; after every iteration it reads the summed run-queue wait of the
 // process's tasks, and prints, per window of at least W ms (default 20): the share (waiting
-// threads per wall ns). Then the shares' minimum, median and maximum, the run's seconds, and
+// threads per wall ns). Then the thread count seen after each iteration (the guard steps after
+// the progress callback), then the shares' minimum, median and maximum, the run's seconds, and
 // the cost of one process_wait_ns() in microseconds (mean of 2000 reads). Start competitors
 // (e.g. `sh -c 'while :; do :; done'`) beside it to see the contended values.
 #include <omp.h>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "meshdenoise/denoise.h"
@@ -59,8 +61,13 @@ int main(int argc, char** argv) {
   }
   const std::int64_t window = static_cast<std::int64_t>(window_ms * 1e6);
   std::vector<double> shares;
+  std::string counts;  // the thread count after each iteration, per stage
+  std::string_view stage;
   std::int64_t wall0 = now_ns(), wait0 = *detail::process_wait_ns();
-  const ProgressCallback record = [&](const Progress&) {
+  const ProgressCallback record = [&](const Progress& p) {
+    if (p.stage != stage) counts += (counts.empty() ? "" : " ") + std::string(p.stage) + ":";
+    stage = p.stage;
+    counts += std::to_string(omp_get_max_threads());
     const std::int64_t wall = now_ns();
     if (wall - wall0 < window) return;
     const std::int64_t wait = *detail::process_wait_ns();
@@ -84,6 +91,7 @@ int main(int argc, char** argv) {
     std::printf("min %.3f median %.3f max %.3f\n", sorted.front(), sorted[sorted.size() / 2],
                 sorted.back());
   }
+  std::printf("thread count after each iteration (before the guard's step) %s\n", counts.c_str());
   std::printf("seconds %.3f\n", seconds);
   constexpr int kReads = 2000;
   const std::int64_t t0 = now_ns();

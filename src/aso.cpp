@@ -137,6 +137,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                          const detail::MeshOrder&) {
       return aso_filter_normals(V2, F2, t2, o, progress);
     });
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   detail::Timer clock;
   NormalFilterResult result;
   StageProfile& profile = result.profile;
@@ -192,7 +193,6 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
   std::vector<double> changes;  // per iteration, for the stall rule
-  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   for (int k = 1; k <= o.iterations; ++k) {
     system.assemble(o.penalty, fidelity, alpha_area, Nin, Y, rhs);
     profile.add_seconds("assembly", clock.lap());

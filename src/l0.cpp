@@ -299,7 +299,8 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   double a = options.regularizer * gamma;
   profile.add_seconds("setup", clock.lap());
   // One thread while the cores are contended (same bits: the matrix's column ranges, fixed
-  // above, are walked by however many threads run).
+  // above, are walked by however many threads run). Built after the matrix, whose ranges
+  // follow the thread count.
   detail::ThreadBudget threads;
   for (int round = 0; round < total; ++round, beta *= options.beta_rate, a *= 0.5) {
     if (!options.fixed_operator && round > 0) compute_coefficients(P, quads, coef);

@@ -78,6 +78,8 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                                          const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
+  // One thread while the cores are contended (same bits).
+  detail::ThreadBudget budget;
   detail::Timer clock;
   PositionResult result;
   StageProfile& profile = result.profile;
@@ -89,8 +91,9 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   const double s2 = o.sigma_s * o.sigma_s;
   const VertexUpdateOptions sun{VertexUpdateScheme::Sun2007, o.vertex_iterations, 0.001};
 
-  // Per-thread scratch for the neighbourhood growth, allocated once.
-  const int threads = std::max(1, omp_get_max_threads());
+  // Per-thread scratch for the neighbourhood growth, allocated once, for the caller's count
+  // (the guard may have dropped to one thread already; it never goes above).
+  const int threads = std::max(1, budget.caller_threads());
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);
   std::vector<std::vector<double>> distances(threads);
@@ -103,9 +106,6 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   Vectors targets(nf, 3);
   double factor = o.fairing;
   profile.add_seconds("rings", clock.lap());
-  // One thread while the cores are contended (same bits; the scratch above is per thread of
-  // the caller's count, which the guard never exceeds).
-  detail::ThreadBudget budget;
   for (int it = 0; it < o.iterations; ++it) {
     // Centroids, unit normals and areas: the expressions of face_centroids, face_normals and
     // face_areas, in one parallel pass.

@@ -2,7 +2,9 @@
 
 #include <omp.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <limits>
 #include <cstdlib>
 #include <string_view>
 #include <utility>
@@ -20,6 +22,12 @@ std::optional<ThreadBudgetOverride>& override_slot() {
   static std::optional<ThreadBudgetOverride> slot;
   return slot;
 }
+
+// The wall_ns at which the last guard ended on one thread, or kNoNote; guards of one process
+// run one after the other on the caller's thread, or nested (an inner guard of a dropped outer
+// one is inactive), so relaxed order suffices.
+constexpr std::int64_t kNoNote = std::numeric_limits<std::int64_t>::min();
+std::atomic<std::int64_t> contended_note{kNoNote};
 
 }  // namespace
 
@@ -86,10 +94,28 @@ ThreadBudget::ThreadBudget(ThreadBudgetSignal signal, ThreadBudgetSettings setti
   active_ = true;
   window_wall_ = signal_.wall_ns();
   window_wait_ = *wait;
+  if (settings_.share_note) {
+    const std::int64_t note = contended_note.load(std::memory_order_relaxed);
+    if (note != kNoNote && window_wall_ >= note && window_wall_ - note <= settings_.note_ns)
+      drop(window_wall_, settings_.first_probe);
+  }
 }
 
 ThreadBudget::~ThreadBudget() {
-  if (active_ && state_ == State::Single) omp_set_num_threads(caller_);
+  if (!active_) return;
+  if (settings_.share_note)
+    contended_note.store(state_ == State::Single ? signal_.wall_ns() : kNoNote,
+                         std::memory_order_relaxed);
+  if (state_ == State::Single) omp_set_num_threads(caller_);
+}
+
+void ThreadBudget::drop(std::int64_t now, int backoff) {
+  backoff_ = backoff;
+  countdown_ = backoff;
+  state_ = State::Single;
+  window_wall_ = now;
+  ++drops_;
+  omp_set_num_threads(1);
 }
 
 void ThreadBudget::step() {
@@ -117,12 +143,8 @@ void ThreadBudget::step() {
   window_wall_ = now;
   window_wait_ = *wait;
   if (share > settings_.contended_share) {
-    backoff_ = state_ == State::Probe ? std::min(2 * backoff_, settings_.last_probe)
-                                      : settings_.first_probe;
-    countdown_ = backoff_;
-    state_ = State::Single;
-    ++drops_;
-    omp_set_num_threads(1);
+    drop(now, state_ == State::Probe ? std::min(2 * backoff_, settings_.last_probe)
+                                     : settings_.first_probe);
   } else {
     state_ = State::Full;
   }

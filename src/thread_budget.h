@@ -12,8 +12,11 @@
 // serial point once per outer iteration, drops to one thread when that share exceeds
 // kContendedShare over a window of at least kWindowNs, and probes the full count again after
 // 4, 8, 16 ... steps (doubling while contention is still found), so a competitor that has
-// finished is noticed. The caller's omp_get_max_threads() is restored on destruction. Where the
-// signal cannot be read (no /proc/self/task, no schedstat) the guard does nothing.
+// finished is noticed. The caller's omp_get_max_threads() is restored on destruction. A guard
+// that ends on one thread leaves a note for the next one (ASO's, then the vertex update's), which
+// starts on one thread and probes after 4 steps, instead of spending a window on contended
+// cores to find out again. Where the signal cannot be read (no /proc/self/task, no schedstat)
+// the guard does nothing.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +45,11 @@ struct ThreadBudgetSettings {
   std::int64_t window_ns = 20'000'000;
   int first_probe = 4;  ///< steps on one thread before the first probe of the full count
   int last_probe = 64;  ///< the doubling stops here
+  /// Read and leave the note for the next guard (of the last contended end, in wall_ns); off
+  /// for guards on a clock of their own (tests).
+  bool share_note = true;
+  /// A note older than this is ignored.
+  std::int64_t note_ns = 1'000'000'000;
 };
 
 class ThreadBudget {
@@ -53,7 +61,8 @@ class ThreadBudget {
   ThreadBudget(const ThreadBudget&) = delete;
   ThreadBudget& operator=(const ThreadBudget&) = delete;
 
-  /// At a serial point, once per outer iteration: may change omp_set_num_threads.
+  /// At a serial point, once per outer iteration: may change omp_set_num_threads. Construct the
+  /// guard before the loop's setup: with a note it starts on one thread at once.
   void step();
 
   /// The count the caller had (and gets back).
@@ -66,6 +75,7 @@ class ThreadBudget {
  private:
   enum class State { Full, Single, Probe };
   void stop();  // the signal became unreadable: back to the caller's count, inactive
+  void drop(std::int64_t now, int backoff);
 
   ThreadBudgetSignal signal_;
   ThreadBudgetSettings settings_;

@@ -141,6 +141,7 @@ std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
 Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
                    const ProgressCallback& progress, StageProfile& profile) {
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   detail::Timer clock;
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
@@ -154,7 +155,6 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
   Eigen::MatrixXd rhs(nv, 3);
-  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index f = 0; f < nf; ++f) {
@@ -197,10 +197,10 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
 Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo, const Vectors& targets,
                  const VertexUpdateOptions& o, const ProgressCallback& progress,
                  StageProfile& profile) {
+  detail::ThreadBudget threads;
   detail::Timer clock;
   Vertices X = V0, next = V0;
   const Eigen::Index nv = V0.rows();
-  detail::ThreadBudget threads;
   for (int it = 0; it < o.iterations; ++it) {
     const Vectors c = face_centroids(X, F);
 #pragma omp parallel for schedule(static)

@@ -65,6 +65,7 @@ ThreadBudgetSettings settings(std::int64_t window_ns = 0) {
   s.window_ns = window_ns;
   s.first_probe = 4;
   s.last_probe = 16;
+  s.share_note = false;
   return s;
 }
 
@@ -231,6 +232,40 @@ TEST(ThreadBudget, SignalLostOnOneThreadRestoresAndStops) {
   EXPECT_EQ(omp_get_max_threads(), 2);
 }
 
+TEST(ThreadBudget, AGuardEndingOnOneThreadStartsTheNextOnOne) {
+  Threads t(2);
+  FakeSignal f;
+  ThreadBudgetSettings s = settings();
+  s.share_note = true;
+  s.note_ns = 5000;
+  {
+    ThreadBudget b(f.signal(), s);
+    EXPECT_EQ(b.drops(), 0);
+    f.iteration(b, true);
+    ASSERT_EQ(omp_get_max_threads(), 1);
+  }
+  ASSERT_EQ(omp_get_max_threads(), 2);
+  f.wall += 1000;
+  {
+    ThreadBudget b(f.signal(), s);  // on one thread from the start, probe after 4
+    EXPECT_EQ(b.drops(), 1);
+    EXPECT_EQ(omp_get_max_threads(), 1);
+    EXPECT_EQ(counts(f, b, {false, false, false, false, false, false}),
+              (std::vector<int>{1, 1, 1, 2, 2, 2}));
+  }  // ends on two: no note
+  {
+    ThreadBudget b(f.signal(), s);
+    EXPECT_EQ(omp_get_max_threads(), 2);
+    f.iteration(b, true);
+  }
+  f.wall += 6000;  // a note older than note_ns is ignored
+  {
+    ThreadBudget b(f.signal(), s);
+    EXPECT_EQ(omp_get_max_threads(), 2);
+    EXPECT_EQ(b.drops(), 0);
+  }
+}
+
 #if defined(__linux__)
 // The process's own signal: readable here (the guard is meant for Linux), and a cumulative sum.
 TEST(ThreadBudget, ProcessSignalIsCumulative) {
@@ -255,6 +290,7 @@ detail::ThreadBudgetOverride forced_switching() {
   st.window_ns = 0;
   st.first_probe = 1;
   st.last_probe = 1;
+  st.share_note = false;
   return {s, st};
 }
 
