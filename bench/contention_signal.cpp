@@ -6,7 +6,8 @@
 // process's tasks, and prints, per window of at least W ms (default 20): the share (waiting
 // threads per wall ns). Then the thread count seen after each iteration (the guard steps after
 // the progress callback), then the shares' minimum, median and maximum, the run's seconds, and
-// the cost of one process_wait_ns() in microseconds (mean of 2000 reads). Start competitors
+// the cost of one process_wait_ns() in microseconds (mean of 2000 reads) and of one step() of a
+// guard in nanoseconds. Start competitors
 // (e.g. `sh -c 'while :; do :; done'`) beside it to see the contended values.
 #include <omp.h>
 #include <algorithm>
@@ -99,5 +100,15 @@ int main(int argc, char** argv) {
   for (int i = 0; i < kReads; ++i) sink += *detail::process_wait_ns();
   std::printf("one read: %.2f us (%lld)\n", static_cast<double>(now_ns() - t0) / kReads / 1e3,
               static_cast<long long>(sink % 10));
+  // step() of an active guard on two threads: a clock read, and a read of the signal once a
+  // window has passed (the guard may drop, if the cores are busy; it restores the count).
+  if (omp_get_max_threads() > 1) {
+    constexpr int kSteps = 1000000;
+    detail::ThreadBudget budget(detail::process_signal(), detail::ThreadBudgetSettings{});
+    const std::int64_t s0 = now_ns();
+    for (int i = 0; i < kSteps; ++i) budget.step();
+    std::printf("one step(): %.1f ns (mean of %d, %d drops)\n",
+                static_cast<double>(now_ns() - s0) / kSteps, kSteps, budget.drops());
+  }
   return 0;
 }

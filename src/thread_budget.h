@@ -1,16 +1,16 @@
 // A guard for the library's OpenMP threads against contended cores (private header).
 //
 // Why: the parallel loops use static schedules and meet at barriers, so when another process
-// holds one of the cores, every pass waits for the preempted thread. On this 2-core machine a
-// busy loop beside a 2-thread run makes ASO on bunny-0.2 (cad) take 4.2-6.3 s against 1.5 s
-// idle and 2.4 s on one thread. Every result is bitwise independent of the thread count (sums
+// holds one of the cores, every pass waits for the preempted thread. On a 2-core machine a
+// busy loop beside a 2-thread run makes bunny-0.2 (cad) take 4.3-7.4 s against 1.4 s idle and
+// 2.3-2.5 s on one thread; with the guard, 2.5-3.0 s (docs/results/performance.md). Every result is bitwise independent of the thread count (sums
 // over fixed blocks), so the count may change between iterations without changing a result.
 //
 // Signal: the kernel's run-queue wait of our tasks (field 2 of /proc/self/task/<tid>/schedstat,
 // ns), summed over the process's tasks, per ns of wall time between two checks: the mean number
 // of our threads that were runnable but waited for a core. ThreadBudget::step(), called at a
 // serial point once per outer iteration, drops to one thread when that share exceeds
-// kContendedShare over a window of at least kWindowNs, and probes the full count again after
+// contended_share over a window of at least window_ns, and probes the full count again after
 // 4, 8, 16 ... steps (doubling while contention is still found), so a competitor that has
 // finished is noticed. The caller's omp_get_max_threads() is restored on destruction. A guard
 // that ends on one thread leaves a note for the next one (ASO's, then the vertex update's), which
@@ -39,7 +39,12 @@ ThreadBudgetSignal process_signal();
 std::optional<std::int64_t> process_wait_ns();
 
 struct ThreadBudgetSettings {
-  /// Waiting threads per wall ns above which the cores count as contended. MEASURE
+  /// Waiting threads per wall ns above which the cores count as contended. Measured with
+  /// bench/contention_signal beside 2-thread ASO runs on bunny-0.2 (69K faces, cad; 2 cores;
+  /// windows of >= 20 ms): idle, median 0.002, largest 0.03-0.11 per run; one busy loop beside
+  /// it, median 0.53, smallest 0.14-0.17; two, median 1.0, smallest 0.5. 0.25 is twice the
+  /// largest idle window and half the median with one competitor; a contended window below it
+  /// only delays the drop by a window.
   double contended_share = 0.25;
   /// Shortest window a decision is taken on (a few scheduler slices): shorter steps accumulate.
   std::int64_t window_ns = 20'000'000;
