@@ -10,6 +10,7 @@
 #include "normal_system.h"
 #include "proximal_map.h"
 #include "spd_solver.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "meshdenoise/errors.h"
 #include "reorder.h"
@@ -136,6 +137,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                          const detail::MeshOrder&) {
       return aso_filter_normals(V2, F2, t2, o, progress);
     });
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   detail::Timer clock;
   NormalFilterResult result;
   StageProfile& profile = result.profile;
@@ -248,6 +250,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     result.residual = std::sqrt(res2 / measure_sum);
     result.iterations = k;
     if (progress) progress({"normals", k, o.iterations, result.change});
+    threads.step();
     clock.lap();
     if (result.change < o.tolerance) break;
     changes.push_back(change);

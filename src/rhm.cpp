@@ -15,6 +15,7 @@
 #include "meshdenoise/vertex_update.h"
 #include "neighborhoods_detail.h"
 #include "reorder.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "vertex_update_detail.h"
 
@@ -77,6 +78,8 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                                          const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
+  // One thread while the cores are contended (same bits).
+  detail::ThreadBudget budget;
   detail::Timer clock;
   PositionResult result;
   StageProfile& profile = result.profile;
@@ -88,8 +91,9 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   const double s2 = o.sigma_s * o.sigma_s;
   const VertexUpdateOptions sun{VertexUpdateScheme::Sun2007, o.vertex_iterations, 0.001};
 
-  // Per-thread scratch for the neighbourhood growth, allocated once.
-  const int threads = std::max(1, omp_get_max_threads());
+  // Per-thread scratch for the neighbourhood growth, allocated once, for the caller's count
+  // (the guard may have dropped to one thread already; it never goes above).
+  const int threads = std::max(1, budget.caller_threads());
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);
   std::vector<std::vector<double>> distances(threads);
@@ -241,6 +245,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
     result.iterations = it + 1;
     result.residual = change / std::max(area_sum, 1e-300);
     if (progress) progress({"normals", it + 1, o.iterations, result.residual});
+    budget.step();
   }
   result.V = std::move(V);
   return result;

@@ -9,6 +9,7 @@
 
 #include "meshdenoise/errors.h"
 #include "spd_solver.h"
+#include "thread_budget.h"
 #include "timer.h"
 #include "reorder.h"
 #include "vertex_update_detail.h"
@@ -140,6 +141,7 @@ std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
 Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
                    const ProgressCallback& progress, StageProfile& profile) {
+  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
   detail::Timer clock;
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
@@ -185,6 +187,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
     solver.solve_factored(rhs, X);
     profile.add_seconds("iterations/solve", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation_rows(X, F, targets)});
+    threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
@@ -194,6 +197,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
 Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo, const Vectors& targets,
                  const VertexUpdateOptions& o, const ProgressCallback& progress,
                  StageProfile& profile) {
+  detail::ThreadBudget threads;
   detail::Timer clock;
   Vertices X = V0, next = V0;
   const Eigen::Index nv = V0.rows();
@@ -215,6 +219,7 @@ Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
     X.swap(next);
     profile.add_seconds("iterations", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation(X, F, targets)});
+    threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
   return X;
