@@ -364,7 +364,7 @@ TEST(ThreadBudget, SwitchingOtherMethodsGiveTheSameBits) {
 // The vertex update's solves on subtrees of the elimination tree (two threads, from
 // CholmodFactor::kParallelSolveRows rows) alternating with CHOLMOD's own (one thread).
 TEST(ThreadBudget, SwitchingSubtreeSolvesGiveTheSameBits) {
-  const TriMesh clean = icosphere(7);
+  const TriMesh clean = icosphere(6);
   const TriMesh m = test::with_noise(clean, 5, 0.3);
   ASSERT_GE(m.V.rows(), detail::CholmodFactor::kParallelSolveRows);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));

@@ -141,10 +141,10 @@ TEST(Threads, AsoIncompleteCholeskySameBits) {
   EXPECT_TRUE(one == two);
 }
 
-// 163842 vertices: the vertex update's solves run on subtrees of the elimination tree on two
+// 40962 vertices: the vertex update's solves run on subtrees of the elimination tree on two
 // threads (from CholmodFactor::kParallelSolveRows rows), with the bits of one thread.
 TEST(Threads, VertexUpdateSameBits) {
-  const TriMesh clean = icosphere(7);
+  const TriMesh clean = icosphere(6);
   const TriMesh m = test::with_noise(clean, 5, 0.3);
   ASSERT_GE(m.V.rows(), detail::CholmodFactor::kParallelSolveRows);
   const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
