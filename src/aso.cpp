@@ -256,6 +256,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     changes.push_back(change);
     if (stalled(changes, o.stall_window)) break;
   }
+  profile.add_count("thread drops", threads.drops());
   result.normals = N;
   return result;
 }

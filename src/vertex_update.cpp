@@ -190,6 +190,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
     threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
+  profile.add_count("thread drops", threads.drops());
   return X;
 }
 
@@ -222,6 +223,7 @@ Vertices sun2007(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
     threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
+  profile.add_count("thread drops", threads.drops());
   return X;
 }
 
