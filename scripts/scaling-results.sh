@@ -8,7 +8,10 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 out=docs/results/scaling
 mkdir -p "$out"
+tmp=$(mktemp)
+trap 'rm -f "$tmp"' EXIT
 { echo "# $(date -u +%F) $(git rev-parse --short HEAD); $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
   "$build/bench/bench_scaling" --data ../shared/data --max-faces 5e6 --threads 1,2 --phases
-} > "$out/bench_scaling.txt"
-/usr/bin/python3 scripts/scaling-plot.py "$out/bench_scaling.txt" "$out/scaling.png"
+} > "$tmp"
+/usr/bin/python3 scripts/scaling-plot.py "$tmp" "$out/scaling.png"
+mv "$tmp" "$out/bench_scaling.txt"  # only a finished run replaces the committed one

@@ -23,9 +23,9 @@ class CholmodFactor {
   static constexpr long kLargeRows = 200000;
   /// From this many rows, on more than one thread, solves of 1 to 3 columns run on subtrees of
   /// the elimination tree side by side (ldl_solve.h; the same bits as one thread): bunny-0.2's
-  /// 35K-row vertex system, 30 solves, 0.10 -> 0.07 s on two idle threads. Below, a solve takes
-  /// a millisecond or less. (When another process holds a core, the thread guard of the calling
-  /// loop drops to one thread, and with it this path.)
+  /// 35K-row vertex system, 30 solves, 0.10 -> 0.07 s on two idle threads (3.3 -> 2.3 ms a
+  /// solve); smaller systems were not measured. When another process holds a core, the thread
+  /// guard of the calling loop drops to one thread, and with it this path.
   static constexpr long kParallelSolveRows = 30000;
 
   explicit CholmodFactor(std::string who);

@@ -8,9 +8,9 @@
 // group advance together, so each iteration reads A once for all of them. Systems of
 // kRowParallelRows rows or more: one group whose passes are split over the threads, which then
 // share each read of A (twice the bandwidth of one core here). Smaller ones: the columns split
-// over the threads ({0, 1} and {2} on two), which meet once per solve; at 13K rows (fandisk) the
-// two paths take the same time, from 20K on the row split wins (bunny-0.2, 69K faces, cad, two
-// idle threads: 2.0 -> 1.5 s). Sums are taken over fixed blocks of rows in order, so results
+// over the threads ({0, 1} and {2} on two), which meet once per solve. At 13K rows (fandisk) the
+// two paths take the same time, at 17-29K (block, sharp_sphere, nicolo) and 69K (bunny-0.2:
+// cad 2.0 -> 1.5 s) the row split wins on two idle threads, so the bound lies between. Sums are taken over fixed blocks of rows in order, so results
 // depend neither on the number of threads nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
@@ -54,6 +54,10 @@ struct SpdSolveReport {
 
 class SpdSolver {
  public:
+  /// From this many rows one group of columns with its passes split over the threads, below
+  /// the columns split over the threads (see the header comment; tests check both paths).
+  static constexpr Eigen::Index kRowParallelRows = 20000;
+
   explicit SpdSolver(SpdSolverOptions options) : options_(options), factor_(options.who) {}
 
   /// For solvers whose accuracy follows an outer iteration (ASO's N-step).
@@ -94,8 +98,7 @@ class SpdSolver {
   }
 
  private:
-  static constexpr Eigen::Index kBlock = 2048;              // rows per block of the sums
-  static constexpr Eigen::Index kRowParallelRows = 20000;  // see solve_cg
+  static constexpr Eigen::Index kBlock = 2048;  // rows per block of the sums
   // One group of columns solved together by one thread: its own n x NC row-major arrays.
   struct Group {
     int first = 0, count = 0;  // columns first .. first + count of B

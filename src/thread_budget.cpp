@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <cstdlib>
 #include <string_view>
@@ -23,11 +24,11 @@ std::optional<ThreadBudgetOverride>& override_slot() {
   return slot;
 }
 
-// The wall_ns at which the last guard ended on one thread, or kNoNote; guards of one process
-// run one after the other on the caller's thread, or nested (an inner guard of a dropped outer
-// one is inactive), so relaxed order suffices.
+// The wall_ns at which the last guard ended reduced, or kNoNote. Only a hint (guards on other
+// user threads may race on it, and the two atomics may pair up wrongly), so relaxed order.
 constexpr std::int64_t kNoNote = std::numeric_limits<std::int64_t>::min();
 std::atomic<std::int64_t> contended_note{kNoNote};
+std::atomic<int> note_short{1};  // threads the last contended guard ran without
 
 }  // namespace
 
@@ -97,31 +98,35 @@ ThreadBudget::ThreadBudget(ThreadBudgetSignal signal, ThreadBudgetSettings setti
   if (settings_.share_note) {
     const std::int64_t note = contended_note.load(std::memory_order_relaxed);
     if (note != kNoNote && window_wall_ >= note && window_wall_ - note <= settings_.note_ns)
-      drop(window_wall_, settings_.first_probe);
+      drop(window_wall_, settings_.first_probe,
+           std::max(1, caller_ - note_short.load(std::memory_order_relaxed)));
   }
 }
 
 ThreadBudget::~ThreadBudget() {
   if (!active_) return;
-  if (settings_.share_note)
-    contended_note.store(state_ == State::Single ? signal_.wall_ns() : kNoNote,
+  if (settings_.share_note) {
+    if (state_ == State::Reduced) note_short.store(caller_ - reduced_, std::memory_order_relaxed);
+    contended_note.store(state_ == State::Reduced ? signal_.wall_ns() : kNoNote,
                          std::memory_order_relaxed);
-  if (state_ == State::Single) omp_set_num_threads(caller_);
+  }
+  if (state_ == State::Reduced) omp_set_num_threads(caller_);
 }
 
-void ThreadBudget::drop(std::int64_t now, int backoff) {
+void ThreadBudget::drop(std::int64_t now, int backoff, int threads) {
   backoff_ = backoff;
   countdown_ = backoff;
-  state_ = State::Single;
+  state_ = State::Reduced;
+  reduced_ = threads;
   window_wall_ = now;
   ++drops_;
-  omp_set_num_threads(1);
+  omp_set_num_threads(threads);
 }
 
 void ThreadBudget::step() {
   if (!active_) return;
   const std::int64_t now = signal_.wall_ns();
-  if (state_ == State::Single) {
+  if (state_ == State::Reduced) {
     // Probe after `backoff_` steps and as many windows of time, whichever is later (short steps
     // would otherwise spend most of their time in probes).
     if (--countdown_ > 0 || now - window_wall_ < backoff_ * settings_.window_ns) return;
@@ -143,15 +148,20 @@ void ThreadBudget::step() {
   window_wall_ = now;
   window_wait_ = *wait;
   if (share > settings_.contended_share) {
-    drop(now, state_ == State::Probe ? std::min(2 * backoff_, settings_.last_probe)
-                                     : settings_.first_probe);
+    // As many threads fewer as waited on average: one busy process beside an 8-thread run
+    // costs it one thread, not seven.
+    const int short_by = static_cast<int>(std::ceil(share));
+    drop(now,
+         state_ == State::Probe ? std::min(2 * backoff_, settings_.last_probe)
+                                : settings_.first_probe,
+         std::max(1, caller_ - short_by));
   } else {
     state_ = State::Full;
   }
 }
 
 void ThreadBudget::stop() {
-  if (state_ == State::Single) omp_set_num_threads(caller_);
+  if (state_ == State::Reduced) omp_set_num_threads(caller_);
   active_ = false;
 }
 

@@ -1,22 +1,21 @@
 // A guard for the library's OpenMP threads against contended cores (private header).
 //
-// Why: the parallel loops use static schedules and meet at barriers, so when another process
-// holds one of the cores, every pass waits for the preempted thread. On a 2-core machine a
-// busy loop beside a 2-thread run makes bunny-0.2 (cad) take 4.3-7.4 s against 1.4 s idle and
-// 2.3-2.5 s on one thread; with the guard, 2.5-3.0 s (docs/results/performance.md). Every result is bitwise independent of the thread count (sums
-// over fixed blocks), so the count may change between iterations without changing a result.
+// Why: the parallel loops meet at barriers, so when another process holds one of the cores,
+// every pass waits for the preempted thread (measured: docs/results/performance.md, the row of
+// a169ce9, 8809b4c, 288ec6c). Every result is bitwise independent of the thread count (sums over
+// fixed blocks), so the count may change between iterations without changing a result.
 //
 // Signal: the kernel's run-queue wait of our tasks (field 2 of /proc/self/task/<tid>/schedstat,
 // ns), summed over the process's tasks, per ns of wall time between two checks: the mean number
 // of our threads that were runnable but waited for a core. ThreadBudget::step(), called at a
-// serial point once per outer iteration, drops to one thread when that share exceeds
-// contended_share over a window of at least window_ns, and probes the full count again after
-// 4, 8, 16 ... steps (doubling while contention is still found), so a competitor that has
-// finished is noticed. The caller's omp_get_max_threads() is restored on destruction. A guard
-// that ends on one thread leaves a note for the next one (ASO's, then the vertex update's), which
-// starts on one thread and probes after 4 steps, instead of spending a window on contended
-// cores to find out again. Where the signal cannot be read (no /proc/self/task, no schedstat)
-// the guard does nothing.
+// serial point once per outer iteration, drops by that many threads (rounded up, at least to
+// one) when it exceeds contended_share over a window of at least window_ns, and probes the full
+// count again after 4, 8, 16 ... steps (doubling while contention is still found), so a
+// competitor that has finished is noticed. The caller's omp_get_max_threads() is restored on
+// destruction. A guard that ends reduced leaves a note for the next one (ASO's, then the vertex
+// update's), which starts reduced as much and probes after 4 steps. The note is process-wide, a
+// hint only: calls on other user threads read it too. Where the signal cannot be read (no
+// /proc/self/task, no schedstat) the guard does nothing. The threshold was measured on 2 cores.
 #pragma once
 
 #include <cstdint>
@@ -48,7 +47,7 @@ struct ThreadBudgetSettings {
   double contended_share = 0.25;
   /// Shortest window a decision is taken on (a few scheduler slices): shorter steps accumulate.
   std::int64_t window_ns = 20'000'000;
-  int first_probe = 4;  ///< steps on one thread before the first probe of the full count
+  int first_probe = 4;  ///< steps reduced before the first probe of the full count
   int last_probe = 64;  ///< the doubling stops here
   /// Read and leave the note for the next guard (of the last contended end, in wall_ns); off
   /// for guards on a clock of their own (tests).
@@ -67,20 +66,21 @@ class ThreadBudget {
   ThreadBudget& operator=(const ThreadBudget&) = delete;
 
   /// At a serial point, once per outer iteration: may change omp_set_num_threads. Construct the
-  /// guard before the loop's setup: with a note it starts on one thread at once.
+  /// guard before the loop's setup, where a note lets it start reduced at once, unless the
+  /// setup depends on the thread count (L0's system matrix).
   void step();
 
   /// The count the caller had (and gets back).
   int caller_threads() const { return caller_; }
   /// False when the guard does nothing (one thread, inside a parallel region, no signal).
   bool active() const { return active_; }
-  /// Drops to one thread so far (for tests and profiles).
+  /// Drops to fewer threads so far (for tests and profiles).
   int drops() const { return drops_; }
 
  private:
-  enum class State { Full, Single, Probe };
+  enum class State { Full, Reduced, Probe };
   void stop();  // the signal became unreadable: back to the caller's count, inactive
-  void drop(std::int64_t now, int backoff);
+  void drop(std::int64_t now, int backoff, int threads);
 
   ThreadBudgetSignal signal_;
   ThreadBudgetSettings settings_;
@@ -88,8 +88,9 @@ class ThreadBudget {
   bool active_ = false;
   State state_ = State::Full;
   std::int64_t window_wall_ = 0, window_wait_ = 0;  // at the start of the current window
-  int backoff_ = 0;    // steps on one thread before the next probe
-  int countdown_ = 0;  // steps left on one thread
+  int reduced_ = 1;    // the thread count while reduced
+  int backoff_ = 0;    // steps reduced before the next probe
+  int countdown_ = 0;  // steps left reduced
   int drops_ = 0;
 };
 

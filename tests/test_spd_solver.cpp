@@ -1,8 +1,8 @@
 // The CG of SpdSolver with the incomplete Cholesky preconditioner (src/incomplete_cholesky.h):
 // exact where IC(0) has no fill to drop, the breakdown shift, agreement with a factorisation to
 // the CG tolerance, and the same bits on one and two threads, and per column in any grouping, on
-// both CG paths (columns over the threads below kRowParallelRows = 20K rows, row-parallel passes
-// from there).
+// both CG paths (columns over the threads below SpdSolver::kRowParallelRows rows, row-parallel
+// passes from there).
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -114,13 +114,14 @@ TEST(IncompleteCholesky, ShiftsWhenAPivotIsNotPositive) {
   EXPECT_LT((dense * x - b).norm(), 1e-9 * b.norm());
 }
 
-// Both CG paths (160K rows: row-parallel passes; 14K rows: columns over the threads; the
-// latter in 8 blocks of sums): the true residual meets the tolerance, the solution agrees with a factorisation to
-// the bound that tolerance gives, fewer iterations than Jacobi, the same bits on one and two
-// threads, and each column alone gives the bits it gives in the group of three.
+// Both CG paths (160K rows: row-parallel passes; 14K rows: columns over the threads, in 8
+// blocks of sums): the true residual meets the tolerance, the solution agrees with a
+// factorisation to the bound that tolerance gives, fewer iterations than Jacobi, the same bits
+// on one and two threads, and each column alone gives the bits it gives in the group of three.
 TEST(IncompleteCholesky, ConjugateGradientsAgreeWithCholeskyAndAcrossThreads) {
   for (const int side : {400, 120}) {
     const Matrix A = grid_matrix(side);
+    EXPECT_EQ(A.rows() >= SpdSolver::kRowParallelRows, side == 400);  // one case per path
     const Block3 B = rhs(A.rows());
     const double tol = 1e-8;
     auto run = [&](SpdSolverOptions o) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <tuple>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "meshdenoise/aso.h"
@@ -21,6 +22,7 @@
 #include "test_support.h"
 
 #include "../src/cholmod_factor.h"
+#include "../src/spd_solver.h"
 #include "../src/thread_budget.h"
 
 using namespace meshdenoise;
@@ -160,7 +162,7 @@ TEST(ThreadBudget, RestoresTheCallersCount) {
     ThreadBudget b(f.signal(), settings());
     EXPECT_EQ(b.caller_threads(), 3);
     f.iteration(b, true);
-    EXPECT_EQ(omp_get_max_threads(), 1);
+    EXPECT_EQ(omp_get_max_threads(), 2);  // 0.6 threads waited: one fewer
   }
   EXPECT_EQ(omp_get_max_threads(), 3);
   {  // probing when destroyed: already the caller's
@@ -169,6 +171,26 @@ TEST(ThreadBudget, RestoresTheCallersCount) {
     EXPECT_EQ(omp_get_max_threads(), 3);
   }
   EXPECT_EQ(omp_get_max_threads(), 3);
+}
+
+// A guard drops as many threads as waited on average (rounded up), not all but one: one busy
+// process beside an 8-thread run costs it one thread.
+TEST(ThreadBudget, DropsAsManyThreadsAsWaited) {
+  Threads t(8);
+  for (const auto& [wait, expected] : std::vector<std::pair<int, int>>{
+           {251, 7}, {1000, 7}, {1001, 6}, {2500, 5}, {7000, 1}, {9000, 1}}) {
+    FakeSignal f;
+    ThreadBudget b(f.signal(), settings());
+    f.wall += 1000;
+    f.wait += wait;
+    b.step();
+    EXPECT_EQ(omp_get_max_threads(), expected) << wait << " ns waited per 1000";
+    for (int i = 0; i < 3; ++i) f.iteration(b, true);  // reduced, no probe yet
+    EXPECT_EQ(omp_get_max_threads(), expected);
+    f.iteration(b, false);  // the probe after 4 steps: the caller's count again
+    EXPECT_EQ(omp_get_max_threads(), 8);
+  }
+  EXPECT_EQ(omp_get_max_threads(), 8);
 }
 
 TEST(ThreadBudget, RestoresTheCallersCountOnException) {
@@ -270,7 +292,7 @@ TEST(ThreadBudget, AGuardEndingOnOneThreadStartsTheNextOnOne) {
 // The process's own signal: readable here (the guard is meant for Linux), and a cumulative sum.
 TEST(ThreadBudget, ProcessSignalIsCumulative) {
   const std::optional<std::int64_t> a = detail::process_wait_ns();
-  ASSERT_TRUE(a.has_value());
+  if (!a) GTEST_SKIP() << "no /proc/self/task/*/schedstat here: the guard is off";
   EXPECT_GE(*a, 0);
   const std::optional<std::int64_t> b = detail::process_wait_ns();
   ASSERT_TRUE(b.has_value());
@@ -322,11 +344,12 @@ ProgressCallback recording(std::vector<int>& counts) {
 
 }  // namespace
 
-// ASO with its vertex update through denoise(): 20480 faces (the N-step's row-parallel CG from
-// 20000 rows) and 5120 faces (its columns over the threads).
+// ASO with its vertex update through denoise(): 20480 faces (the N-step's row-parallel CG) and
+// 5120 faces (its columns over the threads).
 TEST(ThreadBudget, SwitchingAsoRunsGiveTheSameBits) {
   for (int subdivisions : {5, 4}) {
     const TriMesh m = test::with_noise(icosphere(subdivisions), 11, 0.3);
+    EXPECT_EQ(m.F.rows() >= detail::SpdSolver::kRowParallelRows, subdivisions == 5);
     AsoOptions o = AsoOptions::preset("cad");
     o.iterations = 12;
     o.vertex.iterations = 6;
