@@ -137,7 +137,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                          const detail::MeshOrder&) {
       return aso_filter_normals(V2, F2, t2, o, progress);
     });
-  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
+  detail::ThreadBudget threads;  // fewer threads while the cores are contended (same bits)
   detail::Timer clock;
   NormalFilterResult result;
   StageProfile& profile = result.profile;

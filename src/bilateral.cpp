@@ -73,7 +73,7 @@ NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef
 
   std::vector<Vec3> N = rows_of(face_normals(V, F)), next(N.size());
   NormalFilterResult result;
-  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
+  detail::ThreadBudget threads;  // fewer threads while the cores are contended (same bits)
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nf; ++i) {

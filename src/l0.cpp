@@ -298,7 +298,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   double beta = options.beta_min;
   double a = options.regularizer * gamma;
   profile.add_seconds("setup", clock.lap());
-  // One thread while the cores are contended (same bits: the matrix's column ranges, fixed
+  // Fewer threads while the cores are contended (same bits: the matrix's column ranges, fixed
   // above, are walked by however many threads run). Built after the matrix, whose ranges
   // follow the thread count.
   detail::ThreadBudget threads;

@@ -78,7 +78,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                                          const detail::MeshOrder&) {
       return rhm_denoise(V2, F2, t2, o, progress);
     });
-  // One thread while the cores are contended (same bits).
+  // Fewer threads while the cores are contended (same bits).
   detail::ThreadBudget budget;
   detail::Timer clock;
   PositionResult result;
@@ -92,7 +92,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
   const VertexUpdateOptions sun{VertexUpdateScheme::Sun2007, o.vertex_iterations, 0.001};
 
   // Per-thread scratch for the neighbourhood growth, allocated once, for the caller's count
-  // (the guard may have dropped to one thread already; it never goes above).
+  // (the guard may have dropped threads already; it never goes above).
   const int threads = std::max(1, budget.caller_threads());
   std::vector<std::vector<char>> marks(threads, std::vector<char>(static_cast<size_t>(nf), 0));
   std::vector<std::vector<int>> queues(threads), touched(threads);

@@ -141,7 +141,7 @@ std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
 Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
                    const ProgressCallback& progress, StageProfile& profile) {
-  detail::ThreadBudget threads;  // one thread while the cores are contended (same bits)
+  detail::ThreadBudget threads;  // fewer threads while the cores are contended (same bits)
   detail::Timer clock;
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
