@@ -93,6 +93,7 @@ NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef
     if (progress) progress({"normals", it + 1, o.iterations, result.residual});
     threads.step();
   }
+  result.profile.add_count("thread drops", threads.drops());
   result.normals = matrix_of(N);
   return result;
 }
@@ -274,6 +275,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   }
 
   profile.add_count("cg iterations", cg_iterations);
+  profile.add_count("thread drops", threads.drops());
   profile.add_seconds("solve", clock.lap());
   for (int i = 0; i < nf; ++i) {
     const double len = x[i].norm();

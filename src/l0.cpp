@@ -366,6 +366,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     if (progress) progress(Progress{"positions", round + 1, total, residual});
     threads.step();
   }
+  profile.add_count("thread drops", threads.drops());
   result.V = (P * lbar).rowwise() + centre;
   return result;
 }

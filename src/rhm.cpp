@@ -247,6 +247,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
     if (progress) progress({"normals", it + 1, o.iterations, result.residual});
     budget.step();
   }
+  profile.add_count("thread drops", budget.drops());
   result.V = std::move(V);
   return result;
 }

@@ -7,6 +7,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <tuple>
 #include <stdexcept>
 #include <utility>
@@ -338,8 +339,11 @@ auto plain_and_switching(Fn&& f) {
   return std::make_pair(plain, switching);
 }
 
-ProgressCallback recording(std::vector<int>& counts) {
-  return [&counts](const Progress&) { counts.push_back(omp_get_max_threads()); };
+// Records the thread count at each progress call of `stage` (every stage when empty).
+ProgressCallback recording(std::vector<int>& counts, std::string stage = {}) {
+  return [&counts, stage](const Progress& p) {
+    if (stage.empty() || p.stage == stage) counts.push_back(omp_get_max_threads());
+  };
 }
 
 }  // namespace
@@ -353,13 +357,15 @@ TEST(ThreadBudget, SwitchingAsoRunsGiveTheSameBits) {
     AsoOptions o = AsoOptions::preset("cad");
     o.iterations = 12;
     o.vertex.iterations = 6;
-    const auto [plain, switching] = plain_and_switching([&](std::vector<int>& c) {
-      const DenoiseResult r = denoise(m, o, recording(c));
-      return std::make_pair(r.V, r.normals);
-    });
-    EXPECT_TRUE(plain.first == switching.first) << subdivisions;
-    EXPECT_TRUE(plain.second == switching.second) << subdivisions;
-    EXPECT_FALSE(plain.first == m.V);
+    for (const char* stage : {"normals", "vertices"}) {  // each stage seen switching
+      const auto [plain, switching] = plain_and_switching([&](std::vector<int>& c) {
+        const DenoiseResult r = denoise(m, o, recording(c, stage));
+        return std::make_pair(r.V, r.normals);
+      });
+      EXPECT_TRUE(plain.first == switching.first) << subdivisions;
+      EXPECT_TRUE(plain.second == switching.second) << subdivisions;
+      EXPECT_FALSE(plain.first == m.V);
+    }
   }
 }
 
@@ -372,16 +378,23 @@ TEST(ThreadBudget, SwitchingOtherMethodsGiveTheSameBits) {
   l0.beta_max = 1;
   BnfLocalOptions local;
   local.iterations = 5;
-  const auto [plain, switching] = plain_and_switching([&](std::vector<int>& c) {
-    return std::make_tuple(rhm_denoise(m.V, m.F, topo, rhm, recording(c)).V,
-                           l0_denoise(m.V, m.F, topo, l0, recording(c)).V,
-                           bnf_local_filter_normals(m.V, m.F, topo, local, recording(c)).normals,
-                           bnf_global_filter_normals(m.V, m.F, topo, BnfGlobalOptions{}, recording(c)).normals);
-  });
-  EXPECT_TRUE(std::get<0>(plain) == std::get<0>(switching));
-  EXPECT_TRUE(std::get<1>(plain) == std::get<1>(switching));
-  EXPECT_TRUE(std::get<2>(plain) == std::get<2>(switching));
-  EXPECT_TRUE(std::get<3>(plain) == std::get<3>(switching));
+  // One run per method, so each is seen switching on its own.
+  auto same = [&](auto&& f) {
+    const auto [plain, switching] = plain_and_switching(f);
+    return plain == switching;
+  };
+  EXPECT_TRUE(same([&](std::vector<int>& c) {
+    return rhm_denoise(m.V, m.F, topo, rhm, recording(c)).V;
+  }));
+  EXPECT_TRUE(same([&](std::vector<int>& c) {
+    return l0_denoise(m.V, m.F, topo, l0, recording(c)).V;
+  }));
+  EXPECT_TRUE(same([&](std::vector<int>& c) {
+    return bnf_local_filter_normals(m.V, m.F, topo, local, recording(c)).normals;
+  }));
+  EXPECT_TRUE(same([&](std::vector<int>& c) {
+    return bnf_global_filter_normals(m.V, m.F, topo, BnfGlobalOptions{}, recording(c)).normals;
+  }));
 }
 
 // The vertex update's solves on subtrees of the elimination tree (two threads, from
