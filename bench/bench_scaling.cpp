@@ -54,16 +54,6 @@ double cpu_user_seconds() {
   return static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec);
 }
 
-// FNV-1a over bytes.
-unsigned long long fnv1a(const void* data, size_t size) {
-  unsigned long long h = 1469598103934665603ull;
-  for (size_t i = 0; i < size; ++i) {
-    h ^= static_cast<const unsigned char*>(data)[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 struct CaseResult {
   long faces = 0, vertices = 0;
   int iterations = 0;
@@ -111,7 +101,7 @@ CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const AsoOptions
   r.iterations = d.iterations;
   r.seconds = d.seconds;
   r.msae = normal_error(d.V, clean, mesh.F).msae;
-  r.v_hash = fnv1a(d.V.data(), static_cast<size_t>(d.V.size()) * sizeof(double));
+  r.v_hash = bench_support::digest(d.V);
 #ifndef BENCH_SCALING_NO_PROFILE
   for (const auto& [name, sec] : d.profile.seconds) r.phases.emplace_back(name, sec);
   for (const auto& [name, n] : d.profile.counts)

@@ -1,6 +1,7 @@
 // Helpers shared by the benchmark programs.
 #pragma once
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,17 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
   while (std::getline(in, item, sep))
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+/// FNV-1a over the bytes of V: equal digests mean the same bits, for practical purposes.
+inline std::uint64_t digest(const Vertices& V) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* p = reinterpret_cast<const unsigned char*>(V.data());
+  for (size_t i = 0; i < static_cast<size_t>(V.size()) * sizeof(double); ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
 }
 
 /// DATA/clean/NAME.{obj,off,ply}, read; throws std::runtime_error naming it when none exists.

@@ -38,17 +38,6 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// FNV-1a over the bytes of the result positions.
-uint64_t digest(const Vertices& V) {
-  uint64_t h = 1469598103934665603ull;
-  const auto* p = reinterpret_cast<const unsigned char*>(V.data());
-  for (size_t i = 0; i < static_cast<size_t>(V.size()) * sizeof(double); ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 // "defaults" is the CLI's name for the method's defaults (the empty preset).
 std::string preset_name(const std::string& p) { return p == "defaults" ? std::string() : p; }
 
@@ -114,7 +103,7 @@ int main(int argc, char** argv) {
       for (const auto& [name, n] : r.profile.counts)
         phases += ", " + name + " " + std::to_string(n);
       std::printf("| %s | %s | %.3f | %.3f | %.10g | %016" PRIx64 " | %s |\n", pair.c_str(),
-                  spec.c_str(), best, best_cpu, msae, digest(r.V), phases.c_str());
+                  spec.c_str(), best, best_cpu, msae, bench_support::digest(r.V), phases.c_str());
       std::fflush(stdout);
     }
   }

@@ -10,8 +10,9 @@
 // share each read of A (twice the bandwidth of one core here). Smaller ones: the columns split
 // over the threads ({0, 1} and {2} on two), which meet once per solve. At 13K rows (fandisk) the
 // two paths take the same time, at 17-29K (block, sharp_sphere, nicolo) and 69K (bunny-0.2:
-// cad 2.0 -> 1.5 s) the row split wins on two idle threads, so the bound lies between. Sums are taken over fixed blocks of rows in order, so results
-// depend neither on the number of threads nor on the path.
+// cad 2.0 -> 1.5 s) the row split wins on two idle threads, so the bound lies between. Sums are
+// taken over fixed blocks of rows in order, so results depend neither on the number of threads
+// nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
 // values, is redone by Cholesky.
 // Cholesky: CholmodFactor (supernodal factor where it pays, simplicial solves); the symbolic

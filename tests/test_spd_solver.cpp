@@ -14,6 +14,8 @@
 
 #include "meshdenoise/errors.h"
 
+#include "test_support.h"
+
 #include "../src/cholmod_factor.h"
 #include "../src/incomplete_cholesky.h"
 #include "../src/spd_solver.h"
@@ -66,11 +68,8 @@ SpdSolverOptions ichol_options(double tolerance) {
 
 template <class Fn>
 auto on_threads(int threads, Fn&& f) {
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  auto result = f();
-  omp_set_num_threads(before);
-  return result;
+  test::ScopedThreads t(threads);
+  return f();
 }
 
 }  // namespace

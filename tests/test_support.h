@@ -1,12 +1,15 @@
 // Helpers shared by the test files: noisy procedural shapes, rigid motions, comparisons, data.
 #pragma once
 
+#include <omp.h>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+#include "meshdenoise/topology.h"
 
 namespace meshdenoise::test {
 
@@ -26,6 +29,34 @@ inline Eigen::Matrix3d rotation(double angle, const Eigen::Vector3d& axis) {
 /// Largest distance between corresponding rows.
 inline double max_row_distance(const Vertices& a, const Vertices& b) {
   return (a - b).rowwise().norm().maxCoeff();
+}
+
+/// Sets the OpenMP thread count for its lifetime, then puts the previous one back.
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ScopedThreads() { omp_set_num_threads(before_); }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+
+ private:
+  int before_;
+};
+
+/// The vertex update's subtree-solve case: a noisy icosphere(6) (40,962 vertices, above
+/// CholmodFactor::kParallelSolveRows), its topology, and the clean face normals as targets.
+struct VertexUpdateCase {
+  TriMesh clean, mesh;
+  Topology topo;
+  Vectors targets;
+};
+inline VertexUpdateCase subtree_solve_case() {
+  VertexUpdateCase c;
+  c.clean = icosphere(6);
+  c.mesh = with_noise(c.clean, 5, 0.3);
+  c.topo = build_topology(c.mesh.F, static_cast<int>(c.mesh.V.rows()));
+  c.targets = face_normals(c.clean.V, c.mesh.F);
+  return c;
 }
 
 /// ../shared/data/pairs/NAME (tests skip themselves when it does not exist).

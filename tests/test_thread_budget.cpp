@@ -33,15 +33,7 @@ using detail::ThreadBudgetSignal;
 
 namespace {
 
-// Sets the OpenMP thread count for a test and puts the previous one back.
-class Threads {
- public:
-  explicit Threads(int n) : before_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(before_); }
-
- private:
-  int before_;
-};
+using Threads = test::ScopedThreads;
 
 // A clock and a wait sum the test moves by hand.
 struct FakeSignal {
@@ -400,14 +392,12 @@ TEST(ThreadBudget, SwitchingOtherMethodsGiveTheSameBits) {
 // The vertex update's solves on subtrees of the elimination tree (two threads, from
 // CholmodFactor::kParallelSolveRows rows) alternating with CHOLMOD's own (one thread).
 TEST(ThreadBudget, SwitchingSubtreeSolvesGiveTheSameBits) {
-  const TriMesh clean = icosphere(6);
-  const TriMesh m = test::with_noise(clean, 5, 0.3);
-  ASSERT_GE(m.V.rows(), detail::CholmodFactor::kParallelSolveRows);
-  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
-  const Vectors targets = face_normals(clean.V, m.F);
+  const test::VertexUpdateCase k = test::subtree_solve_case();
+  ASSERT_GE(k.mesh.V.rows(), detail::CholmodFactor::kParallelSolveRows);
   VertexUpdateOptions o;
   o.iterations = 4;
-  const auto [plain, switching] = plain_and_switching(
-      [&](std::vector<int>& c) { return update_vertices(m.V, m.F, t, targets, o, recording(c)).V; });
+  const auto [plain, switching] = plain_and_switching([&](std::vector<int>& c) {
+    return update_vertices(k.mesh.V, k.mesh.F, k.topo, k.targets, o, recording(c)).V;
+  });
   EXPECT_TRUE(plain == switching);
 }

@@ -44,12 +44,12 @@ const Topology& topology() {
 template <class Fn>
 auto on_one_and_two(Fn&& f) {
   detail::ScopedThreadBudgetOverride no_guard;
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(1);
-  auto one = f();
-  omp_set_num_threads(2);
+  auto one = [&] {
+    test::ScopedThreads t(1);
+    return f();
+  }();
+  test::ScopedThreads t(2);
   auto two = f();
-  omp_set_num_threads(before);
   return std::make_pair(one, two);
 }
 
@@ -141,18 +141,15 @@ TEST(Threads, AsoIncompleteCholeskySameBits) {
   EXPECT_TRUE(one == two);
 }
 
-// 40962 vertices: the vertex update's solves run on subtrees of the elimination tree on two
-// threads (from CholmodFactor::kParallelSolveRows rows), with the bits of one thread.
+// The vertex update's solves run on subtrees of the elimination tree on two threads (from
+// CholmodFactor::kParallelSolveRows rows), with the bits of one thread.
 TEST(Threads, VertexUpdateSameBits) {
-  const TriMesh clean = icosphere(6);
-  const TriMesh m = test::with_noise(clean, 5, 0.3);
-  ASSERT_GE(m.V.rows(), detail::CholmodFactor::kParallelSolveRows);
-  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
-  const Vectors targets = face_normals(clean.V, m.F);
+  const test::VertexUpdateCase k = test::subtree_solve_case();
+  ASSERT_GE(k.mesh.V.rows(), detail::CholmodFactor::kParallelSolveRows);
   VertexUpdateOptions o;
   o.iterations = 3;
-  const auto [one, two] =
-      on_one_and_two([&] { return update_vertices(m.V, m.F, t, targets, o).V; });
+  const auto [one, two] = on_one_and_two(
+      [&] { return update_vertices(k.mesh.V, k.mesh.F, k.topo, k.targets, o).V; });
   EXPECT_TRUE(one == two);
-  EXPECT_FALSE(one == m.V);
+  EXPECT_FALSE(one == k.mesh.V);
 }
