@@ -34,7 +34,8 @@ Command register_denoise(CLI::App& parent) {
       "denoise",
       "Denoise a mesh. Default: ASO with preset auto (parameters chosen from the mesh's "
       "estimated noise level and feature score; with no --method and no method option, auto "
-      "may run RHM instead where it does better, and --json's method says so). Options that do "
+      "may run RHM (flat-faced parts from noise 0.25) or bnf-global (smooth shapes below it) "
+      "instead where it does better, and --json's method says so). Options that do "
       "not apply to the chosen method are an error; explicit options override the preset.");
   sub->add_option("input", st->input, "Noisy input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("-o,--output", st->output, "Denoised output mesh; format by extension")

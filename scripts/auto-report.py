@@ -28,6 +28,8 @@ def f3(x):
 
 def candidate(kv, rule_row):
     """Which of select_aso_options' candidates auto's parameters are."""
+    if "lambda" in kv:  # the smooth regime's switch below the method level
+        return "bnf-global"
     if "alpha" not in kv:  # the method level's RHM (sigma-s 1.75 x level or 1; radius 3: wide)
         return "rhm-wide" if float(kv["radius"]) == 3 else \
             ("rhm-strong" if float(kv["sigma-s"]) == 1 else "rhm")
@@ -85,7 +87,8 @@ def main():
       "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3, the first of them by the "
       "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
       "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
-      "then are RHM's or the quadratic norm's). Targets: auto <= 1.05 x "
+      "then are RHM's or the quadratic norm's; below 0.25 a smooth-regime winner gives way to "
+      "bnf-global = the global bilateral filter at lambda 0.05, sigma-s 1). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "
@@ -126,6 +129,8 @@ def main():
             chosen = "–"
         elif "alpha" in kv:
             chosen = f"{float(kv['alpha']):.3g}, {float(kv['sigma']):.3g}"
+        elif "lambda" in kv:
+            chosen = f"bnf-global: lambda {float(kv['lambda']):.3g}, sigma-s {float(kv['sigma-s']):.3g}"
         else:
             chosen = f"rhm: sigma-s {float(kv['sigma-s']):.3g}, radius {float(kv['radius']):.3g}"
         cand = candidate(kv, ru) if a else "–"

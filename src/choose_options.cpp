@@ -66,6 +66,8 @@ std::string describe(const MethodOptions& options) {
                   a->norm == RegularizerNorm::L1 ? "" : (", norm " + std::string(enum_name(a->norm))).c_str());
   else if (const auto* r = std::get_if<RhmOptions>(&options))
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
+  else if (const auto* g = std::get_if<BnfGlobalOptions>(&options))
+    std::snprintf(buf, sizeof buf, "bnf-global: lambda %.3g, sigma-s %.3g", g->lambda, g->sigma_s);
   else
     std::snprintf(buf, sizeof buf, "%s", std::string(method_name(options)).c_str());
   return buf;
@@ -154,12 +156,16 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     c.reason += buf;
   }
   c.reason += " -> " + aso_won.label;
-  if (select.methods == SelectMethods::AsoAndRhm && s.candidates.size() == n_aso) {
-    std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): aso kept",
+  const bool smooth_switch = std::holds_alternative<BnfGlobalOptions>(won.options);
+  if (select.methods == SelectMethods::AsoAndRhm && (s.candidates.size() == n_aso || smooth_switch)) {
+    std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
+    c.reason += smooth_switch ? "the smooth regime runs " + describe(won.options) +
+                                    " (method bnf-global instead of aso)"
+                              : std::string("aso kept");
   }
-  if (s.candidates.size() > n_aso && select.criterion == SelectCriterion::Sure) {
+  if (!smooth_switch && s.candidates.size() > n_aso && select.criterion == SelectCriterion::Sure) {
     std::string rhm, sure;
     for (size_t i = n_aso; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
@@ -189,7 +195,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                             : " (aso kept, norm " +
                                   std::string(enum_name(std::get<AsoOptions>(won.options).norm)) + ")")
                      : " (method " + std::string(method_name(won.options)) + " instead of aso)");
-  } else if (s.candidates.size() > n_aso) {
+  } else if (!smooth_switch && s.candidates.size() > n_aso) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
                   "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
                   n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);

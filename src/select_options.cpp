@@ -84,7 +84,19 @@ constexpr RhmCandidate kRhmCandidates[] = {
     {"rhm-wide", 0, 1.0, 1.0, 3.0, false},
 };
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
+constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's sigma
 constexpr size_t kSmooth = 4;         // preset smooth among them
+
+// SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
+// below the method level's noise floor. One setting for noise 0.1-0.3, from a grid (lambda
+// 0.01-0.1, sigma-s 0.5-2) on six organic corpus meshes (bear, diplodocus, mannequin-devil,
+// ChineseDragon-10kv, camel, lion-head; none of the held-out inputs), where its MSAE was
+// 0.60-0.75 x ASO smooth's (geometric mean per level; docs/methods/auto.md). Its vertex stage is
+// bnf-global's default.
+struct SmoothBnfGlobal {
+  double lambda, sigma_s;
+};
+constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.05, 1.0};
 
 // Stage 2 under SelectCriterion::Sure: ASO with the quadratic norm on preset smooth, sigma 1, at
 // the alphas that were best at noise 0.4 (1) and 0.7 (0.5) in docs/results/studies/quadratic
@@ -290,6 +302,18 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     if (score1[i] < score1[static_cast<size_t>(s.chosen)]) s.chosen = static_cast<int>(i);
   }
   s.aso_chosen = s.chosen;
+  // Below the method level's floor the smooth regime switches to the global bilateral filter,
+  // which ASO's L1 model (facets on smooth regions) and its vertex stage lose to there.
+  const bool smooth_regime = s.chosen == static_cast<int>(kRuleSmooth) ||
+                             s.chosen == static_cast<int>(kSmooth);
+  if (n == kAsoCandidates && smooth_regime && o.methods == SelectMethods::AsoAndRhm &&
+      o.smooth_method == SelectSmooth::BnfGlobal && e.noise_level < o.method_min_noise) {
+    BnfGlobalOptions g;
+    g.lambda = kSmoothBnfGlobal.lambda;
+    g.sigma_s = kSmoothBnfGlobal.sigma_s;
+    add("bnf-global", g);
+    s.chosen = static_cast<int>(n);
+  }
   size_t best_rhm = n;  // stage 2 under SURE: the re-noise score's first RHM setting
   if (n > kAsoCandidates) {
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored

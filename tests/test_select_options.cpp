@@ -306,6 +306,40 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 10u);
 }
 
+TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter) {
+  // The bumpy sphere at noise 0.15: the ASO stage picks the smooth regime (test above), and below
+  // the method level's floor auto then runs bnf-global at its fixed setting instead, which does
+  // better than ASO's winner there.
+  const TriMesh clean = bumpy_sphere(4);
+  const TriMesh in = noisy(clean, 0.15, 5);
+  const AutoChoice a = choose_options(in.V, in.F, "aso");
+  ASSERT_GT(a.selection.patches, 0) << a.reason;
+  ASSERT_LT(a.estimate.noise_level, SelectOptions{}.method_min_noise);
+  const Selection& s = a.selection;
+  ASSERT_EQ(s.candidates.size(), 6u) << a.reason;
+  EXPECT_EQ(s.chosen, 5);
+  EXPECT_EQ(chosen(s).label, "bnf-global");
+  EXPECT_GE(aso(s, static_cast<size_t>(s.aso_chosen)).sigma, AsoOptions::preset("smooth").sigma);
+  const auto* g = std::get_if<BnfGlobalOptions>(&a.options);
+  ASSERT_NE(g, nullptr) << a.reason;
+  EXPECT_EQ(g->lambda, 0.05);
+  EXPECT_EQ(g->sigma_s, 1.0);
+  EXPECT_NE(a.reason.find("(method bnf-global instead of aso)"), std::string::npos) << a.reason;
+  const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
+  const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
+  EXPECT_LT(got, aso_won);
+  // Off, or with the method pinned (ASO's stage alone), ASO's winner stays.
+  SelectOptions off;
+  off.smooth_method = SelectSmooth::Aso;
+  const AutoChoice b = choose_options(in.V, in.F, "aso", off);
+  EXPECT_EQ(b.selection.candidates.size(), 5u);
+  EXPECT_EQ(b.selection.chosen, s.aso_chosen);
+  EXPECT_TRUE(std::holds_alternative<AsoOptions>(b.options));
+  SelectOptions pinned;
+  pinned.methods = SelectMethods::Aso;
+  EXPECT_TRUE(std::holds_alternative<AsoOptions>(choose_options(in.V, in.F, "aso", pinned).options));
+}
+
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
   const TriMesh in = noisy(cube(16), 0.4, 2);
   const MeshEstimate e = estimate(in.V, in.F);

@@ -41,6 +41,17 @@ struct EnumNames<SelectMethods> {
   static constexpr std::array<std::string_view, 2> names{"aso", "aso-and-rhm"};
 };
 
+/// What auto runs below select-method-min-noise when ASO's trial picks the smooth regime.
+enum class SelectSmooth {
+  Aso,        ///< ASO's winner (rule-smooth or smooth)
+  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's parameters
+};
+
+template <>
+struct EnumNames<SelectSmooth> {
+  static constexpr std::array<std::string_view, 2> names{"aso", "bnf-global"};
+};
+
 /// How the method level (stage 2) judges its contenders.
 enum class SelectCriterion {
   /// Re-noised MSAE against ASO's five results, x exp(w x correlation).
@@ -60,6 +71,7 @@ struct SelectOptions {
   SelectCriterion criterion = SelectCriterion::Sure;
   SelectMethods methods = SelectMethods::AsoAndRhm;
   double method_min_noise = 0.25;
+  SelectSmooth smooth_method = SelectSmooth::BnfGlobal;
   double rhm_margin = 0;
   int patches = 3;
   int patch_faces = 2000;
@@ -96,6 +108,13 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
                  .unit = "mean edge lengths",
                  .range = closed(0, 10)}),
+      parameter(&O::smooth_method,
+                {.name = "select-smooth-method",
+                 .doc = "below select-method-min-noise, when ASO's trial picks the smooth regime "
+                        "(rule-smooth or smooth: preset smooth's sigma): aso keeps that winner, "
+                        "bnf-global runs the global bilateral normal filter at one fixed setting "
+                        "instead (kSmoothBnfGlobal in src/select_options.cpp; measured in "
+                        "docs/methods/auto.md); only with select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
                  .doc = "0: off; else a step m > 1: the method level also tries RHM at sigma-s "
@@ -128,7 +147,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 struct SelectCandidate {
   /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
   /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
-  /// probes (a contender's label + "-up")
+  /// probes (a contender's label + "-up"); below the method level's noise floor bnf-global (the
+  /// smooth regime's switch, SelectSmooth::BnfGlobal, never scored)
   std::string label;
   MethodOptions options;  ///< what it runs (ASO's for the first five and the quadratic ones, then RHM's)
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
@@ -192,6 +212,9 @@ struct Selection {
 /// b = +-1 per vertex along the vertex normals of preset smooth's result (the clean normals'
 /// stand-in; the noise lies along the normals), and with s = e.noise_level x e.mean_edge_length,
 /// SURE = |y - f(y)|^2 - #V s^2 + 2 s^2 b . (f(y + eps b) - f(y)) / eps, eps = 0.3 s.
+/// Below options.method_min_noise (no method level), with AsoAndRhm and options.smooth_method
+/// BnfGlobal, a smooth-regime winner (rule-smooth or smooth) is replaced by a bnf-global
+/// candidate at a fixed setting, appended and chosen without a score.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);

@@ -124,8 +124,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -203,8 +203,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -255,8 +255,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -310,8 +310,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -371,8 +371,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -429,8 +429,8 @@ def denoise(
     from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-    Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`

@@ -77,8 +77,8 @@ named starting point of the method: "auto" (the default, every method) chooses t
 from the mesh's estimated noise level and feature score (docs/methods/auto.md), as `meshdenoise
 denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
 "aso", except that under preset "auto" with no parameter keyword auto may end with another of
-the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise;
-Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
+bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
 is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
 value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
 ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
