@@ -89,8 +89,8 @@ constexpr size_t kSmooth = 4;         // preset smooth among them
 
 // SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
 // below the method level's noise floor. One setting for noise 0.1-0.3, from a grid (lambda
-// 0.01-0.1, sigma-s 0.5-2) on six organic corpus meshes (bear, diplodocus, mannequin-devil,
-// ChineseDragon-10kv, camel, lion-head; none of the held-out inputs), where its MSAE was
+// 0.01-0.1, sigma-s 0.5-2) on six organic shared meshes outside the held-out set (bear,
+// diplodocus, mannequin-devil, ChineseDragon-10kv, camel, lion-head), where its MSAE was
 // 0.60-0.75 x ASO smooth's (geometric mean per level; docs/methods/auto.md). Its vertex stage is
 // bnf-global's default.
 struct SmoothBnfGlobal {
