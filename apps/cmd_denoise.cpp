@@ -2,7 +2,7 @@
 // The method options come from the library's parameter tables (cli_parameters.h); options that
 // do not apply to the chosen method are a usage error rather than silently ignored; explicit
 // options override the preset. The default preset, auto, chooses the parameters from the mesh
-// (choose_options), after reading it, and may switch ASO for RHM unless the method is pinned by
+// (choose_options), after reading it, and may switch ASO for RHM or bnf-global unless pinned by
 // --method or a method option; the arguments are checked before that.
 #include <chrono>
 #include <iostream>
@@ -34,8 +34,8 @@ Command register_denoise(CLI::App& parent) {
       "denoise",
       "Denoise a mesh. Default: ASO with preset auto (parameters chosen from the mesh's "
       "estimated noise level and feature score; with no --method and no method option, auto "
-      "may run RHM (flat-faced parts from noise 0.25) or bnf-global (smooth shapes below it) "
-      "instead where it does better, and --json's method says so). Options that do "
+      "may run RHM (flat-faced parts at moderate and high noise) or bnf-global (smooth shapes "
+      "at low noise) instead where it does better, and --json's method says so). Options that do "
       "not apply to the chosen method are an error; explicit options override the preset.");
   sub->add_option("input", st->input, "Noisy input mesh (.obj, .off, .ply, .stl)")->required();
   sub->add_option("-o,--output", st->output, "Denoised output mesh; format by extension")

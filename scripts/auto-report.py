@@ -87,8 +87,8 @@ def main():
       "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3, the first of them by the "
       "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
       "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
-      "then are RHM's or the quadratic norm's; below 0.25 a smooth-regime winner gives way to "
-      "bnf-global = the global bilateral filter at lambda 0.05, sigma-s 1). Targets: auto <= 1.05 x "
+      "then are RHM's or the quadratic norm's; below that level a smooth-regime winner gives way "
+      "to bnf-global, the global bilateral filter at one fixed setting). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "
@@ -199,9 +199,10 @@ def main():
     if spread:
         w("## How the result changes around the auto choice")
         w("")
-        w("The auto choice and its 8 neighbours: ASO's alpha and sigma, or RHM's radius and "
-          "sigma-s where auto picked RHM, each x 0.8, 1 or 1.25 (`auto_eval --setting \"auto "
-          "alpha?*=FA radius?*=FA sigma?*=FS sigma-s?*=FS\"`); MSAE x 1e-3 rad^2. worst / "
+        w("The auto choice and its 8 neighbours: ASO's alpha and sigma, RHM's radius and "
+          "sigma-s where auto picked RHM, or bnf-global's lambda and sigma-s where it picked "
+          "that, each x 0.8, 1 or 1.25 (`auto_eval --setting \"auto "
+          "alpha?*=FA radius?*=FA lambda?*=FA sigma?*=FS sigma-s?*=FS\"`); MSAE x 1e-3 rad^2. worst / "
           "auto: the largest neighbour over the auto result (1.00 = flat); flipped: faces whose "
           "normal is more than 90 degrees from the ground truth, at auto and the most among the "
           "neighbours.")

@@ -36,18 +36,18 @@ for stage in "${stages[@]}"; do
       ev --inputs "$tuned_inputs" "${grid[@]}" > "$out/tuned.csv" ;;
     rule) ev --inputs "$all" --setting rule > "$out/rule.csv" ;;
     auto) ev --inputs "$all" --setting auto > "$out/auto.csv" ;;
-    spread)  # the auto choice and its 8 neighbours: ASO's alpha, sigma or RHM's radius, sigma-s x 0.8 / 1.25
+    spread)  # the auto choice and its 8 neighbours: ASO's alpha, sigma, RHM's radius, sigma-s or bnf-global's lambda, sigma-s x 0.8 / 1.25
       nb=(--setting auto)
       for fa in 0.8 1 1.25; do for fs in 0.8 1 1.25; do
         [ "$fa" = 1 ] && [ "$fs" = 1 ] && continue
-        nb+=(--setting "auto alpha?*=$fa radius?*=$fa sigma?*=$fs sigma-s?*=$fs")
+        nb+=(--setting "auto alpha?*=$fa radius?*=$fa lambda?*=$fa sigma?*=$fs sigma-s?*=$fs")
       done; done
       ev --inputs "$spread_inputs" "${nb[@]}" > "$out/spread.csv" ;;
     margin)  # the same with SelectOptions::rhm_margin 1.25 (off by default): auto and its neighbours
       nb=(--setting auto)
       for fa in 0.8 1 1.25; do for fs in 0.8 1 1.25; do
         [ "$fa" = 1 ] && [ "$fs" = 1 ] && continue
-        nb+=(--setting "auto alpha?*=$fa radius?*=$fa sigma?*=$fs sigma-s?*=$fs")
+        nb+=(--setting "auto alpha?*=$fa radius?*=$fa lambda?*=$fa sigma?*=$fs sigma-s?*=$fs")
       done; done
       mkdir -p "$out/margin"
       ev --inputs "$spread_inputs" --select select-criterion=renoise --select select-rhm-margin=1.25 "${nb[@]}" > "$out/margin/spread-margin.csv" ;;

@@ -161,8 +161,8 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
-    c.reason += smooth_switch ? "the smooth regime runs " + describe(won.options) +
-                                    " (method bnf-global instead of aso)"
+    c.reason += smooth_switch ? "the smooth regime runs " + describe(won.options) + " (method " +
+                                    std::string(method_name(won.options)) + " instead of aso)"
                               : std::string("aso kept");
   }
   if (!smooth_switch && s.candidates.size() > n_aso && select.criterion == SelectCriterion::Sure) {

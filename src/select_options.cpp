@@ -188,8 +188,10 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     add(label, options);
   s.first_stage = static_cast<int>(kAsoCandidates);
   const bool sure = o.criterion == SelectCriterion::Sure;
-  if (o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
-      e.noise_level >= o.method_min_noise) {
+  // Stage 2 from the noise floor on; below it, the smooth regime's switch (after stage 1).
+  const bool method_level = o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
+                            e.noise_level >= o.method_min_noise;
+  if (method_level) {
     if (sure)
       for (const QuadraticCandidate& q : kQuadraticCandidates) {
         AsoOptions x = smooth;
@@ -306,8 +308,8 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   // which ASO's L1 model (facets on smooth regions) and its vertex stage lose to there.
   const bool smooth_regime = s.chosen == static_cast<int>(kRuleSmooth) ||
                              s.chosen == static_cast<int>(kSmooth);
-  if (n == kAsoCandidates && smooth_regime && o.methods == SelectMethods::AsoAndRhm &&
-      o.smooth_method == SelectSmooth::BnfGlobal && e.noise_level < o.method_min_noise) {
+  if (o.methods == SelectMethods::AsoAndRhm && !method_level && smooth_regime &&
+      o.smooth_method == SelectSmooth::BnfGlobal) {
     BnfGlobalOptions g;
     g.lambda = kSmoothBnfGlobal.lambda;
     g.sigma_s = kSmoothBnfGlobal.sigma_s;

@@ -319,11 +319,9 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   ASSERT_EQ(s.candidates.size(), 6u) << a.reason;
   EXPECT_EQ(s.chosen, 5);
   EXPECT_EQ(chosen(s).label, "bnf-global");
-  EXPECT_GE(aso(s, static_cast<size_t>(s.aso_chosen)).sigma, AsoOptions::preset("smooth").sigma);
-  const auto* g = std::get_if<BnfGlobalOptions>(&a.options);
-  ASSERT_NE(g, nullptr) << a.reason;
-  EXPECT_EQ(g->lambda, 0.05);
-  EXPECT_EQ(g->sigma_s, 1.0);
+  const std::string& won = s.candidates.at(static_cast<size_t>(s.aso_chosen)).label;
+  EXPECT_TRUE(won == "rule-smooth" || won == "smooth") << a.reason;
+  ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
   EXPECT_NE(a.reason.find("(method bnf-global instead of aso)"), std::string::npos) << a.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
@@ -335,9 +333,14 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_EQ(b.selection.candidates.size(), 5u);
   EXPECT_EQ(b.selection.chosen, s.aso_chosen);
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(b.options));
+  EXPECT_NE(b.reason.find("method level not tried (noise level below 0.25): aso kept"),
+            std::string::npos) << b.reason;
   SelectOptions pinned;
   pinned.methods = SelectMethods::Aso;
-  EXPECT_TRUE(std::holds_alternative<AsoOptions>(choose_options(in.V, in.F, "aso", pinned).options));
+  const AutoChoice c = choose_options(in.V, in.F, "aso", pinned);
+  EXPECT_EQ(c.selection.candidates.size(), 5u);
+  EXPECT_TRUE(std::holds_alternative<AsoOptions>(c.options));
+  EXPECT_EQ(c.reason.find("bnf-global"), std::string::npos) << c.reason;
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {

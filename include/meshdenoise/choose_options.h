@@ -1,7 +1,9 @@
 // The auto preset: a method's parameters chosen from the mesh itself (estimate(): noise level
 // and feature score) by rules fitted on a training corpus of seeded noise on clean meshes; for
 // ASO the rule's choice is then checked against the presets by trying them on patches, and the
-// winner against RHM (select_aso_options: `options` may then be RhmOptions).
+// winner against RHM, or below the method level's noise floor a smooth-regime winner replaced
+// by the global bilateral filter (select_aso_options: `options` may then be RhmOptions or
+// BnfGlobalOptions).
 // docs/methods/auto.md gives the rules, the corpus and how well they do on meshes they never saw.
 #pragma once
 
@@ -26,7 +28,8 @@ struct AutoChoice {
 /// estimate(V, F), then the method's rule; for ASO then select_aso_options(V, F, estimate,
 /// rule's choice, select), whose winner is the result: ASO's options, or RHM's where the method
 /// level (select.methods aso-and-rhm, the default; noise level >= select.method_min_noise)
-/// switched, which `reason` then says. Deterministic; the cost is that of
+/// switched, or bnf-global's where the smooth regime switched below that level
+/// (select.smooth_method), which `reason` then says. Deterministic; the cost is that of
 /// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: 10 ASO runs on
 /// each of select.patches patches). Methods without a fitted rule keep their defaults, and
 /// `reason` says so; so does a mesh estimate() cannot measure (too small to fit:

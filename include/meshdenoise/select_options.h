@@ -33,7 +33,9 @@ struct EnumNames<SelectStandIn> {
 /// Which methods' candidates the trial runs.
 enum class SelectMethods {
   Aso,        ///< ASO's five parameter sets: auto stays with ASO
-  AsoAndRhm,  ///< those, then ASO's winner against RHM at three settings (method-level choice)
+  /// those, then ASO's winner against RHM at three settings (method-level choice), or below
+  /// its noise floor the smooth regime's switch to bnf-global (select-smooth-method)
+  AsoAndRhm,
 };
 
 template <>
@@ -94,7 +96,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
       parameter(&O::methods, {.name = "select-methods",
                               .doc = "candidates tried: aso (ASO's five parameter sets) or "
                                      "aso-and-rhm (then ASO's winner against RHM at three "
-                                     "settings: auto may switch method)"}),
+                                     "settings, or below select-method-min-noise the smooth "
+                                     "regime's switch: auto may switch method)"}),
       parameter(&O::criterion,
                 {.name = "select-criterion",
                  .doc = "score of the method level: renoise (re-noised MSAE against ASO's "
@@ -114,7 +117,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "(rule-smooth or smooth: preset smooth's sigma): aso keeps that winner, "
                         "bnf-global runs the global bilateral normal filter at one fixed setting "
                         "instead (kSmoothBnfGlobal in src/select_options.cpp; measured in "
-                        "docs/methods/auto.md); only with select-methods aso-and-rhm"}),
+                        "docs/methods/auto.md)",
+                 .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
                  .doc = "0: off; else a step m > 1: the method level also tries RHM at sigma-s "
@@ -148,9 +152,11 @@ struct SelectCandidate {
   /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
   /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
   /// probes (a contender's label + "-up"); below the method level's noise floor bnf-global (the
-  /// smooth regime's switch, SelectSmooth::BnfGlobal, never scored)
+  /// smooth regime's switch, SelectSmooth::BnfGlobal: never run on the patches nor scored, its
+  /// score fields stay 0)
   std::string label;
-  MethodOptions options;  ///< what it runs (ASO's for the first five and the quadratic ones, then RHM's)
+  /// What it runs: ASO's for the first five and the quadratic ones, then RHM's (or bnf-global's)
+  MethodOptions options;
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
   double score = 0;
@@ -180,8 +186,12 @@ struct SelectCandidate {
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
-  int aso_chosen = 0;  ///< the winner of stage 1, among ASO's five (chosen unless stage 2 took another)
-  int first_stage = 0; ///< candidates [0, first_stage) are stage 1's (ASO's five), the rest stage 2's
+  /// The winner of stage 1, among ASO's five (chosen unless stage 2 or the smooth regime's
+  /// switch took another)
+  int aso_chosen = 0;
+  /// Candidates [0, first_stage) are stage 1's (ASO's five), the rest stage 2's, or the smooth
+  /// regime's bnf-global alone below the method level's noise floor
+  int first_stage = 0;
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches

@@ -136,3 +136,23 @@ def test_auto_low_pass_matches_the_cli(tmp_path):
     assert "SURE of the vertex positions" in r.auto["reason"] and r.auto["reason"] == j["auto_reason"]
     assert np.array_equal(md.read(out).V, r.V)
     assert r.parameters == j["parameters"]
+
+
+def test_auto_smooth_regime_switch_matches_the_cli(tmp_path):
+    # The bumpy sphere at noise 0.15: below the method level's floor the smooth regime runs
+    # bnf-global; both front ends alike; method="aso" (or a keyword) keeps ASO.
+    s = md.shape("icosphere", 4)
+    p = s.V
+    V0 = p * (1 + 0.04 * np.sin(12 * p[:, :1]) * np.sin(12 * p[:, 1:2]) * np.sin(12 * p[:, 2:]))
+    V = md.add_noise(V0, s.F, level=0.15, seed=5)
+    src, out = tmp_path / "in.obj", tmp_path / "out.obj"
+    md.write(src, V, s.F)
+    j = json.loads(run_cli("denoise", src, "-o", out, "--json").stdout)
+    r = md.denoise(*md.read(src))
+    assert r.method == j["method"] == "bnf-global", r.auto["reason"]
+    assert "(method bnf-global instead of aso)" in r.auto["reason"]
+    assert r.auto["reason"] == j["auto_reason"]
+    assert np.array_equal(md.read(out).V, r.V)
+    assert r.parameters == j["parameters"]
+    for pinned in (md.denoise(*md.read(src), method="aso"), md.denoise(*md.read(src), alpha=8.0)):
+        assert pinned.method == "aso" and "bnf-global" not in pinned.auto["reason"]
