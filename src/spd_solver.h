@@ -247,7 +247,7 @@ class SpdSolver {
     double* __restrict p = G.p.data();
     double* __restrict q = G.q.data();
     // z = M^-1 r (incomplete Cholesky) lives in q, which is dead from the residual update on
-    double* const z = q;
+    double* z = q;
     const double* __restrict b = G.b;
     const double* __restrict dinv = inv_diag_.data();
     std::vector<double>& partial = G.partial;
@@ -292,9 +292,17 @@ class SpdSolver {
     // p = M^-1 r, abs_new = r . p; a column not active keeps p = 0 and alpha = 0.
     if (ichol) {
       const std::array<double, NC> rz = ichol_.solve<NC>(r, z, parallel);
+      bool all_on = true;
+      for (int c = 0; c < NC; ++c) all_on = all_on && on[c] == 1.0;
+      if (all_on) {  // p = 1 z = z: take z's array as p's (q's old one is dead), no pass
+        G.p.swap(G.q);
+        p = G.p.data();
+        q = z = G.q.data();
+      } else {
 #pragma omp parallel for schedule(static) if (parallel)
-      for (Eigen::Index i = 0; i < n; ++i)
-        for (int c = 0; c < NC; ++c) p[NC * i + c] = on[c] * z[NC * i + c];
+        for (Eigen::Index i = 0; i < n; ++i)
+          for (int c = 0; c < NC; ++c) p[NC * i + c] = on[c] * z[NC * i + c];
+      }
       for (int c = 0; c < NC; ++c) abs_new[c] = rz[static_cast<size_t>(c)];
     } else {
     sums = blocked<NC>(n, parallel, partial, [&](Eigen::Index begin, Eigen::Index end, double* out) {
@@ -370,8 +378,12 @@ class SpdSolver {
         beta[c] = sums[static_cast<size_t>(NC + c)] / abs_new[c];
         abs_new[c] = sums[static_cast<size_t>(NC + c)];
       }
-      // x += alpha p; p = M^-1 r + beta p
-      if (ichol) {
+      // x += alpha p; p = M^-1 r + beta p (not needed when every column has converged)
+      if (!any_active()) {
+#pragma omp parallel for schedule(static) if (parallel)
+        for (Eigen::Index i = 0; i < n; ++i)
+          for (int c = 0; c < NC; ++c) x[NC * i + c] += alpha[c] * p[NC * i + c];
+      } else if (ichol) {
 #pragma omp parallel for schedule(static) if (parallel)
         for (Eigen::Index i = 0; i < n; ++i)
           for (int c = 0; c < NC; ++c) {
