@@ -162,14 +162,17 @@ def main():
     if sheets:
         w("## Where auto and the better preset differ most")
         w("")
-        g = rows.get(("gargoyle", "noise", 0.4, 1), {})
-        ratio = (f"{float(g['auto']['msae']) / float(g['preset=smooth']['msae']):.2f}x"
-                 if "auto" in g and "preset=smooth" in g else "–")
+        def ratio(level):
+            g = rows.get(("gargoyle", "noise", level, 1), {})
+            return (f"{float(g['auto']['msae']) / float(g['preset=smooth']['msae']):.2f}x"
+                    if "auto" in g and "preset=smooth" in g else "–")
         w("Face normal error against the ground truth (`meshdenoise render --error-against`, "
-          "0-20 degrees) of two inputs where auto and the better preset differ most (seed 1 both): "
-          "gargoyle at noise 0.4, where auto lost most to smooth before the SURE criterion (1.56x "
-          f"with RHM) and now takes the quadratic norm ({ratio} smooth's MSAE), and bunny at noise "
-          "0.7, where auto (RHM) wins most over cad; rendered with the auto of this commit.")
+          "0-20 degrees) of three inputs where auto and the better preset differ most (seed 1 "
+          "all): gargoyle at noise 0.2, where auto's smooth regime runs bnf-global "
+          f"({ratio(0.2)} smooth's MSAE), gargoyle at noise 0.4, where auto lost most to smooth "
+          "before the SURE criterion (1.56x with RHM) and now takes the quadratic norm "
+          f"({ratio(0.4)} smooth's MSAE), and bunny at noise 0.7, where auto (RHM) wins most over "
+          "cad; rendered with the auto of this commit.")
         w("")
         for f in sheets:
             w(f"![{f}](sheets/{f})")

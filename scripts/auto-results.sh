@@ -65,7 +65,7 @@ for stage in "${stages[@]}"; do
       tmp=$(mktemp -d)
       mkdir -p "$out/sheets"
       rm -f "$out/sheets/"*.png
-      for case in gargoyle:0.4:smooth bunny:0.7:cad; do
+      for case in gargoyle:0.2:smooth gargoyle:0.4:smooth bunny:0.7:cad; do
         IFS=: read -r mesh level preset <<< "$case"
         name=$mesh-$level
         clean=$(ls "$data/clean/$mesh".* | head -n 1)
