@@ -305,7 +305,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   }
   s.aso_chosen = s.chosen;
   // Below the method level's floor the smooth regime switches to the global bilateral filter,
-  // which ASO's L1 model (facets on smooth regions) and its vertex stage lose to there.
+  // which does better there than ASO (docs/methods/auto.md, "The smooth regime at low noise").
   const bool smooth_regime = s.chosen == static_cast<int>(kRuleSmooth) ||
                              s.chosen == static_cast<int>(kSmooth);
   if (o.methods == SelectMethods::AsoAndRhm && !method_level && smooth_regime &&
