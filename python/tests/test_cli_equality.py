@@ -120,39 +120,36 @@ def test_no_method_may_switch_as_the_cli_without_method(tmp_path):
     assert pinned.method == "aso" and "method level" not in pinned.auto["reason"]
 
 
-def test_auto_low_pass_matches_the_cli(tmp_path):
-    # A bumpy sphere at noise 0.35: SURE takes ASO's quadratic norm, a choice parameter among
-    # the numbers auto sets; both front ends alike.
+def bumpy_sphere_through_both(tmp_path, level, seed):
+    # The noisy bumpy sphere (icosphere(4), radius 1 + 0.04 sin 12x sin 12y sin 12z) written to a
+    # file, denoised with no flags by the CLI (--json) and by md.denoise: (src, out, json, result).
     s = md.shape("icosphere", 4)
     p = s.V
     V0 = p * (1 + 0.04 * np.sin(12 * p[:, :1]) * np.sin(12 * p[:, 1:2]) * np.sin(12 * p[:, 2:]))
-    V = md.add_noise(V0, s.F, level=0.35, seed=1)
     src, out = tmp_path / "in.obj", tmp_path / "out.obj"
-    md.write(src, V, s.F)
+    md.write(src, md.add_noise(V0, s.F, level=level, seed=seed), s.F)
     j = json.loads(run_cli("denoise", src, "-o", out, "--json").stdout)
     r = md.denoise(*md.read(src))
-    assert r.method == j["method"] == "aso"
-    assert r.parameters["norm"] == j["parameters"]["norm"] == "quadratic", r.auto["reason"]
-    assert "SURE of the vertex positions" in r.auto["reason"] and r.auto["reason"] == j["auto_reason"]
-    assert np.array_equal(md.read(out).V, r.V)
-    assert r.parameters == j["parameters"]
-
-
-def test_auto_smooth_regime_switch_matches_the_cli(tmp_path):
-    # The bumpy sphere at noise 0.15: below the method level's floor the smooth regime runs
-    # bnf-global; both front ends alike; method="aso" (or a keyword) keeps ASO.
-    s = md.shape("icosphere", 4)
-    p = s.V
-    V0 = p * (1 + 0.04 * np.sin(12 * p[:, :1]) * np.sin(12 * p[:, 1:2]) * np.sin(12 * p[:, 2:]))
-    V = md.add_noise(V0, s.F, level=0.15, seed=5)
-    src, out = tmp_path / "in.obj", tmp_path / "out.obj"
-    md.write(src, V, s.F)
-    j = json.loads(run_cli("denoise", src, "-o", out, "--json").stdout)
-    r = md.denoise(*md.read(src))
-    assert r.method == j["method"] == "bnf-global", r.auto["reason"]
-    assert "(method bnf-global instead of aso)" in r.auto["reason"]
     assert r.auto["reason"] == j["auto_reason"]
     assert np.array_equal(md.read(out).V, r.V)
     assert r.parameters == j["parameters"]
+    return src, out, j, r
+
+
+def test_auto_low_pass_matches_the_cli(tmp_path):
+    # At noise 0.35 SURE takes ASO's quadratic norm, a choice parameter among the numbers auto
+    # sets; both front ends alike.
+    _, _, j, r = bumpy_sphere_through_both(tmp_path, 0.35, 1)
+    assert r.method == j["method"] == "aso"
+    assert r.parameters["norm"] == j["parameters"]["norm"] == "quadratic", r.auto["reason"]
+    assert "SURE of the vertex positions" in r.auto["reason"]
+
+
+def test_auto_smooth_regime_switch_matches_the_cli(tmp_path):
+    # At noise 0.15, below the method level's floor, the smooth regime runs bnf-global; both
+    # front ends alike; method="aso" (or a keyword) keeps ASO.
+    src, _, j, r = bumpy_sphere_through_both(tmp_path, 0.15, 5)
+    assert r.method == j["method"] == "bnf-global", r.auto["reason"]
+    assert "(method bnf-global instead of aso)" in r.auto["reason"]
     for pinned in (md.denoise(*md.read(src), method="aso"), md.denoise(*md.read(src), alpha=8.0)):
         assert pinned.method == "aso" and "bnf-global" not in pinned.auto["reason"]
