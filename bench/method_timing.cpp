@@ -75,8 +75,11 @@ int main(int argc, char** argv) {
       const std::vector<std::string> parts = bench_support::split(spec, ':');
       const std::string& method = parts.at(0);
       const bool preset = parts.size() > 1 && parts[1].find('=') == std::string::npos;
+      // Auto keeps the named method (no switch to RHM or bnf-global), as the CLI's --method does.
+      SelectOptions pinned;
+      pinned.methods = SelectMethods::Aso;
       MethodOptions options = preset ? method_defaults(method, preset_name(parts[1]))
-                                     : choose_options(noisy.V, noisy.F, method).options;
+                                     : choose_options(noisy.V, noisy.F, method, pinned).options;
       for (size_t k = preset ? 2 : 1; k < parts.size(); ++k) {
         const auto eq = parts[k].find('=');
         set_parameter_text(options, parts[k].substr(0, eq), parts[k].substr(eq + 1));
