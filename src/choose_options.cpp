@@ -156,8 +156,10 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     c.reason += buf;
   }
   c.reason += " -> " + aso_won.label;
+  // Candidates past ASO's five are stage 2's, or the smooth regime's bnf-global alone.
   const bool smooth_switch = std::holds_alternative<BnfGlobalOptions>(won.options);
-  if (select.methods == SelectMethods::AsoAndRhm && (s.candidates.size() == n_aso || smooth_switch)) {
+  const bool method_level = s.candidates.size() > n_aso && !smooth_switch;
+  if (select.methods == SelectMethods::AsoAndRhm && !method_level) {
     std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
@@ -165,7 +167,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                                     std::string(method_name(won.options)) + " instead of aso)"
                               : std::string("aso kept");
   }
-  if (!smooth_switch && s.candidates.size() > n_aso && select.criterion == SelectCriterion::Sure) {
+  if (method_level && select.criterion == SelectCriterion::Sure) {
     std::string rhm, sure;
     for (size_t i = n_aso; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
@@ -195,7 +197,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                             : " (aso kept, norm " +
                                   std::string(enum_name(std::get<AsoOptions>(won.options).norm)) + ")")
                      : " (method " + std::string(method_name(won.options)) + " instead of aso)");
-  } else if (!smooth_switch && s.candidates.size() > n_aso) {
+  } else if (method_level) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
                   "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
                   n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);
