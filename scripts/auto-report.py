@@ -88,7 +88,7 @@ def main():
       "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
       "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
       "then are RHM's or the quadratic norm's; below that level a smooth-regime winner gives way "
-      "to bnf-global, the global bilateral filter at one fixed setting). Targets: auto <= 1.05 x "
+      "to bnf-global, the global bilateral filter at its smooth-regime setting). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "

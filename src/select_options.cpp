@@ -88,15 +88,22 @@ constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's s
 constexpr size_t kSmooth = 4;         // preset smooth among them
 
 // SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
-// below the method level's noise floor. One setting for noise 0.1-0.3, from a grid (lambda
-// 0.01-0.1, sigma-s 0.5-2) on six organic shared meshes outside the held-out set (bear,
-// diplodocus, mannequin-devil, ChineseDragon-10kv, camel, lion-head), where its MSAE was
-// 0.60-0.75 x ASO smooth's (geometric mean per level; docs/methods/auto.md). Its vertex stage is
-// bnf-global's default.
+// below the method level's noise floor. sigma-s 1 and lambda 0.05 at noise 0.12-0.25 come from a
+// grid (lambda 0.01-0.1, sigma-s 0.5-2) on six organic shared meshes outside the held-out set
+// (bear, diplodocus, mannequin-devil, ChineseDragon-10kv, camel, lion-head), where its MSAE was
+// 0.60-0.75 x ASO smooth's at noise 0.1-0.3. Below, the fidelity rises as lambda = c / level:
+// fixed at 0.05 it smoothed nearly clean inputs to 1.1-5x their own MSAE, and on the same six
+// meshes at noise 0-0.1 the best lambda grew as the level fell (docs/methods/auto.md, "The smooth
+// regime at low noise"). Its vertex stage is bnf-global's default.
 struct SmoothBnfGlobal {
-  double lambda, sigma_s;
+  double lambda_times_level;   // c: lambda = c / estimated level, within [lambda_lo, lambda_hi]
+  double lambda_lo, lambda_hi;
+  double sigma_s;
+  double lambda(double level) const {
+    return std::clamp(lambda_times_level / std::max(level, 1e-12), lambda_lo, lambda_hi);
+  }
 };
-constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.05, 1.0};
+constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.006, 0.05, 0.7, 1.0};
 
 // Stage 2 under SelectCriterion::Sure: ASO with the quadratic norm on preset smooth, sigma 1, at
 // the alphas that were best at noise 0.4 (1) and 0.7 (0.5) in docs/results/studies/quadratic
@@ -311,7 +318,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   if (o.methods == SelectMethods::AsoAndRhm && !method_level && smooth_regime &&
       o.smooth_method == SelectSmooth::BnfGlobal) {
     BnfGlobalOptions g;
-    g.lambda = kSmoothBnfGlobal.lambda;
+    g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
     g.sigma_s = kSmoothBnfGlobal.sigma_s;
     add("bnf-global", g);
     s.chosen = static_cast<int>(n);

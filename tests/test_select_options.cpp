@@ -343,6 +343,41 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_EQ(c.reason.find("bnf-global"), std::string::npos) << c.reason;
 }
 
+TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
+  // At noise 0.15 the switch runs lambda 0.05. Nearer clean a fixed 0.05 smooths away more than
+  // the noise, so lambda rises as the estimated level falls: the same input (its ASO stage in the
+  // smooth regime) read at lower levels, and the input made that much noisier.
+  const TriMesh clean = bumpy_sphere(4);
+  const TriMesh in = noisy(clean, 0.15, 5);
+  MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  double previous_lambda = 0;
+  for (const double level : {0.15, 0.05, 0.02}) {
+    e.noise_level = level;
+    const Selection s = select_aso_options(in.V, in.F, e, rule, SelectOptions{});
+    const BnfGlobalOptions* g = std::get_if<BnfGlobalOptions>(&chosen(s).options);
+    ASSERT_NE(g, nullptr) << level;
+    if (level == 0.15) EXPECT_EQ(g->lambda, 0.05);
+    EXPECT_GT(g->lambda, previous_lambda);
+    EXPECT_LT(g->lambda, 1.0);
+    previous_lambda = g->lambda;
+  }
+  for (const double level : {0.05, 0.02}) {  // the gain on an input at that level
+    const TriMesh low = noisy(clean, level, 5);
+    MeshEstimate el = estimate(low.V, low.F);
+    el.noise_level = level;
+    const Selection s = select_aso_options(low.V, low.F, el, rule, SelectOptions{});
+    const BnfGlobalOptions* g = std::get_if<BnfGlobalOptions>(&chosen(s).options);
+    if (!g) continue;  // its ASO stage left the smooth regime: no switch to compare
+    BnfGlobalOptions fixed = *g;
+    fixed.lambda = 0.05;
+    const double got = normal_error(denoise(low, *g).V, clean.V, clean.F).msae;
+    EXPECT_LT(got, normal_error(denoise(low, fixed).V, clean.V, clean.F).msae) << level;
+    // Better than the input at 0.05; at 0.02 still above it (the bumps' own detail goes too).
+    if (level == 0.05) EXPECT_LT(got, normal_error(low.V, clean.V, clean.F).msae);
+  }
+}
+
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
   const TriMesh in = noisy(cube(16), 0.4, 2);
   const MeshEstimate e = estimate(in.V, in.F);

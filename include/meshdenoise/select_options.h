@@ -46,7 +46,7 @@ struct EnumNames<SelectMethods> {
 /// What auto runs below select-method-min-noise when ASO's trial picks the smooth regime.
 enum class SelectSmooth {
   Aso,        ///< ASO's winner (rule-smooth or smooth)
-  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's parameters
+  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's setting
 };
 
 template <>
@@ -115,9 +115,9 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                 {.name = "select-smooth-method",
                  .doc = "below select-method-min-noise, when ASO's trial picks the smooth regime "
                         "(rule-smooth or smooth: preset smooth's sigma): aso keeps that winner, "
-                        "bnf-global runs the global bilateral normal filter at one fixed setting "
-                        "instead (kSmoothBnfGlobal in src/select_options.cpp; measured in "
-                        "docs/methods/auto.md)",
+                        "bnf-global runs the global bilateral normal filter instead, its lambda set "
+                        "from the estimated level (kSmoothBnfGlobal in src/select_options.cpp; "
+                        "measured in docs/methods/auto.md)",
                  .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
