@@ -149,23 +149,28 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   c.reason += buf;
   const size_t n_aso = static_cast<size_t>(s.first_stage);
   const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
-  for (size_t i = 0; i < n_aso; ++i) {
+  // Below the method level's floor a bnf-global candidate follows ASO's five in stage 1; above,
+  // the candidates past ASO's five are stage 2's.
+  const bool method_level = s.candidates.size() > n_aso &&
+                            !std::holds_alternative<BnfGlobalOptions>(s.candidates[n_aso].options);
+  const size_t n_stage1 = method_level ? n_aso : s.candidates.size();
+  for (size_t i = 0; i < n_stage1; ++i) {
     const SelectCandidate& t = s.candidates[i];
     std::snprintf(buf, sizeof buf, " %s (%s) %.3g%s", t.label.c_str(), describe(t.options).c_str(),
-                  t.score, i + 1 == n_aso ? "" : ",");
+                  t.score, i + 1 == n_stage1 ? "" : ",");
     c.reason += buf;
   }
-  c.reason += " -> " + aso_won.label;
-  // Candidates past ASO's five are stage 2's, or the smooth regime's bnf-global alone.
-  const bool smooth_switch = std::holds_alternative<BnfGlobalOptions>(won.options);
-  const bool method_level = s.candidates.size() > n_aso && !smooth_switch;
+  const bool bnf_won = !method_level && &won != &aso_won;
+  c.reason += " -> " + (bnf_won && won.score < aso_won.score ? won.label : aso_won.label);
   if (select.methods == SelectMethods::AsoAndRhm && !method_level) {
     std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
-    c.reason += smooth_switch ? "the smooth regime runs " + describe(won.options) + " (method " +
-                                    std::string(method_name(won.options)) + " instead of aso)"
-                              : std::string("aso kept");
+    if (!bnf_won) c.reason += "aso kept";
+    else
+      c.reason += std::string(won.score < aso_won.score ? "" : "the smooth regime runs ") +
+                  describe(won.options) + " (method " + std::string(method_name(won.options)) +
+                  " instead of aso)";
   }
   if (method_level && select.criterion == SelectCriterion::Sure) {
     std::string rhm, sure;

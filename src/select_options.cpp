@@ -236,6 +236,17 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       }
     }
   }
+  // Below the floor, bnf-global joins ASO's five in stage 1 (docs/methods/auto.md, "The smooth
+  // regime at low noise"): the re-noise score keeps ASO on CAD parts and takes it on organic ones.
+  size_t bnf = 0;  // its index when present (never 0)
+  if (o.methods == SelectMethods::AsoAndRhm && o.smooth_method == SelectSmooth::BnfGlobal &&
+      !method_level && e.samples > 0) {
+    BnfGlobalOptions g;
+    g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
+    g.sigma_s = kSmoothBnfGlobal.sigma_s;
+    bnf = s.candidates.size();
+    add("bnf-global", g);
+  }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
@@ -290,41 +301,39 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     return sum;
   };
   s.patches = static_cast<int>(patches.size());
-  // Stage 1, among ASO's candidates: each stand-in's re-noise MSAEs as ratios to its best,
-  // combined by the geometric mean, x exp(w x correlation).
-  std::vector<std::vector<double>> r1(kAsoCandidates);
+  // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
+  // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
+  std::vector<size_t> stage1;
+  for (size_t i = 0; i < kAsoCandidates; ++i) stage1.push_back(i);
+  if (bnf) stage1.push_back(bnf);
+  std::vector<std::vector<double>> r1;
   std::vector<double> c1;
   std::vector<std::pair<size_t, size_t>> pairs1;
-  for (size_t i = 0; i < kAsoCandidates; ++i)
+  for (size_t i : stage1)
     for (int k : s.stand_ins) pairs1.emplace_back(i, static_cast<size_t>(k));
   compute(pairs1);
-  for (size_t i = 0; i < kAsoCandidates; ++i) {
+  for (size_t i : stage1) {
     SelectCandidate& c = s.candidates[i];
     for (int k : s.stand_ins) c.renoise.push_back(renoise(i, static_cast<size_t>(k)));
     c.renoise_msae = c.renoise.front();
-    r1[i] = c.renoise;
+    r1.push_back(c.renoise);
     c1.push_back(c.correlation);
   }
   const std::vector<double> score1 = ratio_scores(r1, c1, o.correlation_weight);
-  for (size_t i = 0; i < kAsoCandidates; ++i) {
-    s.candidates[i].score = score1[i];
-    if (score1[i] < score1[static_cast<size_t>(s.chosen)]) s.chosen = static_cast<int>(i);
-  }
-  s.aso_chosen = s.chosen;
+  for (size_t q = 0; q < stage1.size(); ++q) s.candidates[stage1[q]].score = score1[q];
+  for (size_t i = 0; i < kAsoCandidates; ++i)  // the first smallest
+    if (score1[i] < score1[static_cast<size_t>(s.aso_chosen)]) s.aso_chosen = static_cast<int>(i);
+  s.chosen = s.aso_chosen;
   // Below the method level's floor the smooth regime switches to the global bilateral filter,
-  // which does better there than ASO (docs/methods/auto.md, "The smooth regime at low noise").
-  const bool smooth_regime = s.chosen == static_cast<int>(kRuleSmooth) ||
-                             s.chosen == static_cast<int>(kSmooth);
-  if (o.methods == SelectMethods::AsoAndRhm && !method_level && smooth_regime &&
-      o.smooth_method == SelectSmooth::BnfGlobal) {
-    BnfGlobalOptions g;
-    g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
-    g.sigma_s = kSmoothBnfGlobal.sigma_s;
-    add("bnf-global", g);
-    s.chosen = static_cast<int>(n);
-  }
+  // which does better there than ASO (docs/methods/auto.md, "The smooth regime at low noise"),
+  // and it wins anywhere it scores best.
+  const bool smooth_regime = s.aso_chosen == static_cast<int>(kRuleSmooth) ||
+                             s.aso_chosen == static_cast<int>(kSmooth);
+  if (bnf && (smooth_regime ||
+              s.candidates[bnf].score < s.candidates[static_cast<size_t>(s.aso_chosen)].score))
+    s.chosen = static_cast<int>(bnf);
   size_t best_rhm = n;  // stage 2 under SURE: the re-noise score's first RHM setting
-  if (n > kAsoCandidates) {
+  if (method_level) {
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
     // against all five ASO results (sharp and smooth regimes both), so that no stand-in is the
     // output of the method being judged alone. (The quadratic norm's candidates of the SURE
@@ -372,7 +381,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       else s.chosen = static_cast<int>(pick);
     }
   }
-  if (n > kAsoCandidates && sure) {
+  if (method_level && sure) {
     // Stage 2 by SURE, between the methods: ASO's winner, the quadratic norm and the RHM setting
     // the re-noise score ranks first among RHM's (SURE of the positions cannot rank RHM's
     // settings by their normals: on the held-out set it picked a worse one as often as a better).

@@ -298,9 +298,14 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   const AutoChoice a = choose_options(in.V, in.F, "aso");
   ASSERT_GT(a.selection.patches, 0) << a.reason;
   ASSERT_LT(a.estimate.noise_level, SelectOptions{}.method_min_noise);
-  EXPECT_EQ(a.selection.candidates.size(), 5u);
+  // ASO's five and bnf-global, scored together; on the cube's flat faces and edges ASO wins.
+  ASSERT_EQ(a.selection.candidates.size(), 6u);
+  const SelectCandidate& g = a.selection.candidates[5];
+  EXPECT_TRUE(std::holds_alternative<BnfGlobalOptions>(g.options));
+  EXPECT_GT(g.score, chosen(a.selection).score);
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(a.options));
   EXPECT_NE(a.reason.find("method level not tried"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("aso kept"), std::string::npos) << a.reason;
   SelectOptions low;  // the threshold is the only thing that kept RHM out
   low.method_min_noise = 0;
   EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 10u);
@@ -341,6 +346,26 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_EQ(c.selection.candidates.size(), 5u);
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(c.options));
   EXPECT_EQ(c.reason.find("bnf-global"), std::string::npos) << c.reason;
+}
+
+TEST(SelectOptions, BelowTheFloorBnfGlobalWinsWhereItScoresBest) {
+  // The bumpy sphere at noise 0.05: ASO's stage picks the rule (the sharp regime), but bnf-global,
+  // scored beside it, is better on the patches and on the whole shape.
+  const TriMesh clean = bumpy_sphere(4);
+  const TriMesh in = noisy(clean, 0.05, 5);
+  const AutoChoice a = choose_options(in.V, in.F, "aso");
+  const Selection& s = a.selection;
+  ASSERT_GT(s.patches, 0) << a.reason;
+  ASSERT_EQ(s.candidates.size(), 6u) << a.reason;
+  const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
+  EXPECT_NE(aso_won.label, "rule-smooth");
+  EXPECT_NE(aso_won.label, "smooth");
+  ASSERT_EQ(s.chosen, 5) << a.reason;
+  EXPECT_LT(chosen(s).score, aso_won.score);
+  EXPECT_NE(a.reason.find("-> bnf-global; method level not tried (noise level below 0.25): "
+                          "bnf-global: lambda"), std::string::npos) << a.reason;
+  const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
+  EXPECT_LT(got, msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen))));
 }
 
 TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {

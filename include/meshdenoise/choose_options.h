@@ -28,7 +28,7 @@ struct AutoChoice {
 /// estimate(V, F), then the method's rule; for ASO then select_aso_options(V, F, estimate,
 /// rule's choice, select), whose winner is the result: ASO's options, or RHM's where the method
 /// level (select.methods aso-and-rhm, the default; noise level >= select.method_min_noise)
-/// switched, or bnf-global's where the smooth regime switched below that level
+/// switched, or bnf-global's below that level where it scored best or the smooth regime won
 /// (select.smooth_method), which `reason` then says. Deterministic; the cost is that of
 /// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: 10 ASO runs on
 /// each of select.patches patches). Methods without a fitted rule keep their defaults, and

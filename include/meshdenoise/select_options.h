@@ -43,10 +43,12 @@ struct EnumNames<SelectMethods> {
   static constexpr std::array<std::string_view, 2> names{"aso", "aso-and-rhm"};
 };
 
-/// What auto runs below select-method-min-noise when ASO's trial picks the smooth regime.
+/// What auto tries below select-method-min-noise besides ASO's five.
 enum class SelectSmooth {
-  Aso,        ///< ASO's winner (rule-smooth or smooth)
-  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's setting
+  Aso,        ///< nothing: ASO's winner stays
+  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's setting, scored in
+              ///< stage 1; it runs where it scores best or where ASO's winner is in the smooth
+              ///< regime (rule-smooth or smooth)
 };
 
 template <>
@@ -113,11 +115,12 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                  .range = closed(0, 10)}),
       parameter(&O::smooth_method,
                 {.name = "select-smooth-method",
-                 .doc = "below select-method-min-noise, when ASO's trial picks the smooth regime "
-                        "(rule-smooth or smooth: preset smooth's sigma): aso keeps that winner, "
-                        "bnf-global runs the global bilateral normal filter instead, its lambda set "
-                        "from the estimated level (kSmoothBnfGlobal in src/select_options.cpp; "
-                        "measured in docs/methods/auto.md)",
+                 .doc = "below select-method-min-noise: aso tries ASO's five only; bnf-global also "
+                        "scores the global bilateral normal filter (its lambda set from the "
+                        "estimated level; kSmoothBnfGlobal in src/select_options.cpp) and runs it "
+                        "where it scores best or where ASO's winner is in the smooth regime "
+                        "(rule-smooth or smooth: preset smooth's sigma); measured in "
+                        "docs/methods/auto.md",
                  .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
@@ -151,9 +154,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 struct SelectCandidate {
   /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
   /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
-  /// probes (a contender's label + "-up"); below the method level's noise floor bnf-global (the
-  /// smooth regime's switch, SelectSmooth::BnfGlobal: never run on the patches nor scored, its
-  /// score fields stay 0)
+  /// probes (a contender's label + "-up"); below the method level's noise floor bnf-global
+  /// (SelectSmooth::BnfGlobal), scored with ASO's five in stage 1
   std::string label;
   /// What it runs: ASO's for the first five and the quadratic ones, then RHM's (or bnf-global's)
   MethodOptions options;
@@ -186,11 +188,10 @@ struct SelectCandidate {
 struct Selection {
   std::vector<SelectCandidate> candidates;
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
-  /// The winner of stage 1, among ASO's five (chosen unless stage 2 or the smooth regime's
-  /// switch took another)
+  /// The winner of stage 1 among ASO's five (chosen unless stage 2 or bnf-global took another)
   int aso_chosen = 0;
-  /// Candidates [0, first_stage) are stage 1's (ASO's five), the rest stage 2's, or the smooth
-  /// regime's bnf-global alone below the method level's noise floor
+  /// Candidates [0, first_stage) are ASO's five, the rest stage 2's, or bnf-global alone below
+  /// the method level's noise floor (scored in stage 1)
   int first_stage = 0;
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
@@ -223,8 +224,9 @@ struct Selection {
 /// stand-in; the noise lies along the normals), and with s = e.noise_level x e.mean_edge_length,
 /// SURE = |y - f(y)|^2 - #V s^2 + 2 s^2 b . (f(y + eps b) - f(y)) / eps, eps = 0.3 s.
 /// Below options.method_min_noise (no method level), with AsoAndRhm and options.smooth_method
-/// BnfGlobal, a smooth-regime winner (rule-smooth or smooth) is replaced by a bnf-global
-/// candidate at a fixed setting, appended and chosen without a score.
+/// BnfGlobal, a bnf-global candidate (lambda from e.noise_level) is scored with ASO's five in
+/// stage 1 (one more run and its re-noised runs per patch) and chosen where it scores best or
+/// where ASO's winner is rule-smooth or smooth.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
