@@ -11,12 +11,12 @@ import csv, math, os, re, sys
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.environ.get("MESHDENOISE_BUILD_DIR", os.path.join(root, "build")), "python"))
-import numpy as np  # noqa: E402
 import meshdenoise as md  # noqa: E402
 
 data = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "..", "shared", "data")
 out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "results", "auto", "smooth-regime")
-MESHES = ["bear.off", "diplodocus.off", "mannequin-devil.off", "ChineseDragon-10kv.off", "camel.off", "lion-head.off"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study_inputs import SMOOTH_REGIME_MESHES as MESHES, smooth_regime_inputs  # noqa: E402
 LEVELS = [0, 0.03, 0.05, 0.1, 0.2]
 GRID = [0.05, 0.1, 0.2, 0.35, 0.5, 0.7]
 C, LO, HI = 0.006, 0.05, 0.7  # the rule under study (as in src/select_options.cpp at the time)
@@ -30,19 +30,15 @@ def used_level(auto):
 
 os.makedirs(out, exist_ok=True)
 rows = []
-for name in MESHES:
-    m = md.read(os.path.join(data, "clean", name))
-    V0, F = np.asarray(m.V, float), np.asarray(m.F, np.int32)
-    for level in LEVELS:
-        N = md.add_noise(V0, F, level=level, seed=1) if level > 0 else V0
-        msae = lambda V: md.evaluate(V, F, V0, F)["msae"]  # noqa: E731
-        a = md.denoise(N, F)
-        lv = used_level(a.auto)
-        rule = min(HI, max(LO, C / lv))
-        gbf = lambda lam: msae(md.denoise(N, F, method="bnf-global", preset=None, sigma_s=1.0, **{"lambda": lam}).V)  # noqa: E731
-        grid = {lam: gbf(lam) for lam in GRID}
-        rows.append([name, level, lv, msae(N), a.method, msae(a.V), rule, gbf(rule)] + [grid[g] for g in GRID])
-        print(name, level, flush=True)
+for name, level, V0, F, N in smooth_regime_inputs(md, data, LEVELS):
+    msae = lambda V: md.evaluate(V, F, V0, F)["msae"]  # noqa: E731
+    a = md.denoise(N, F)
+    lv = used_level(a.auto)
+    rule = min(HI, max(LO, C / lv))
+    gbf = lambda lam: msae(md.denoise(N, F, method="bnf-global", preset=None, sigma_s=1.0, **{"lambda": lam}).V)  # noqa: E731
+    grid = {lam: gbf(lam) for lam in GRID}
+    rows.append([name, level, lv, msae(N), a.method, msae(a.V), rule, gbf(rule)] + [grid[g] for g in GRID])
+    print(name, level, flush=True)
 with open(os.path.join(out, "lambda.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["mesh", "level", "auto_level", "input", "auto_method", "auto", "rule_lambda", "rule"] + [f"lambda_{g:g}" for g in GRID])

@@ -11,28 +11,24 @@ import csv, itertools, math, os, sys
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.environ.get("MESHDENOISE_BUILD_DIR", os.path.join(root, "build")), "python"))
-import numpy as np  # noqa: E402
 import meshdenoise as md  # noqa: E402
 
 data = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "..", "shared", "data")
 out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, "docs", "results", "auto", "smooth-regime")
-MESHES = ["bear.off", "diplodocus.off", "mannequin-devil.off", "ChineseDragon-10kv.off", "camel.off", "lion-head.off"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study_inputs import SMOOTH_REGIME_MESHES as MESHES, smooth_regime_inputs  # noqa: E402
 LEVELS = [0.1, 0.2, 0.3]
 LAMBDAS = [0.01, 0.02, 0.03, 0.05, 0.1]
 SIGMAS = [0.5, 0.7, 1.0, 1.4, 2.0]
 os.makedirs(out, exist_ok=True)
 rows = []
-for name in MESHES:
-    m = md.read(os.path.join(data, "clean", name))
-    V0, F = np.asarray(m.V, float), np.asarray(m.F, np.int32)
-    for level in LEVELS:
-        N = md.add_noise(V0, F, level=level, seed=1)
-        msae = lambda r: md.evaluate(r.V, F, V0, F)["msae"]  # noqa: E731
-        rows.append([name, level, "aso-smooth", "", "", msae(md.denoise(N, F, method="aso", preset="smooth"))])
-        for lam, sig in itertools.product(LAMBDAS, SIGMAS):
-            r = md.denoise(N, F, method="bnf-global", preset=None, sigma_s=sig, **{"lambda": lam})
-            rows.append([name, level, "bnf-global", lam, sig, msae(r)])
-        print(name, level, flush=True)
+for name, level, V0, F, N in smooth_regime_inputs(md, data, LEVELS):
+    msae = lambda r: md.evaluate(r.V, F, V0, F)["msae"]  # noqa: E731
+    rows.append([name, level, "aso-smooth", "", "", msae(md.denoise(N, F, method="aso", preset="smooth"))])
+    for lam, sig in itertools.product(LAMBDAS, SIGMAS):
+        r = md.denoise(N, F, method="bnf-global", preset=None, sigma_s=sig, **{"lambda": lam})
+        rows.append([name, level, "bnf-global", lam, sig, msae(r)])
+    print(name, level, flush=True)
 with open(os.path.join(out, "grid.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["mesh", "level", "method", "lambda", "sigma_s", "msae"])

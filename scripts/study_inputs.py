@@ -3,6 +3,11 @@ command line (--build, --data, --out) with the library imported from the build, 
 inputs, a shared pair or `add_noise` (normal direction, seed 1) of a shared clean mesh."""
 import argparse, glob, os, sys
 
+# The six organic shared clean meshes outside auto's held-out set that the smooth-regime studies
+# (smooth-regime-study.py, smooth-regime-lambda-study.py) measure on.
+SMOOTH_REGIME_MESHES = ["bear.off", "diplodocus.off", "mannequin-devil.off", "ChineseDragon-10kv.off",
+                        "camel.off", "lion-head.off"]
+
 
 def parse(out, extra=lambda ap: None):
     """The parsed arguments and the meshdenoise module of args.build; extra(ap) adds arguments."""
@@ -31,3 +36,14 @@ def generated(md, data, mesh, level):
     """(noisy, clean): add_noise of the shared clean MESH at LEVEL, normal direction, seed 1."""
     clean = _one(md, os.path.join(data, 'clean', mesh))
     return md.Mesh(md.add_noise(clean.V, clean.F, level=float(level), seed=1), clean.F), clean
+
+
+def smooth_regime_inputs(md, data, levels):
+    """(mesh, level, V0, F, noisy V) per SMOOTH_REGIME_MESHES x levels: `add_noise` along the
+    normals, seed 1 (level 0: the clean mesh itself); V0, F as float and int32 arrays."""
+    import numpy as np
+    for name in SMOOTH_REGIME_MESHES:
+        m = md.read(os.path.join(data, "clean", name))
+        V0, F = np.asarray(m.V, float), np.asarray(m.F, np.int32)
+        for level in levels:
+            yield name, level, V0, F, (md.add_noise(V0, F, level=level, seed=1) if level > 0 else V0)
