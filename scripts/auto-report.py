@@ -87,8 +87,8 @@ def main():
       "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3, the first of them by the "
       "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
       "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
-      "then are RHM's or the quadratic norm's; below that level a smooth-regime winner gives way "
-      "to bnf-global, the global bilateral filter at its smooth-regime setting). Targets: auto <= 1.05 x "
+      "then are RHM's or the quadratic norm's; below that level bnf-global, the global bilateral filter, "
+      "is scored beside ASO's five and runs where it scores best or a smooth-regime winner gives way). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "
