@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """The study behind kSmoothBnfGlobal's lambda below noise 0.12 (src/select_options.cpp;
-docs/methods/auto.md, "The smooth regime at low noise"): bnf-global at sigma-s 1 on a lambda grid,
-at the old fixed lambda 0.05 and at the rule lambda = 0.006 / level (within [0.05, 0.7]), on the six
-organic shared clean meshes of smooth-regime-study.py at normal-direction noise 0 / 0.03 / 0.05 /
-0.1 / 0.2, seed 1. The level is the one auto uses (its reason line: the RMS level for inputs read
-as impulsive). Writes OUT/lambda.csv (MSAE in rad^2) and OUT/lambda.md.
+docs/methods/auto.md, "The smooth regime at low noise"): bnf-global at sigma-s 1 (ASO's vertex
+stage, as auto runs it) on a lambda grid, at the old fixed lambda 0.05 and at the rule
+lambda = 0.006 / level (within [0.05, 0.7]), on the six organic shared clean meshes of
+smooth-regime-study.py at normal-direction noise 0 / 0.03 / 0.05 / 0.1 / 0.2, seed 1. The level
+is the one auto uses (its reason line: the RMS level for inputs read as impulsive). Writes
+OUT/lambda.csv (MSAE in rad^2) and OUT/lambda.md.
 Usage: OMP_NUM_THREADS=1 python3 scripts/smooth-regime-lambda-study.py [DATA] [OUT]
-(about 3 minutes; needs the built module in build/python or MESHDENOISE_BUILD_DIR)."""
+(about 4 minutes; needs the built module in build/python or MESHDENOISE_BUILD_DIR)."""
 import csv, math, os, re, sys
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -35,7 +36,8 @@ for name, level, V0, F, N in smooth_regime_inputs(md, data, LEVELS):
     a = md.denoise(N, F)
     lv = used_level(a.auto)
     rule = min(HI, max(LO, C / lv))
-    gbf = lambda lam: msae(md.denoise(N, F, method="bnf-global", preset=None, sigma_s=1.0, **{"lambda": lam}).V)  # noqa: E731
+    gbf = lambda lam: msae(md.denoise(N, F, method="bnf-global", preset=None, sigma_s=1.0, vertex_update="zhang",  # noqa: E731
+                                      vertex_iterations=30, **{"lambda": lam}).V)
     grid = {lam: gbf(lam) for lam in GRID}
     rows.append([name, level, lv, msae(N), a.method, msae(a.V), rule, gbf(rule)] + [grid[g] for g in GRID])
     print(name, level, flush=True)
@@ -48,7 +50,7 @@ lines = ["# bnf-global's lambda at low noise in the smooth regime", "",
          "Made by `OMP_NUM_THREADS=1 python3 scripts/smooth-regime-lambda-study.py` (lambda.csv: MSAE in rad^2). "
          "Meshes as in README.md (six organic shared clean meshes outside auto's held-out set); "
          "`md.add_noise(V, F, level, seed=1)` along the normals (level 0: the clean mesh itself); "
-         "bnf-global at sigma-s 1 and its default vertex stage. 'auto level' is the noise level auto "
+         "bnf-global at sigma-s 1 with ASO's vertex stage (Zhang et al. 2018, 30 iterations), as auto runs it. 'auto level' is the noise level auto "
          f"works with; 'rule' runs lambda = {C:g} / auto level within [{LO:g}, {HI:g}]; 'auto' is "
          "`md.denoise(N, F)` at the commit that ran the study. MSAE x 1e-3 rad^2.", "",
          "| mesh | level | auto level | input | auto (method) | lambda 0.05 | rule lambda | rule | best of the grid (lambda) |",

@@ -94,7 +94,9 @@ constexpr size_t kSmooth = 4;         // preset smooth among them
 // 0.60-0.75 x ASO smooth's at noise 0.1-0.3. Below, the fidelity rises as lambda = c / level:
 // fixed at 0.05 it smoothed nearly clean inputs to 1.1-5x their own MSAE, and on the same six
 // meshes at noise 0-0.1 the best lambda grew as the level fell (docs/methods/auto.md, "The smooth
-// regime at low noise"). Its vertex stage is bnf-global's default.
+// regime at low noise"). Its vertex stage is ASO's (Zhang et al. 2018, 30 iterations), not
+// bnf-global's default (Sun et al. 2007, 10): under random-direction noise Sun's left hundreds of
+// flipped faces (bunny at 0.3: 89e-3 against 25e-3).
 struct SmoothBnfGlobal {
   double lambda_times_level;   // c: lambda = c / estimated level, within [lambda_lo, lambda_hi]
   double lambda_lo, lambda_hi;
@@ -244,6 +246,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     BnfGlobalOptions g;
     g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
     g.sigma_s = kSmoothBnfGlobal.sigma_s;
+    g.vertex = VertexUpdateOptions{};  // ASO's vertex stage
     bnf = s.candidates.size();
     add("bnf-global", g);
   }
