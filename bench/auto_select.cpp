@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       if (const auto* r = std::get_if<RhmOptions>(&c.options)) p1 = r->sigma_s, p2 = r->radius;
       if (const auto* b = std::get_if<BnfGlobalOptions>(&c.options)) p1 = b->lambda, p2 = b->sigma_s;
       std::string by;  // "label=msae;..." over the stand-ins
-      for (size_t k = 0; k < c.renoise.size(); ++k)  // stage 1: ASO's candidates only
+      for (size_t k = 0; k < c.renoise.size(); ++k)  // stage 1: ASO's five and bnf-global
         by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
               std::to_string(c.renoise[k]);
       std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f,%.6g,%d\n",

@@ -4,7 +4,9 @@ docs/methods/auto.md, "The smooth regime at low noise"): bnf-global at sigma-s 1
 stage, as auto runs it) on a lambda grid, at the old fixed lambda 0.05 and at the rule
 lambda = 0.006 / level (within [0.05, 0.7]), on the six organic shared clean meshes of
 smooth-regime-study.py at normal-direction noise 0 / 0.03 / 0.05 / 0.1 / 0.2, seed 1. The level
-is the one auto uses (its reason line: the RMS level for inputs read as impulsive). Writes
+is the one auto uses (its reason line: the RMS level for inputs read as impulsive, printed to 3
+digits, so the rule's lambda here can differ from auto's in the 4th: camel clean 8.19e-3 here
+against auto's 8.20e-3). Writes
 OUT/lambda.csv (MSAE in rad^2) and OUT/lambda.md.
 Usage: OMP_NUM_THREADS=1 python3 scripts/smooth-regime-lambda-study.py [DATA] [OUT]
 (about 4 minutes; needs the built module in build/python or MESHDENOISE_BUILD_DIR)."""
@@ -35,7 +37,7 @@ for name, level, V0, F, N in smooth_regime_inputs(md, data, LEVELS):
     msae = lambda V: md.evaluate(V, F, V0, F)["msae"]  # noqa: E731
     a = md.denoise(N, F)
     lv = used_level(a.auto)
-    rule = min(HI, max(LO, C / lv))
+    rule = min(HI, max(LO, C / max(lv, 1e-12)))
     gbf = lambda lam: msae(md.denoise(N, F, method="bnf-global", preset=None, sigma_s=1.0, vertex_update="zhang",  # noqa: E731
                                       vertex_iterations=30, **{"lambda": lam}).V)
     grid = {lam: gbf(lam) for lam in GRID}

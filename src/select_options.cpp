@@ -246,7 +246,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     BnfGlobalOptions g;
     g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
     g.sigma_s = kSmoothBnfGlobal.sigma_s;
-    g.vertex = VertexUpdateOptions{};  // ASO's vertex stage
+    g.vertex = smooth.vertex;  // ASO's vertex stage
     bnf = s.candidates.size();
     add("bnf-global", g);
   }

@@ -313,8 +313,8 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
 
 TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter) {
   // The bumpy sphere at noise 0.15: the ASO stage picks the smooth regime (test above), and below
-  // the method level's floor auto then runs bnf-global at its fixed setting instead, which does
-  // better than ASO's winner there.
+  // the method level's floor auto then runs bnf-global instead, though it scores worse on the
+  // patches, and it does better than ASO's winner there.
   const TriMesh clean = bumpy_sphere(4);
   const TriMesh in = noisy(clean, 0.15, 5);
   const AutoChoice a = choose_options(in.V, in.F, "aso");
@@ -326,8 +326,12 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_EQ(chosen(s).label, "bnf-global");
   const std::string& won = s.candidates.at(static_cast<size_t>(s.aso_chosen)).label;
   EXPECT_TRUE(won == "rule-smooth" || won == "smooth") << a.reason;
+  // Chosen for the regime, not for its score, and the reason says so.
+  EXPECT_GE(chosen(s).score, s.candidates.at(static_cast<size_t>(s.aso_chosen)).score);
   ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
-  EXPECT_NE(a.reason.find("(method bnf-global instead of aso)"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("-> " + won + "; method level not tried (noise level below 0.25): the "
+                          "smooth regime runs bnf-global: lambda 0.05, sigma-s 1 (method "
+                          "bnf-global instead of aso)"), std::string::npos) << a.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
   EXPECT_LT(got, aso_won);
@@ -384,16 +388,17 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
     ASSERT_NE(g, nullptr) << level;
     if (level == 0.15) EXPECT_EQ(g->lambda, 0.05);
     EXPECT_GT(g->lambda, previous_lambda);
-    EXPECT_LT(g->lambda, 1.0);
     previous_lambda = g->lambda;
   }
+  int compared = 0;
   for (const double level : {0.05, 0.02}) {  // the gain on an input at that level
     const TriMesh low = noisy(clean, level, 5);
     MeshEstimate el = estimate(low.V, low.F);
     el.noise_level = level;
     const Selection s = select_aso_options(low.V, low.F, el, rule, SelectOptions{});
     const BnfGlobalOptions* g = std::get_if<BnfGlobalOptions>(&chosen(s).options);
-    if (!g) continue;  // its ASO stage left the smooth regime: no switch to compare
+    if (!g) continue;  // ASO won there: nothing to compare
+    ++compared;
     BnfGlobalOptions fixed = *g;
     fixed.lambda = 0.05;
     const double got = normal_error(denoise(low, *g).V, clean.V, clean.F).msae;
@@ -401,6 +406,7 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
     // Better than the input at 0.05; at 0.02 still above it (the bumps' own detail goes too).
     if (level == 0.05) EXPECT_LT(got, normal_error(low.V, clean.V, clean.F).msae);
   }
+  EXPECT_EQ(compared, 2);
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {

@@ -1,8 +1,8 @@
 // The auto preset: a method's parameters chosen from the mesh itself (estimate(): noise level
 // and feature score) by rules fitted on a training corpus of seeded noise on clean meshes; for
 // ASO the rule's choice is then checked against the presets by trying them on patches, and the
-// winner against RHM, or below the method level's noise floor a smooth-regime winner replaced
-// by the global bilateral filter (select_aso_options: `options` may then be RhmOptions or
+// winner against RHM, or below the method level's noise floor the global bilateral filter
+// scored beside them (select_aso_options: `options` may then be RhmOptions or
 // BnfGlobalOptions).
 // docs/methods/auto.md gives the rules, the corpus and how well they do on meshes they never saw.
 #pragma once
@@ -30,8 +30,8 @@ struct AutoChoice {
 /// level (select.methods aso-and-rhm, the default; noise level >= select.method_min_noise)
 /// switched, or bnf-global's below that level where it scored best or the smooth regime won
 /// (select.smooth_method), which `reason` then says. Deterministic; the cost is that of
-/// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: 10 ASO runs on
-/// each of select.patches patches). Methods without a fitted rule keep their defaults, and
+/// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: per patch of
+/// select.patch_faces faces, on select.patches patches; select_aso_options lists the runs). Methods without a fitted rule keep their defaults, and
 /// `reason` says so; so does a mesh estimate() cannot measure (too small to fit:
 /// `estimate.samples` is 0), which is not tried either.
 /// Throws InvalidParameterError for an unknown method or bad select options, InvalidMeshError

@@ -34,7 +34,7 @@ struct EnumNames<SelectStandIn> {
 enum class SelectMethods {
   Aso,        ///< ASO's five parameter sets: auto stays with ASO
   /// those, then ASO's winner against RHM at three settings (method-level choice), or below
-  /// its noise floor the smooth regime's switch to bnf-global (select-smooth-method)
+  /// its noise floor bnf-global scored beside them (select-smooth-method)
   AsoAndRhm,
 };
 
@@ -98,8 +98,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
       parameter(&O::methods, {.name = "select-methods",
                               .doc = "candidates tried: aso (ASO's five parameter sets) or "
                                      "aso-and-rhm (then ASO's winner against RHM at three "
-                                     "settings, or below select-method-min-noise the smooth "
-                                     "regime's switch: auto may switch method)"}),
+                                     "settings, or below select-method-min-noise bnf-global "
+                                     "scored beside ASO's five: auto may switch method)"}),
       parameter(&O::criterion,
                 {.name = "select-criterion",
                  .doc = "score of the method level: renoise (re-noised MSAE against ASO's "
@@ -109,7 +109,7 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
                  .doc = "estimated noise level below which the method level is not tried (ASO "
-                        "kept): at 0.2 on held-out CAD meshes it picked RHM at sigma-s 1 for "
+                        "or bnf-global, select-smooth-method): at 0.2 on held-out CAD meshes it picked RHM at sigma-s 1 for "
                         "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
                  .unit = "mean edge lengths",
                  .range = closed(0, 10)}),
@@ -163,7 +163,7 @@ struct SelectCandidate {
   /// x exp(w x correlation); the smallest wins.
   double score = 0;
   double renoise_msae = 0;  ///< MSAE (rad^2) against the first stand-in (the rule's result), mean over patches
-  std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins); ASO's only
+  std::vector<double> renoise;  ///< the same against each stand-in (Selection::stand_ins); ASO's five and bnf-global
   double correlation = 0;   ///< neighbour correlation of the removed displacement, mean
   /// Stage 2 (SelectMethods::AsoAndRhm), for ASO's winner (re-noise criterion only) and RHM's
   /// candidates (0 and empty for the rest): the re-noise MSAEs against each of the five ASO
@@ -229,12 +229,14 @@ struct Selection {
 /// where ASO's winner is rule-smooth or smooth.
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
-/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1);
+/// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1),
+/// or below the floor 1 bnf-global run and its re-noised runs (1 x stand-ins);
 /// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 2 quadratic and 3 RHM
 /// runs, the re-noise runs of RHM's settings (ASO's winner is not re-noised there), and one
 /// perturbed run of each of the 4 SURE contenders.
-/// Nothing is tried (patches 0 in the result) for options.patches 0, an estimate with samples 0
-/// or noise_level 0, or a mesh whose patches stop short (components under patch_faces / 2 faces).
+/// Nothing is tried (patches 0 in the result; the candidates listed, unscored) for
+/// options.patches 0, an estimate with samples 0 or noise_level 0, or a mesh whose patches stop
+/// short (components under patch_faces / 2 faces).
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                              const AsoOptions& rule, const SelectOptions& options = {});
