@@ -147,13 +147,12 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                 s.patches, s.faces, std::string(enum_name(select.stand_in)).c_str(),
                 select.correlation_weight);
   c.reason += buf;
-  const size_t n_aso = static_cast<size_t>(s.first_stage);
+  // Stage 1's candidates come first (ASO's five, and bnf-global below the method level's
+  // floor); any after them are stage 2's, which runs only with ASO's five in stage 1.
+  const size_t n_stage1 = static_cast<size_t>(s.first_stage);
+  const bool method_level = s.candidates.size() > n_stage1;
+  const size_t n_aso = n_stage1;  // under method_level (where it is used below)
   const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
-  // Below the method level's floor a bnf-global candidate follows ASO's five in stage 1; above,
-  // the candidates past ASO's five are stage 2's.
-  const bool method_level = s.candidates.size() > n_aso &&
-                            !std::holds_alternative<BnfGlobalOptions>(s.candidates[n_aso].options);
-  const size_t n_stage1 = method_level ? n_aso : s.candidates.size();
   for (size_t i = 0; i < n_stage1; ++i) {
     const SelectCandidate& t = s.candidates[i];
     std::snprintf(buf, sizeof buf, " %s (%s) %.3g%s", t.label.c_str(), describe(t.options).c_str(),
@@ -161,14 +160,15 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     c.reason += buf;
   }
   const bool bnf_won = !method_level && &won != &aso_won;
-  c.reason += " -> " + (bnf_won && won.score < aso_won.score ? won.label : aso_won.label);
+  const bool by_score = bnf_won && won.score < aso_won.score;  // else the smooth regime's switch
+  c.reason += " -> " + (by_score ? won.label : aso_won.label);
   if (select.methods == SelectMethods::AsoAndRhm && !method_level) {
     std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
     if (!bnf_won) c.reason += "aso kept";
     else
-      c.reason += std::string(won.score < aso_won.score ? "" : "the smooth regime runs ") +
+      c.reason += std::string(by_score ? "" : "the smooth regime runs ") +
                   describe(won.options) + " (method " + std::string(method_name(won.options)) +
                   " instead of aso)";
   }

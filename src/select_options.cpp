@@ -197,7 +197,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     add(label, options);
   s.first_stage = static_cast<int>(kAsoCandidates);
   const bool sure = o.criterion == SelectCriterion::Sure;
-  // Stage 2 from the noise floor on; below it, the smooth regime's switch (after stage 1).
+  // Stage 2 from the noise floor on; below it, bnf-global in stage 1.
   const bool method_level = o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
                             e.noise_level >= o.method_min_noise;
   if (method_level) {
@@ -249,6 +249,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     g.vertex = smooth.vertex;  // ASO's vertex stage
     bnf = s.candidates.size();
     add("bnf-global", g);
+    s.first_stage = static_cast<int>(s.candidates.size());
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
@@ -306,16 +307,14 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   s.patches = static_cast<int>(patches.size());
   // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
   // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
-  std::vector<size_t> stage1;
-  for (size_t i = 0; i < kAsoCandidates; ++i) stage1.push_back(i);
-  if (bnf) stage1.push_back(bnf);
+  const size_t n1 = static_cast<size_t>(s.first_stage);  // stage 1's candidates come first
   std::vector<std::vector<double>> r1;
   std::vector<double> c1;
   std::vector<std::pair<size_t, size_t>> pairs1;
-  for (size_t i : stage1)
+  for (size_t i = 0; i < n1; ++i)
     for (int k : s.stand_ins) pairs1.emplace_back(i, static_cast<size_t>(k));
   compute(pairs1);
-  for (size_t i : stage1) {
+  for (size_t i = 0; i < n1; ++i) {
     SelectCandidate& c = s.candidates[i];
     for (int k : s.stand_ins) c.renoise.push_back(renoise(i, static_cast<size_t>(k)));
     c.renoise_msae = c.renoise.front();
@@ -323,7 +322,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     c1.push_back(c.correlation);
   }
   const std::vector<double> score1 = ratio_scores(r1, c1, o.correlation_weight);
-  for (size_t q = 0; q < stage1.size(); ++q) s.candidates[stage1[q]].score = score1[q];
+  for (size_t i = 0; i < n1; ++i) s.candidates[i].score = score1[i];
   for (size_t i = 0; i < kAsoCandidates; ++i)  // the first smallest
     if (score1[i] < score1[static_cast<size_t>(s.aso_chosen)]) s.aso_chosen = static_cast<int>(i);
   s.chosen = s.aso_chosen;

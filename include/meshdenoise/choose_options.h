@@ -31,9 +31,10 @@ struct AutoChoice {
 /// switched, or bnf-global's below that level where it scored best or the smooth regime won
 /// (select.smooth_method), which `reason` then says. Deterministic; the cost is that of
 /// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: per patch of
-/// select.patch_faces faces, on select.patches patches; select_aso_options lists the runs). Methods without a fitted rule keep their defaults, and
-/// `reason` says so; so does a mesh estimate() cannot measure (too small to fit:
-/// `estimate.samples` is 0), which is not tried either.
+/// select.patch_faces faces, on select.patches patches; select_aso_options lists the runs).
+/// Methods without a fitted rule keep their defaults, and `reason` says so; so does a mesh
+/// estimate() cannot measure (too small to fit: `estimate.samples` is 0), which is not tried
+/// either.
 /// Throws InvalidParameterError for an unknown method or bad select options, InvalidMeshError
 /// for an invalid mesh.
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F,

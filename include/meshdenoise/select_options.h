@@ -109,8 +109,9 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
                  .doc = "estimated noise level below which the method level is not tried (ASO "
-                        "or bnf-global, select-smooth-method): at 0.2 on held-out CAD meshes it picked RHM at sigma-s 1 for "
-                        "1.1-1.5x ASO's MSAE, above 0.3 it gained up to 3x",
+                        "or bnf-global, select-smooth-method): at 0.2 on held-out CAD meshes it "
+                        "picked RHM at sigma-s 1 for 1.1-1.5x ASO's MSAE, above 0.3 it gained up "
+                        "to 3x",
                  .unit = "mean edge lengths",
                  .range = closed(0, 10)}),
       parameter(&O::smooth_method,
@@ -190,8 +191,8 @@ struct Selection {
   int chosen = 0;      ///< index into candidates (0, the rule, when nothing was tried)
   /// The winner of stage 1 among ASO's five (chosen unless stage 2 or bnf-global took another)
   int aso_chosen = 0;
-  /// Candidates [0, first_stage) are ASO's five, the rest stage 2's, or bnf-global alone below
-  /// the method level's noise floor (scored in stage 1)
+  /// Candidates [0, first_stage) are stage 1's (ASO's five, then bnf-global below the method
+  /// level's noise floor), the rest stage 2's
   int first_stage = 0;
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
