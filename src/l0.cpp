@@ -36,7 +36,7 @@ struct Quad {
 
 using Coef = std::array<double, 4>;
 using Row3 = Eigen::RowVector3d;
-using SpMat = Eigen::SparseMatrix<double>;  // column-major
+using SpMat = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
 // Rows of D: manifold-interior edges whose four vertices are distinct. Boundary and non-manifold
 // edges (valence != 2) and faces with repeated vertices get no row.
@@ -207,7 +207,8 @@ class SystemMatrix {
   }
 
   const std::vector<Quad>& quads_;
-  SpMat A_;  // symmetric, both triangles, column-major: slot (row, col) lies in column col
+  SpMat A_;  // symmetric, both triangles: slot (row, col) lies in outer index col (row-major
+             // for the incomplete Cholesky; the arrays of the column-major matrix)
   std::vector<int> diag_;
   std::vector<std::array<int, 16>> slots_;
   std::vector<int> first_column_;           // column ranges, one per part
@@ -290,7 +291,8 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
     return quads[static_cast<size_t>(key >> 2)].v[static_cast<size_t>(key & 3)];
   });
   detail::SpdSolver solver(
-      {options.solver, options.cg_tolerance, options.cg_max_iterations, "l0_denoise position system"});
+      {options.solver, options.cg_tolerance, options.cg_max_iterations, "l0_denoise position system",
+       options.cg_preconditioner});
 
   const long m = static_cast<long>(quads.size());
   Vertices P = P0;

@@ -8,6 +8,7 @@
 // the scale) on a scaled mesh. L0 acts on positions: there is no separate vertex update.
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -34,14 +35,16 @@ struct L0Options {
   /// D is a function of the geometry; the paper linearises it at the previous iterate, which is
   /// what the default (false) does every round.
   bool fixed_operator = false;
-  /// ConjugateGradient: Jacobi-preconditioned CG warm-started from the previous round, agreeing
-  /// with Cholesky to about 1e-5 l̄ at the default tolerance (bunny-0.2; 4e-8 l̄ at 1e-10, which
-  /// costs 1.5x the CG iterations; docs/results/performance.md); a round it cannot finish within
-  /// cg_max_iterations is solved by Cholesky instead. Cholesky: about three times slower on 35K
-  /// vertices.
+  /// ConjugateGradient: CG warm-started from the previous round, to relative residual
+  /// cg_tolerance; a round it cannot finish within cg_max_iterations is solved by Cholesky
+  /// instead. Cholesky: about ten times slower on 35K vertices. Agreement and cost:
+  /// docs/methods/l0.md, "Solver and cost".
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 1e-8;
   int cg_max_iterations = 5000;
+  /// Incomplete Cholesky: 4x fewer CG iterations than Jacobi on bunny-0.2 (12337 -> 3107
+  /// column-iterations over the 40 rounds, the solves 1.87 -> 1.50 s on two threads).
+  CgPreconditioner cg_preconditioner = CgPreconditioner::IncompleteCholesky;
   /// Diagnostics, not a method parameter: fill L0Report::rounds (costs energy evaluations).
   bool record_rounds = false;
 
@@ -54,6 +57,10 @@ struct L0Options {
 inline const std::vector<Parameter<L0Options>>& L0Options::parameters() {
   using O = L0Options;
   static const std::vector<Parameter<O>> table = [] {
+    static const std::string preconditioner_doc =
+        "preconditioner of the position system's CG: ichol (incomplete Cholesky, refreshed every "
+        "round), jacobi (the diagonal, as earlier versions), or auto: ichol from " +
+        format_number(kIncompleteCholeskyRows) + " vertices on, jacobi below";
     std::vector<Parameter<O>> t{
       parameter(&O::lambda, {.name = "lambda", .symbol = "λ",
                              .doc = "weight of |D(p)|_0; larger removes more",
@@ -82,8 +89,11 @@ inline const std::vector<Parameter<L0Options>>& L0Options::parameters() {
                 {.name = "cg-max-iterations",
                  .doc = "CG iterations per coordinate and round before falling back to Cholesky",
                  .range = closed(1, 1e6), .applies_when = "solver cg"}),
+      parameter(&O::cg_preconditioner,
+                {.name = "cg-preconditioner", .doc = preconditioner_doc,
+                 .applies_when = "solver cg"}),
     };
-    for (auto* p : {&t[t.size() - 2], &t.back()})
+    for (auto* p : {&t[t.size() - 3], &t[t.size() - 2], &t.back()})
       p->applies = [](const O& o) { return o.solver == LinearSolver::ConjugateGradient; };
     return t;
   }();

@@ -362,6 +362,7 @@ def denoise(
     solver: Optional[Literal['cg', 'cholesky']] = None,
     cg_tolerance: Optional[float] = None,
     cg_max_iterations: Optional[int] = None,
+    cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -404,6 +405,8 @@ def denoise(
           relative residual |b - Ap| / |b| of every coordinate's CG solve; only with solver='cg'.
       cg_max_iterations : int, default 5000, range [1, 1e6]
           CG iterations per coordinate and round before falling back to Cholesky; only with solver='cg'.
+      cg_preconditioner : str, default 'ichol', one of 'auto', 'ichol', 'jacobi'
+          preconditioner of the position system's CG: ichol (incomplete Cholesky, refreshed every round), jacobi (the diagonal, as earlier versions), or auto: ichol from 150000 vertices on, jacobi below; only with solver='cg'.
     """
     ...
 @overload
