@@ -10,6 +10,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "meshdenoise/errors.h"
@@ -185,6 +186,28 @@ TEST(CholmodFactor, SolvesRefactorsAndRejectsMatricesNotPositiveDefinite) {
   }
   f.factorize(A);  // and back
   EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
+}
+
+// The factorisation runs with OpenMP's nesting limit at 0 (CHOLMOD's own parallel regions on one
+// thread) and restores the caller's limit, also when factorisations overlap on several threads.
+TEST(CholmodFactor, FactorisationRestoresTheOpenMpNestingLimit) {
+  const int before = omp_get_max_active_levels();
+  omp_set_max_active_levels(3);
+  Eigen::SparseMatrix<double> A = grid_matrix(40);
+  CholmodFactor once("test system");
+  once.factorize(A);
+  EXPECT_EQ(omp_get_max_active_levels(), 3);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&A] {
+      CholmodFactor f("test system");
+      for (int k = 0; k < 10; ++k) f.factorize(A);
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(omp_get_max_active_levels(), 3);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(A.rows(), 1);
+  EXPECT_LT((A * once.solve(B) - B).norm(), 1e-10 * B.norm());
+  omp_set_max_active_levels(before);
 }
 
 // From kParallelSolveRows rows on more than one thread, solves run on subtrees of the
