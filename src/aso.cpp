@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "huge_pages.h"
 #include "normal_system.h"
 #include "proximal_map.h"
 #include "spd_solver.h"
@@ -189,7 +190,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   // Work arrays live across iterations (no per-iteration allocation). Y = L (r P + lambda) is
   // all the next N-step needs of P, so P itself is never stored.
   const Eigen::Index rows = system.rows();
-  Block3 X = Nin, rhs(nf, 3), lambda = Block3::Zero(rows, 3), Y = Block3::Zero(rows, 3);
+  Block3 X = Nin, rhs(nf, 3), lambda(rows, 3), Y(rows, 3);
+  for (Block3* b : {&lambda, &Y}) {
+    detail::advise_huge_pages(b->data(), static_cast<size_t>(b->size()) * sizeof(double));
+    b->setZero();
+  }
   Block3 N = Nin;
   profile.add_seconds("operator", clock.lap());
   std::vector<double> changes;  // per iteration, for the stall rule

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "huge_pages.h"
+
 namespace meshdenoise::detail {
 
 int IncompleteCholesky::parts_for(Eigen::Index n) {
@@ -56,9 +58,9 @@ void IncompleteCholesky::analyse(const Matrix& A) {
       throw std::logic_error("IncompleteCholesky: the pattern needs every diagonal entry");
     outer_[static_cast<size_t>(k) + 1] = outer_[static_cast<size_t>(k)] + count;
   }
-  col_.resize(static_cast<size_t>(outer_.back()));
-  from_.resize(col_.size());
-  value_.assign(col_.size(), 0.0f);
+  resize_with_huge_pages(col_, static_cast<size_t>(outer_.back()));
+  resize_with_huge_pages(from_, col_.size());
+  resize_with_huge_pages(value_, col_.size());
   inv_diag_.assign(static_cast<size_t>(n_), 1.0);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < n_; ++k) {
@@ -80,24 +82,44 @@ void IncompleteCholesky::analyse(const Matrix& A) {
       }
   }
   // The pairs (entry of row k, entry of row j) of every entry (k, j): columns that both rows have.
-  // mark holds, per row of A, its entry in the current row k (-1 when none).
-  std::vector<int> mark(static_cast<size_t>(n_), -1);
-  pair_start_.assign(col_.size() + 1, 0);
-  pairs_.clear();
-  for (int k = 0; k < n_; ++k) {
+  // Counted, then written, row by row in parallel; mark holds, per row of A, its entry in the
+  // current row k (-1 when none), one array per thread. Each entry's pairs keep one order.
+  auto for_pairs = [&](int k, std::vector<int>& mark, auto&& emit) {
     const int eb = outer_[static_cast<size_t>(k)], ee = outer_[static_cast<size_t>(k) + 1];
     for (int e = eb; e < ee; ++e) mark[static_cast<size_t>(col_[static_cast<size_t>(e)])] = e;
     for (int e = eb; e < ee; ++e) {
       const int kj = pos_[static_cast<size_t>(col_[static_cast<size_t>(e)])];
       for (int f = outer_[static_cast<size_t>(kj)]; f < outer_[static_cast<size_t>(kj) + 1]; ++f) {
         const int m = mark[static_cast<size_t>(col_[static_cast<size_t>(f)])];
-        if (m < 0) continue;
-        pairs_.push_back(m);
-        pairs_.push_back(f);
+        if (m >= 0) emit(e, m, f);
       }
-      pair_start_[static_cast<size_t>(e) + 1] = static_cast<int>(pairs_.size() / 2);
     }
     for (int e = eb; e < ee; ++e) mark[static_cast<size_t>(col_[static_cast<size_t>(e)])] = -1;
+  };
+  pair_start_.assign(col_.size() + 1, 0);
+#pragma omp parallel
+  {
+    std::vector<int> mark(static_cast<size_t>(n_), -1);
+#pragma omp for schedule(static)
+    for (int k = 0; k < n_; ++k)
+      for_pairs(k, mark, [&](int e, int, int) { ++pair_start_[static_cast<size_t>(e) + 1]; });
+  }
+  for (size_t e = 0; e < col_.size(); ++e) pair_start_[e + 1] += pair_start_[e];
+  resize_with_huge_pages(pairs_, 2 * static_cast<size_t>(pair_start_.back()));
+#pragma omp parallel
+  {
+    std::vector<int> mark(static_cast<size_t>(n_), -1);
+    std::vector<int> next;  // the write position of each entry of row k
+#pragma omp for schedule(static)
+    for (int k = 0; k < n_; ++k) {
+      const int eb = outer_[static_cast<size_t>(k)], ee = outer_[static_cast<size_t>(k) + 1];
+      next.assign(pair_start_.begin() + eb, pair_start_.begin() + ee);
+      for_pairs(k, mark, [&](int e, int m, int f) {
+        const size_t t = static_cast<size_t>(next[static_cast<size_t>(e - eb)]++);
+        pairs_[2 * t] = m;
+        pairs_[2 * t + 1] = f;
+      });
+    }
   }
   analysed_ = true;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "huge_pages.h"
+
 namespace meshdenoise::detail {
 
 namespace {
@@ -149,8 +151,10 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
   const Eigen::Index nnz = outer.back();
   M_.resize(nf, nf);
   M_.resizeNonZeros(nnz);
+  advise_huge_pages(M_.valuePtr(), static_cast<size_t>(nnz) * sizeof(double));
+  advise_huge_pages(M_.innerIndexPtr(), static_cast<size_t>(nnz) * sizeof(int));
   std::copy(outer.begin(), outer.end(), M_.outerIndexPtr());
-  slots_.resize(static_cast<size_t>(slot_start_.back()));
+  resize_with_huge_pages(slots_, static_cast<size_t>(slot_start_.back()));
   diag_.resize(static_cast<size_t>(nf));
   distinct_.resize(static_cast<size_t>(nf));
   int* inner = M_.innerIndexPtr();

@@ -35,6 +35,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/linear_solver.h"
 #include "cholmod_factor.h"
+#include "huge_pages.h"
 
 namespace meshdenoise::detail {
 
@@ -239,9 +240,9 @@ class SpdSolver {
     const StorageIndex* __restrict inner = A.innerIndexPtr();
     const double* __restrict val = A.valuePtr();
     const size_t size = static_cast<size_t>(n) * NC;
-    G.r.resize(size);
-    G.p.resize(size);
-    G.q.resize(size);
+    resize_with_huge_pages(G.r, size);
+    resize_with_huge_pages(G.p, size);
+    resize_with_huge_pages(G.q, size);
     double* __restrict x = G.x;
     double* __restrict r = G.r.data();
     double* __restrict p = G.p.data();

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "meshdenoise/errors.h"
+#include "huge_pages.h"
 
 namespace meshdenoise {
 namespace {
@@ -33,6 +34,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
 
   std::vector<HalfEdge> he;
   he.reserve(static_cast<size_t>(nf) * 3);
+  detail::advise_huge_pages(he.data(), he.capacity() * sizeof(he[0]));
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
@@ -82,7 +84,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
     for (int k = 0; k < 3; ++k) ++t.vertex_face_offsets[F(f, k) + 1];
   std::partial_sum(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end(),
                    t.vertex_face_offsets.begin());
-  t.vertex_faces.resize(static_cast<size_t>(nf) * 3);
+  detail::resize_with_huge_pages(t.vertex_faces, static_cast<size_t>(nf) * 3);
   std::vector<int> fill(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end() - 1);
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) t.vertex_faces[fill[F(f, k)]++] = f;

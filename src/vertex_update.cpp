@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "meshdenoise/errors.h"
+#include "huge_pages.h"
 #include "spd_solver.h"
 #include "thread_budget.h"
 #include "timer.h"
@@ -154,6 +155,7 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   const std::vector<int> corners = listed_corners(F, topo);
   RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
+  detail::advise_huge_pages(B.data(), static_cast<size_t>(B.size()) * sizeof(double));
   Eigen::MatrixXd rhs(nv, 3);
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)

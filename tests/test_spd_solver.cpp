@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "test_support.h"
 
 #include "../src/cholmod_factor.h"
+#include "../src/huge_pages.h"
 #include "../src/incomplete_cholesky.h"
 #include "../src/spd_solver.h"
 
@@ -278,4 +280,23 @@ TEST(CholmodFactor, SolveIntoRowsEqualsTheColumnMajorSolve) {
     Block3 wrong(A.rows() + 1, 3);
     EXPECT_THROW(f.solve(B, wrong), std::logic_error);
   }
+}
+
+// The huge-page hint changes nothing but speed: any range (small, unaligned, empty) is accepted,
+// and resize_with_huge_pages is resize (value-initialised, earlier contents kept when it fits).
+TEST(HugePages, HintAndResizeKeepVectorSemantics) {
+  std::vector<double> v;
+  resize_with_huge_pages(v, size_t{3} << 20);  // 24 MiB: fresh storage, hinted
+  ASSERT_EQ(v.size(), size_t{3} << 20);
+  EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; }));
+  v[5] = 7.0;
+  resize_with_huge_pages(v, 10);  // fits: a plain resize
+  EXPECT_EQ(v.size(), 10u);
+  EXPECT_EQ(v[5], 7.0);
+  std::vector<int> w(1000, 4);
+  resize_with_huge_pages(w, 2000);  // grows: fresh storage, contents not kept (documented)
+  EXPECT_EQ(w.size(), 2000u);
+  advise_huge_pages(nullptr, 0);
+  advise_huge_pages(v.data() + 1, 17);
+  advise_huge_pages(w.data(), w.size() * sizeof(int));
 }
