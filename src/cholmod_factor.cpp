@@ -92,31 +92,6 @@ class SerialOpenMp {
   }
 };
 
-// A supernodal factor stores its supernodes as dense blocks; CHOLMOD's relaxed amalgamation
-// merges columns whose patterns differ, so converted to simplicial form L holds explicit zeros
-// (the 1.1M recipe's vertex system: 30.0M entries, of which ~4M padding). Every solve streams
-// L twice, so they are dropped: a packed, monotonic factor is compacted column by column in
-// place (each column keeps its diagonal first). Subtracting 0 x z changes no finite value, so
-// solves give the same results.
-void drop_padding(cholmod_factor& L) {
-  int* p = static_cast<int*>(L.p);
-  int* i = static_cast<int*>(L.i);
-  int* nz = static_cast<int*>(L.nz);
-  double* x = static_cast<double*>(L.x);
-  int out = 0;
-  for (size_t j = 0; j < L.n; ++j) {
-    const int begin = p[j], end = begin + nz[j];
-    p[j] = out;
-    for (int k = begin; k < end; ++k)
-      if (k == begin || x[k] != 0.0) {
-        i[out] = i[k];
-        x[out++] = x[k];
-      }
-    nz[j] = out - p[j];
-  }
-  p[L.n] = out;
-}
-
 }  // namespace
 
 CholmodFactor::CholmodFactor(std::string who) : state_(std::make_unique<State>()), who_(std::move(who)) {}
@@ -155,12 +130,10 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
   // the factorisation is.
   if (state_->numeric->minor < state_->numeric->n)
     throw InvalidMeshError(who_ + ": the system could not be factorised");
-  if (state_->numeric->is_super) {
-    if (!cholmod_change_factor(CHOLMOD_REAL, /*to_ll=*/0, /*to_super=*/0, /*to_packed=*/1,
-                               /*to_monotonic=*/1, state_->numeric, &c))
-      throw std::bad_alloc();
-    drop_padding(*state_->numeric);
-  }
+  if (state_->numeric->is_super &&
+      !cholmod_change_factor(CHOLMOD_REAL, /*to_ll=*/0, /*to_super=*/0, /*to_packed=*/1,
+                             /*to_monotonic=*/1, state_->numeric, &c))
+    throw std::bad_alloc();
   // CHOLMOD's LDL^T accepts indefinite and singular matrices (D may be negative or 0); every
   // system here must be positive definite, so D is checked (each column starts at its diagonal).
   const cholmod_factor* L = state_->numeric;
