@@ -60,15 +60,23 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
 
 // The main parameters of a trial candidate, for the reason line.
 std::string describe(const MethodOptions& options) {
-  char buf[96];
+  char buf[192];
   if (const auto* a = std::get_if<AsoOptions>(&options))
     std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g%s", a->alpha, a->sigma,
                   a->norm == RegularizerNorm::L1 ? "" : (", norm " + std::string(enum_name(a->norm))).c_str());
   else if (const auto* r = std::get_if<RhmOptions>(&options))
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
-  else if (const auto* g = std::get_if<BnfGlobalOptions>(&options))
-    std::snprintf(buf, sizeof buf, "bnf-global: lambda %.3g, sigma-s %.3g", g->lambda, g->sigma_s);
-  else
+  else if (const auto* g = std::get_if<BnfGlobalOptions>(&options)) {
+    // The vertex stage too where it is not the method's own (auto's bnf-global runs ASO's), so
+    // that the line, pasted as flags, gives the same result.
+    std::string vertex;
+    const VertexUpdateOptions own = BnfGlobalOptions{}.vertex;
+    for (const auto& p : VertexUpdateOptions::parameters())
+      if (p.get(g->vertex) != p.get(own))
+        vertex += ", " + std::string(p.info.name) + " " + format_value(p.get(g->vertex));
+    std::snprintf(buf, sizeof buf, "bnf-global: lambda %.3g, sigma-s %.3g%s", g->lambda,
+                  g->sigma_s, vertex.c_str());
+  } else
     std::snprintf(buf, sizeof buf, "%s", std::string(method_name(options)).c_str());
   return buf;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "meshdenoise/choose_options.h"
@@ -330,8 +331,9 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_GE(chosen(s).score, s.candidates.at(static_cast<size_t>(s.aso_chosen)).score);
   ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
   EXPECT_NE(a.reason.find("-> " + won + "; method level not tried (noise level below 0.25): the "
-                          "smooth regime runs bnf-global: lambda 0.05, sigma-s 1 (method "
-                          "bnf-global instead of aso)"), std::string::npos) << a.reason;
+                          "smooth regime runs bnf-global: lambda 0.05, sigma-s 1, vertex-update "
+                          "zhang, vertex-iterations 30 (method bnf-global instead of aso)"),
+            std::string::npos) << a.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
   EXPECT_LT(got, aso_won);
@@ -370,6 +372,26 @@ TEST(SelectOptions, BelowTheFloorBnfGlobalWinsWhereItScoresBest) {
                           "bnf-global: lambda"), std::string::npos) << a.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   EXPECT_LT(got, msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen))));
+  // The reason names what differs from bnf-global's defaults, its vertex stage (ASO's) included:
+  // its values, set as flags, are the chosen options (lambda and sigma-s to their 3 digits).
+  const std::string key = "bnf-global: ";
+  const size_t b = a.reason.rfind(key) + key.size(), e = a.reason.find(" (method", b);
+  ASSERT_NE(e, std::string::npos) << a.reason;
+  MethodOptions flags = method_defaults("bnf-global");
+  std::stringstream list(a.reason.substr(b, e - b));
+  for (std::string item; std::getline(list, item, ',');) {
+    item.erase(0, item.find_first_not_of(' '));
+    const size_t space = item.find(' ');
+    set_parameter_text(flags, item.substr(0, space), item.substr(space + 1));
+  }
+  const auto& want = std::get<BnfGlobalOptions>(a.options);
+  const auto& have = std::get<BnfGlobalOptions>(flags);
+  EXPECT_EQ(have.vertex.scheme, VertexUpdateScheme::Zhang2018) << a.reason;
+  EXPECT_EQ(have.vertex.scheme, want.vertex.scheme);
+  EXPECT_EQ(have.vertex.iterations, want.vertex.iterations);
+  EXPECT_EQ(have.vertex.fidelity, want.vertex.fidelity);
+  EXPECT_NEAR(have.lambda, want.lambda, 5e-3 * want.lambda);
+  EXPECT_NEAR(have.sigma_s, want.sigma_s, 5e-3 * want.sigma_s);
 }
 
 TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
