@@ -54,45 +54,26 @@ cholmod_sparse view(const Eigen::SparseMatrix<double>& A) {
   return S;
 }
 
-// CHOLMOD's supernodal numeric factorisation asks OpenMP for CHOLMOD_OMP_NUM_THREADS threads
-// (4, fixed when SuiteSparse was built) for short loops inside each supernode. On two cores those
-// regions cost more than they gain: the 1.1M recipe's vertex factor took 2.58 s with them and
-// 2.09 s without, the same bits. So the factorisation runs with OpenMP's nesting limit at 0 (every
-// region one thread). That limit is process-wide: the guard is counted, so concurrent
-// factorisations (batch jobs on threads) restore it once, after the last; meanwhile other threads'
-// parallel regions run on one thread too, which changes their speed, not their results.
-class SerialOpenMp {
- public:
-  SerialOpenMp() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (depth()++ == 0) {
-      saved() = omp_get_max_active_levels();
-      omp_set_max_active_levels(0);
-    }
-  }
-  ~SerialOpenMp() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (--depth() == 0) omp_set_max_active_levels(saved());
-  }
-  SerialOpenMp(const SerialOpenMp&) = delete;
-  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
-
- private:
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static int& depth() {
-    static int d = 0;
-    return d;
-  }
-  static int& saved() {
-    static int s = 0;
-    return s;
-  }
-};
-
 }  // namespace
+
+namespace {
+std::mutex serial_mutex;
+int serial_depth = 0;
+int serial_saved = 0;
+}  // namespace
+
+SerialOpenMp::SerialOpenMp() {
+  const std::lock_guard<std::mutex> lock(serial_mutex);
+  if (serial_depth++ == 0) {
+    serial_saved = omp_get_max_active_levels();
+    omp_set_max_active_levels(0);
+  }
+}
+
+SerialOpenMp::~SerialOpenMp() {
+  const std::lock_guard<std::mutex> lock(serial_mutex);
+  if (--serial_depth == 0) omp_set_max_active_levels(serial_saved);
+}
 
 CholmodFactor::CholmodFactor(std::string who) : state_(std::make_unique<State>()), who_(std::move(who)) {}
 
@@ -121,8 +102,10 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
   state_->subtrees.reset();
   state_->numeric = cholmod_copy_factor(state_->symbolic, &c);
   if (!state_->numeric) throw std::bad_alloc();
-  {
+  if (state_->numeric->is_super) {  // CHOLMOD's OpenMP regions are in the supernodal factor
     const SerialOpenMp serial;
+    cholmod_factorize(&S, state_->numeric, &c);
+  } else {
     cholmod_factorize(&S, state_->numeric, &c);
   }
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();

@@ -18,6 +18,22 @@
 
 namespace meshdenoise::detail {
 
+/// CHOLMOD's supernodal numeric factorisation asks OpenMP for CHOLMOD_OMP_NUM_THREADS threads
+/// (4, fixed when SuiteSparse was built) for short loops inside each supernode. On two cores those
+/// regions cost more than they gain: the 1.1M recipe's vertex factor took 2.58 s with them and
+/// 2.09 s without, the same bits. While a SerialOpenMp lives, OpenMP's nesting limit is 0, so every
+/// parallel region runs on one thread. With libgomp (GCC's OpenMP, what this project builds with)
+/// that limit is one process-wide value: the guard is counted, so overlapping guards on several
+/// threads (batch jobs) restore it once, after the last, and meanwhile other threads' regions run
+/// on one thread too, which changes their speed, not their results.
+class SerialOpenMp {
+ public:
+  SerialOpenMp();
+  ~SerialOpenMp();
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+};
+
 class CholmodFactor {
  public:
   static constexpr long kLargeRows = 200000;

@@ -2,7 +2,8 @@
 // A X = B with a sparse symmetric positive definite A and a few right-hand-side columns goes
 // through SpdSolver, so CG, CHOLMOD and the fallback between them exist once.
 //
-// CG: Jacobi-preconditioned and warm-started. Per column it is exactly Eigen's
+// CG: warm-started, preconditioned by the diagonal (Jacobi) or by an incomplete Cholesky factor
+// (SpdSolverOptions::preconditioner). With Jacobi, per column it is exactly Eigen's
 // ConjugateGradient: the same start, recurrences, stopping test |r|^2 < max(tol^2 |b|^2, DBL_MIN)
 // and iteration count; a converged column stops moving while others go on. The columns of a
 // group advance together, so each iteration reads A once for all of them. Systems of
@@ -226,7 +227,7 @@ class SpdSolver {
     return sum;
   }
 
-  // Jacobi-preconditioned CG on the NC columns of one group, its passes over the rows in
+  // Preconditioned CG (Jacobi or incomplete Cholesky) on the NC columns of one group, its passes over the rows in
   // parallel when `parallel`. Per column the operations and their order are those of a
   // single-column solve, and sums go block by block, so neither the grouping nor the threads
   // change a result.

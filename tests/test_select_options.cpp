@@ -375,6 +375,7 @@ TEST(SelectOptions, BelowTheFloorBnfGlobalWinsWhereItScoresBest) {
   // The reason names what differs from bnf-global's defaults, its vertex stage (ASO's) included:
   // its values, set as flags, are the chosen options (lambda and sigma-s to their 3 digits).
   const std::string key = "bnf-global: ";
+  ASSERT_NE(a.reason.rfind(key), std::string::npos) << a.reason;
   const size_t b = a.reason.rfind(key) + key.size(), e = a.reason.find(" (method", b);
   ASSERT_NE(e, std::string::npos) << a.reason;
   MethodOptions flags = method_defaults("bnf-global");

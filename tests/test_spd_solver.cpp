@@ -10,6 +10,9 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -190,25 +193,42 @@ TEST(CholmodFactor, SolvesRefactorsAndRejectsMatricesNotPositiveDefinite) {
   EXPECT_LT((dense * f.solve(B) - B).norm(), 1e-14);
 }
 
-// The factorisation runs with OpenMP's nesting limit at 0 (CHOLMOD's own parallel regions on one
-// thread) and restores the caller's limit, also when factorisations overlap on several threads.
-TEST(CholmodFactor, FactorisationRestoresTheOpenMpNestingLimit) {
+// While a SerialOpenMp lives, OpenMP's nesting limit is 0 (CHOLMOD's own regions on one thread);
+// nested and overlapping guards on several threads restore the caller's limit once, after the
+// last; a factorisation leaves the limit as it found it.
+TEST(CholmodFactor, SerialOpenMpHoldsTheNestingLimitAtZeroAndRestoresIt) {
   const int before = omp_get_max_active_levels();
   omp_set_max_active_levels(3);
-  Eigen::SparseMatrix<double> A = grid_matrix(40);
-  CholmodFactor once("test system");
-  once.factorize(A);
+  {
+    const SerialOpenMp outer;
+    EXPECT_EQ(omp_get_max_active_levels(), 0);
+    int team = 0;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp atomic
+      ++team;
+    }
+    EXPECT_EQ(team, 1);
+    {
+      const SerialOpenMp inner;
+      EXPECT_EQ(omp_get_max_active_levels(), 0);
+    }
+    EXPECT_EQ(omp_get_max_active_levels(), 0);
+  }
   EXPECT_EQ(omp_get_max_active_levels(), 3);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
-    threads.emplace_back([&A] {
-      CholmodFactor f("test system");
-      for (int k = 0; k < 10; ++k) f.factorize(A);
+    threads.emplace_back([] {
+      for (int k = 0; k < 200; ++k) const SerialOpenMp guard;
     });
   for (std::thread& t : threads) t.join();
   EXPECT_EQ(omp_get_max_active_levels(), 3);
+  Eigen::SparseMatrix<double> A = grid_matrix(40);
+  CholmodFactor f("test system");
+  f.factorize(A);
+  EXPECT_EQ(omp_get_max_active_levels(), 3);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(A.rows(), 1);
-  EXPECT_LT((A * once.solve(B) - B).norm(), 1e-10 * B.norm());
+  EXPECT_LT((A * f.solve(B) - B).norm(), 1e-10 * B.norm());
   omp_set_max_active_levels(before);
 }
 
@@ -282,13 +302,37 @@ TEST(CholmodFactor, SolveIntoRowsEqualsTheColumnMajorSolve) {
   }
 }
 
-// The huge-page hint changes nothing but speed: any range (small, unaligned, empty) is accepted,
-// and resize_with_huge_pages is resize (value-initialised, earlier contents kept when it fits).
-TEST(HugePages, HintAndResizeKeepVectorSemantics) {
+namespace {
+
+// The VmFlags line of the mapping that holds p, from /proc/self/smaps ("" where there is none).
+std::string vm_flags_at(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  bool inside = false;
+  for (std::string line; std::getline(smaps, line);) {
+    unsigned long lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2) inside = lo <= a && a < hi;
+    else if (inside && line.rfind("VmFlags:", 0) == 0) return line;
+  }
+  return "";
+}
+
+}  // namespace
+
+// The huge-page hint changes nothing but speed: resize_with_huge_pages is resize (value-
+// initialised, earlier contents kept when it fits), any range is accepted, and where the kernel
+// has transparent huge pages the whole 2 MiB pages inside a hinted range are marked for them
+// ("hg" in the mapping's VmFlags).
+TEST(HugePages, HintMarksTheWholePagesAndResizeKeepsVectorSemantics) {
   std::vector<double> v;
   resize_with_huge_pages(v, size_t{3} << 20);  // 24 MiB: fresh storage, hinted
   ASSERT_EQ(v.size(), size_t{3} << 20);
   EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; }));
+  constexpr std::uintptr_t kPage = std::uintptr_t{1} << 21;
+  const auto first = (reinterpret_cast<std::uintptr_t>(v.data()) + kPage - 1) & ~(kPage - 1);
+  if (std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"))
+    EXPECT_NE(vm_flags_at(reinterpret_cast<const void*>(first)).find(" hg"), std::string::npos)
+        << vm_flags_at(reinterpret_cast<const void*>(first));
   v[5] = 7.0;
   resize_with_huge_pages(v, 10);  // fits: a plain resize
   EXPECT_EQ(v.size(), 10u);
@@ -296,7 +340,9 @@ TEST(HugePages, HintAndResizeKeepVectorSemantics) {
   std::vector<int> w(1000, 4);
   resize_with_huge_pages(w, 2000);  // grows: fresh storage, contents not kept (documented)
   EXPECT_EQ(w.size(), 2000u);
+  std::vector<char> raw(size_t{9} << 20, 1);
+  advise_huge_pages(raw.data() + 1, (size_t{5} << 20) + 3);  // unaligned, 5 MiB: rounded inward
+  EXPECT_TRUE(std::all_of(raw.begin(), raw.end(), [](char c) { return c == 1; }));
   advise_huge_pages(nullptr, 0);
-  advise_huge_pages(v.data() + 1, 17);
-  advise_huge_pages(w.data(), w.size() * sizeof(int));
+  advise_huge_pages(w.data(), w.size() * sizeof(int));  // below 4 MiB: left alone
 }

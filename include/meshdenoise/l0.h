@@ -42,8 +42,7 @@ struct L0Options {
   LinearSolver solver = LinearSolver::ConjugateGradient;
   double cg_tolerance = 1e-8;
   int cg_max_iterations = 5000;
-  /// Incomplete Cholesky: 4x fewer CG iterations than Jacobi on bunny-0.2 (12337 -> 3107
-  /// column-iterations over the 40 rounds, the solves 1.87 -> 1.50 s on two threads).
+  /// Incomplete Cholesky by default: about 4x fewer CG iterations than Jacobi (docs/methods/l0.md).
   CgPreconditioner cg_preconditioner = CgPreconditioner::IncompleteCholesky;
   /// Diagnostics, not a method parameter: fill L0Report::rounds (costs energy evaluations).
   bool record_rounds = false;
