@@ -41,7 +41,16 @@ message(STATUS "meshdenoise renderer: ${MESHDENOISE_BUILD_RENDER}")
 
 if(MESHDENOISE_BUILD_RENDER)
   add_library(meshdenoise_render STATIC src/render_gl.cpp src/render_image.cpp)
+  # OSMesa is opened at the first render (render_gl.cpp), not linked: only its headers here, and
+  # the path and soname of the library found, for dlopen.
+  find_library(MESHDENOISE_OSMESA_LIBRARY NAMES OSMesa HINTS ${OSMESA_LIBRARY_DIRS})
+  get_filename_component(osmesa_real "${MESHDENOISE_OSMESA_LIBRARY}" REALPATH)
+  get_filename_component(osmesa_name "${osmesa_real}" NAME)
+  string(REGEX REPLACE "^(lib[^.]+\\.so\\.[0-9]+).*$" "\\1" osmesa_soname "${osmesa_name}")
+  target_compile_definitions(meshdenoise_render PRIVATE
+    MESHDENOISE_OSMESA_PATH="${osmesa_real}" MESHDENOISE_OSMESA_SONAME="${osmesa_soname}")
+  target_include_directories(meshdenoise_render PRIVATE ${OSMESA_INCLUDE_DIRS})
   target_link_libraries(meshdenoise_render PUBLIC meshdenoise_view meshdenoise
-    PRIVATE PkgConfig::OSMESA PkgConfig::LIBPNG Freetype::Freetype)
+    PRIVATE PkgConfig::LIBPNG Freetype::Freetype ${CMAKE_DL_LIBS})
   target_compile_options(meshdenoise_render PRIVATE -Wall -Wextra)
 endif()

@@ -2,9 +2,12 @@
 
 #include <GL/gl.h>
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <string>
 
 #include "meshdenoise/errors.h"
 
@@ -14,6 +17,51 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxBuffer = 8192;  // rendered size (after supersampling) along either axis
+
+// OSMesa (and, through it, Mesa's LLVM) is opened on the first render rather than linked: linked,
+// it was loaded by every command of the CLI, 48 MB of resident memory and 50-90 ms each
+// (`meshdenoise info` 15.5 -> 63.8 MB). OSMesa exports the GL entry points itself.
+#define MESHDENOISE_GL_FUNCTIONS(X)                                                              \
+  X(OSMesaCreateContextExt) X(OSMesaMakeCurrent) X(OSMesaDestroyContext) X(glViewport)          \
+  X(glClearColor) X(glClear) X(glEnable) X(glMatrixMode) X(glLoadIdentity) X(glOrtho)            \
+  X(glLightfv) X(glLightModelfv) X(glLightModeli) X(glColorMaterial) X(glMaterialfv)             \
+  X(glMaterialf) X(glShadeModel) X(glLoadMatrixd) X(glEnableClientState) X(glVertexPointer)      \
+  X(glNormalPointer) X(glColorPointer) X(glDrawArrays) X(glFinish) X(glGetError)
+
+struct Gl {
+#define MESHDENOISE_DECLARE(name) decltype(&::name) name = nullptr;
+  MESHDENOISE_GL_FUNCTIONS(MESHDENOISE_DECLARE)
+#undef MESHDENOISE_DECLARE
+};
+
+// The library the build linked against (its real path), then its soname and the bare name.
+const Gl& gl() {
+  static Gl table;
+  static std::string failure;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    void* handle = nullptr;
+    std::string tried;
+    for (const char* name : {MESHDENOISE_OSMESA_PATH, MESHDENOISE_OSMESA_SONAME, "libOSMesa.so"}) {
+      if (!*name) continue;
+      handle = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+      if (handle) break;
+      if (!tried.empty()) tried += ", ";
+      tried += name;
+    }
+    if (!handle) {
+      failure = "render: cannot load OSMesa (tried " + tried + "; Debian: libosmesa6)";
+      return;
+    }
+#define MESHDENOISE_RESOLVE(name)                                                   \
+    table.name = reinterpret_cast<decltype(&::name)>(dlsym(handle, #name));          \
+    if (!table.name && failure.empty()) failure = "render: OSMesa lacks " #name;
+    MESHDENOISE_GL_FUNCTIONS(MESHDENOISE_RESOLVE)
+#undef MESHDENOISE_RESOLVE
+  });
+  if (!failure.empty()) throw Error(failure);
+  return table;
+}
 
 Eigen::Vector3d axis_vector(const std::string& name) {
   const double s = name.size() == 2 && name[0] == '-' ? -1 : 1;
@@ -70,10 +118,13 @@ Camera make_camera(const FrameBox& frame, const ViewSpec& view, int width, int h
 }
 
 struct OsMesaContext {
+  const Gl& g;
   OSMesaContext ctx = nullptr;
-  explicit OsMesaContext() { ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr); }
+  explicit OsMesaContext(const Gl& table) : g(table) {
+    ctx = g.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  }
   ~OsMesaContext() {
-    if (ctx) OSMesaDestroyContext(ctx);
+    if (ctx) g.OSMesaDestroyContext(ctx);
   }
 };
 
@@ -122,63 +173,64 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
     }
   }
 
-  OsMesaContext context;
+  const Gl& g = gl();
+  OsMesaContext context(g);
   if (!context.ctx) throw Error("render: cannot create an OSMesa (offscreen OpenGL) context");
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(W) * H * 4);
-  if (!OSMesaMakeCurrent(context.ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
+  if (!g.OSMesaMakeCurrent(context.ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
     throw Error("render: cannot bind a " + std::to_string(W) + " x " + std::to_string(H) +
                 " offscreen buffer");
 
-  glViewport(0, 0, W, H);
-  glClearColor(1, 1, 1, 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
+  g.glViewport(0, 0, W, H);
+  g.glClearColor(1, 1, 1, 1);
+  g.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.glEnable(GL_DEPTH_TEST);
+  g.glMatrixMode(GL_PROJECTION);
+  g.glLoadIdentity();
   const double radius = 0.5 * (frame.max - frame.min).norm();
-  glOrtho(-cam.half_w, cam.half_w, -cam.half_h, cam.half_h, std::max(1e-6, cam.depth - 3 * radius - 1e-9),
+  g.glOrtho(-cam.half_w, cam.half_w, -cam.half_h, cam.half_h, std::max(1e-6, cam.depth - 3 * radius - 1e-9),
           cam.depth + 3 * radius + 1e-9);
 
   // Lights fixed to the camera: a key light from the upper left, a weak fill from the right.
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
+  g.glMatrixMode(GL_MODELVIEW);
+  g.glLoadIdentity();
   const GLfloat key_pos[] = {-0.45f, 0.6f, 1.0f, 0.0f}, fill_pos[] = {0.7f, -0.1f, 0.5f, 0.0f};
   const GLfloat key_diffuse[] = {0.72f, 0.72f, 0.72f, 1}, fill_diffuse[] = {0.25f, 0.25f, 0.27f, 1};
   const GLfloat specular[] = {0.18f, 0.18f, 0.18f, 1}, none[] = {0, 0, 0, 1};
   const GLfloat ambient[] = {0.26f, 0.26f, 0.26f, 1};
-  glEnable(GL_LIGHTING);
-  glEnable(GL_LIGHT0);
-  glEnable(GL_LIGHT1);
-  glLightfv(GL_LIGHT0, GL_POSITION, key_pos);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
-  glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
-  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
-  glLightfv(GL_LIGHT1, GL_SPECULAR, none);
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // open meshes show their inside
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
-  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40);
-  glShadeModel(GL_FLAT);
+  g.glEnable(GL_LIGHTING);
+  g.glEnable(GL_LIGHT0);
+  g.glEnable(GL_LIGHT1);
+  g.glLightfv(GL_LIGHT0, GL_POSITION, key_pos);
+  g.glLightfv(GL_LIGHT0, GL_DIFFUSE, key_diffuse);
+  g.glLightfv(GL_LIGHT0, GL_SPECULAR, specular);
+  g.glLightfv(GL_LIGHT1, GL_POSITION, fill_pos);
+  g.glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_diffuse);
+  g.glLightfv(GL_LIGHT1, GL_SPECULAR, none);
+  g.glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  g.glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // open meshes show their inside
+  g.glEnable(GL_COLOR_MATERIAL);
+  g.glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  g.glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
+  g.glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40);
+  g.glShadeModel(GL_FLAT);
 
   // View matrix (column major): rows of the eye basis, eye at target + z * depth.
   const Eigen::Vector3d eye = cam.target - centre + cam.depth * cam.z;
   GLdouble m[16] = {cam.x[0], cam.y[0], cam.z[0], 0, cam.x[1], cam.y[1], cam.z[1], 0,
                     cam.x[2], cam.y[2], cam.z[2], 0, -cam.x.dot(eye), -cam.y.dot(eye),
                     -cam.z.dot(eye), 1};
-  glLoadMatrixd(m);
+  g.glLoadMatrixd(m);
 
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glEnableClientState(GL_COLOR_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, xyz.data());
-  glNormalPointer(GL_FLOAT, 0, nrm.data());
-  glColorPointer(3, GL_FLOAT, 0, rgb.data());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(nf * 3));
-  glFinish();
-  const GLenum err = glGetError();
+  g.glEnableClientState(GL_VERTEX_ARRAY);
+  g.glEnableClientState(GL_NORMAL_ARRAY);
+  g.glEnableClientState(GL_COLOR_ARRAY);
+  g.glVertexPointer(3, GL_FLOAT, 0, xyz.data());
+  g.glNormalPointer(GL_FLOAT, 0, nrm.data());
+  g.glColorPointer(3, GL_FLOAT, 0, rgb.data());
+  g.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(nf * 3));
+  g.glFinish();
+  const GLenum err = g.glGetError();
   if (err != GL_NO_ERROR) throw Error("render: OpenGL error " + std::to_string(err));
 
   // OSMesa's rows run bottom to top.
