@@ -102,10 +102,9 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A) {
   state_->subtrees.reset();
   state_->numeric = cholmod_copy_factor(state_->symbolic, &c);
   if (!state_->numeric) throw std::bad_alloc();
-  if (state_->numeric->is_super) {  // CHOLMOD's OpenMP regions are in the supernodal factor
-    const SerialOpenMp serial;
-    cholmod_factorize(&S, state_->numeric, &c);
-  } else {
+  {
+    std::optional<SerialOpenMp> serial;  // CHOLMOD's OpenMP regions are in the supernodal factor
+    if (state_->numeric->is_super) serial.emplace();
     cholmod_factorize(&S, state_->numeric, &c);
   }
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();

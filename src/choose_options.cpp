@@ -68,7 +68,7 @@ std::string describe(const MethodOptions& options) {
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
   else if (const auto* g = std::get_if<BnfGlobalOptions>(&options)) {
     // The vertex stage too where it is not the method's own (auto's bnf-global runs ASO's), so
-    // that the line, pasted as flags, gives the same result.
+    // that the line, given as flags, runs the same options (lambda and sigma-s to 3 digits).
     std::string vertex;
     const VertexUpdateOptions own = BnfGlobalOptions{}.vertex;
     for (const auto& p : VertexUpdateOptions::parameters())
@@ -156,10 +156,10 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                 select.correlation_weight);
   c.reason += buf;
   // Stage 1's candidates come first (ASO's five, and bnf-global below the method level's
-  // floor); any after them are stage 2's, which runs only with ASO's five in stage 1.
+  // floor); any after them are stage 2's, which runs only with ASO's five in stage 1 (so there
+  // n_stage1 counts ASO's results).
   const size_t n_stage1 = static_cast<size_t>(s.first_stage);
   const bool method_level = s.candidates.size() > n_stage1;
-  const size_t n_aso = n_stage1;  // under method_level (where it is used below)
   const SelectCandidate& aso_won = s.candidates[static_cast<size_t>(s.aso_chosen)];
   for (size_t i = 0; i < n_stage1; ++i) {
     const SelectCandidate& t = s.candidates[i];
@@ -182,7 +182,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   }
   if (method_level && select.criterion == SelectCriterion::Sure) {
     std::string rhm, sure;
-    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+    for (size_t i = n_stage1; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
       if (!std::holds_alternative<RhmOptions>(t.options)) continue;
       std::snprintf(buf, sizeof buf, "%s%s (%s) %.3g", rhm.empty() ? "" : ", ", t.label.c_str(),
@@ -192,7 +192,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     std::snprintf(buf, sizeof buf, "%s (%s) %.3g", aso_won.label.c_str(),
                   describe(aso_won.options).c_str(), aso_won.sure);
     sure = buf;
-    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+    for (size_t i = n_stage1; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
       if (!t.sure_contender) continue;
       std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
@@ -201,7 +201,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
     }
     std::snprintf(buf, sizeof buf, "; RHM's settings by re-noised MSAE against each of the %zu ASO "
                   "results / the best one's (geometric mean) x exp(%g x residual correlation): ",
-                  n_aso, select.correlation_weight);
+                  n_stage1, select.correlation_weight);
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
                 "vertex, in units of the noise variance): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)
@@ -213,9 +213,9 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   } else if (method_level) {
     std::snprintf(buf, sizeof buf, "; method level, score = re-noised MSAE against each of the %zu "
                   "ASO results / the best one's (geometric mean) x exp(%g x residual correlation): %s %.3g",
-                  n_aso, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);
+                  n_stage1, select.correlation_weight, aso_won.label.c_str(), aso_won.method_score);
     c.reason += buf;
-    for (size_t i = n_aso; i < s.candidates.size(); ++i) {
+    for (size_t i = n_stage1; i < s.candidates.size(); ++i) {
       const SelectCandidate& t = s.candidates[i];
       std::snprintf(buf, sizeof buf, ", %s%s (%s) %.3g", t.probe ? "probe " : "", t.label.c_str(),
                     describe(t.options).c_str(), t.method_score);

@@ -227,10 +227,10 @@ class SpdSolver {
     return sum;
   }
 
-  // Preconditioned CG (Jacobi or incomplete Cholesky) on the NC columns of one group, its passes over the rows in
-  // parallel when `parallel`. Per column the operations and their order are those of a
-  // single-column solve, and sums go block by block, so neither the grouping nor the threads
-  // change a result.
+  // Preconditioned CG (Jacobi or incomplete Cholesky) on the NC columns of one group, its
+  // passes over the rows in parallel when `parallel`. Per column the operations and their order
+  // are those of a single-column solve, and sums go block by block, so neither the grouping nor
+  // the threads change a result.
   // With `ichol` the preconditioner is the incomplete Cholesky factor: z = (L L^T)^-1 r in its
   // own pass after the residual's, instead of the diagonal folded into the other passes.
   template <int NC, class Mat>
