@@ -26,6 +26,13 @@ struct State {
   bool json = false, quiet = false, binary = false, keep_normals = false, strip = false;
 };
 
+JsonObject unfold_json(const UnfoldReport& r) {
+  JsonObject j;
+  j.add("folded_faces", r.folded_before).add("folded_faces_left", r.folded_after)
+      .add("moved_vertices", r.moved_vertices).add("rounds", r.rounds);
+  return j;
+}
+
 }  // namespace
 
 Command register_denoise(CLI::App& parent) {
@@ -115,6 +122,11 @@ Command register_denoise(CLI::App& parent) {
           .add("reoriented_faces", result.reoriented_faces)
           .add("non_orientable_components", result.non_orientable_components)
           .add("parameters", method_parameters_json(options));
+      const UnfoldMode unfold = std::visit([](const auto& o) { return o.unfold.mode; }, options);
+      if (unfold == UnfoldMode::Both) j.add("unfold_input", unfold_json(result.unfold_input));
+      else j.add_null("unfold_input");
+      if (unfold != UnfoldMode::Off) j.add("unfold_output", unfold_json(result.unfold_output));
+      else j.add_null("unfold_output");
       if (choice) {
         JsonObject e;
         e.add("noise_level", choice->estimate.noise_level)
@@ -152,6 +164,12 @@ Command register_denoise(CLI::App& parent) {
         std::cout << "  " << result.reoriented_faces
                   << " faces processed with reversed winding for consistent orientation; "
                   << result.non_orientable_components << " non-orientable components\n";
+      for (const auto& [what, r] : {std::pair{"input", &result.unfold_input},
+                                    std::pair{"result", &result.unfold_output}})
+        if (r->folded_before > 0)
+          std::cout << "  " << r->folded_before << " folded faces in the " << what << ", "
+                    << r->folded_after << " left after moving " << r->moved_vertices
+                    << " vertices tangentially (unfold)\n";
       std::cout << std::flush;
     }
     return 0;

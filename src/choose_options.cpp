@@ -81,9 +81,15 @@ std::string describe(const MethodOptions& options) {
   return buf;
 }
 
-}  // namespace
+// Auto repairs the folds its method leaves (docs/methods/unfold.md). The trial on patches runs
+// the candidates without it, so the choice is that of the methods as published.
+AutoChoice with_fold_repair(AutoChoice c) {
+  std::visit([](auto& o) { o.unfold.mode = UnfoldMode::Output; }, c.options);
+  c.reason += "; unfold output";
+  return c;
+}
 
-AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
+AutoChoice rule_choice(const MeshEstimate& estimate, std::string_view method) {
   const MethodInfo& m = method_info(method);  // throws for an unknown method
   AutoChoice c{method_defaults(m.name), estimate, {}, {}};
   if (estimate.samples == 0) {
@@ -111,8 +117,8 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
   return c;
 }
 
-AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method,
-                          const SelectOptions& select) {
+AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string_view method,
+                            const SelectOptions& select) {
   method_info(method);  // an unknown method fails before the estimate's cost
   select.validate();
   validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, not as a missing estimate
@@ -130,7 +136,7 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   const bool impulsive = e.samples > 0 && e.outlier_share > kImpulsiveShare;
   if (impulsive)
     e.noise_level = std::max(e.noise_level, std::min(e.rms_level, kImpulsiveCap * e.noise_level));
-  AutoChoice c = choose_options(e, method);
+  AutoChoice c = rule_choice(e, method);
   c.estimate = measured;
   if (impulsive) {
     char buf[200];
@@ -236,6 +242,17 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
   }
   c.options = won.options;
   return c;
+}
+
+}  // namespace
+
+AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method) {
+  return with_fold_repair(rule_choice(estimate, method));
+}
+
+AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method,
+                          const SelectOptions& select) {
+  return with_fold_repair(choose_from_mesh(V, F, method, select));
 }
 
 }  // namespace meshdenoise

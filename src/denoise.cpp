@@ -75,6 +75,21 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
     result.profile.add_seconds("orient", clock.lap());
   }
 
+  const UnfoldMode unfold_mode = std::visit([](const auto& o) { return o.unfold.mode; }, options);
+  if (unfold_mode == UnfoldMode::Both) {
+    result.unfold_input = unfold(V, F, topo);
+    if (result.unfold_input.moved_vertices > 0) {
+      // The method then runs as if given the repaired mesh: renumbered from its positions.
+      const Vertices repaired = detail::vertices_to_input_order(V, order);
+      const FacesRef caller_F = result.reoriented_faces > 0 ? FacesRef(oriented) : mesh.F;
+      order = detail::locality_order(repaired, caller_F);
+      V = detail::reorder_vertices(repaired, order);
+      F = detail::reorder_faces(caller_F, order);
+      topo = build_topology(F, nv);
+    }
+    result.profile.add_seconds("unfold", clock.lap());
+  }
+
   std::visit(
       [&](const auto& o) {
         const detail::Timer stage;
@@ -99,6 +114,10 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
       options);
 
   clock.lap();
+  if (unfold_mode != UnfoldMode::Off) {
+    result.unfold_output = unfold(result.V, F, topo);
+    result.profile.add_seconds("unfold", clock.lap());
+  }
   result.V = detail::vertices_to_input_order(result.V, order);
   if (result.normals.rows() == F.rows()) {
     result.normals = detail::faces_to_input_order(result.normals, order);

@@ -242,7 +242,7 @@ TEST_F(Harness, ErrorsNameFileLineAndProblem) {
        bad() + " line 3: method aso has no parameter 'alpah' (it has: alpha, sigma,"},
       {exp + "method X rhm alpha=3\n",
        bad() + " line 3: method rhm has no parameter 'alpha' (it has: iterations, radius, "
-               "sigma-s, fairing, fairing-decay, vertex-iterations)"},
+               "sigma-s, fairing, fairing-decay, vertex-iterations, unfold)"},
       {exp + "method X aso fixed-weights=heavy\n",
        bad() + " line 3: aso: fixed-weights = 'heavy' is not true or false"},
       {exp + "method X aso operator=cubic\n",
@@ -344,7 +344,7 @@ TEST(BuildMethod, MapsKeysOntoTheOptionsStructs) {
   } catch (const UsageError& e) {
     EXPECT_EQ(std::string(e.what()),
               "experiment x method y: method rhm has no parameter 'alpha' (it has: iterations, "
-              "radius, sigma-s, fairing, fairing-decay, vertex-iterations)");
+              "radius, sigma-s, fairing, fairing-decay, vertex-iterations, unfold)");
   }
   EXPECT_THROW(bench::build_method(spec("nosuch", {}), "cad", "ctx"), UsageError);
 }

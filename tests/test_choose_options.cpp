@@ -51,12 +51,22 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   const auto& rule = std::get<AsoOptions>(a.selection.candidates.front().options);
   EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
-  // The result is the winner's options, field by field (ASO's or, where it switched, RHM's).
+  // The result is the winner's options, field by field (ASO's or, where it switched, RHM's),
+  // with the fold repair of the output on; the candidates ran without it.
   const MethodOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
   ASSERT_EQ(method_name(a.options), method_name(won));
   for (const ParameterInfo& p : method_info(method_name(won)).parameters)
-    EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
-  EXPECT_EQ(a.reason.rfind(b.reason, 0), 0u) << a.reason;  // the rule's line, then the trial
+    if (p.name != "unfold")
+      EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
+  EXPECT_EQ(get_parameter(won, "unfold"), ParameterValue(std::string("off")));
+  EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(std::string("output")));
+  EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(std::string("output")));
+  // The rule's line, then the trial, then the repair.
+  const std::string repair = "; unfold output";
+  ASSERT_GT(b.reason.size(), repair.size());
+  EXPECT_EQ(b.reason.substr(b.reason.size() - repair.size()), repair) << b.reason;
+  EXPECT_EQ(a.reason.substr(a.reason.size() - repair.size()), repair) << a.reason;
+  EXPECT_EQ(a.reason.rfind(b.reason.substr(0, b.reason.size() - repair.size()), 0), 0u) << a.reason;
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("tried on"), std::string::npos) << a.reason;
@@ -78,7 +88,9 @@ TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
     EXPECT_EQ(c.estimate.samples, 0);
     const MethodOptions d = method_defaults(method);
     for (const ParameterInfo& p : method_info(method).parameters)
-      EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
+      if (p.name != "unfold")
+        EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
+    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("output")));
     EXPECT_NE(c.reason.find("no noise estimate"), std::string::npos) << c.reason;
     EXPECT_EQ(c.selection.patches, 0);  // nothing tried either
     EXPECT_NO_THROW(denoise(t, c.options));

@@ -19,6 +19,7 @@
 #include "meshdenoise/progress.h"
 #include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 #include "meshdenoise/vertex_update.h"
 
 namespace meshdenoise {
@@ -65,6 +66,7 @@ struct AsoOptions {
   double cg_tolerance = 0.01;
   CgPreconditioner cg_preconditioner = CgPreconditioner::Automatic;
   VertexUpdateOptions vertex;  ///< Zhang et al. 2018, 30 iterations
+  UnfoldOptions unfold;        ///< off: the paper's method
 
   /// The relative residual at which each CG solve of the normal step stops lies in
   /// [kCgFloor, kCgCeiling] (cg_tolerance says where).
@@ -160,6 +162,7 @@ inline const std::vector<Parameter<AsoOptions>>& AsoOptions::parameters() {
         parameter(&O::cg_preconditioner, {.name = "cg-preconditioner", .doc = preconditioner_doc}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
     return t;
   }();
   return table;

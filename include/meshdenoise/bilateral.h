@@ -14,6 +14,7 @@
 #include "meshdenoise/progress.h"
 #include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 #include "meshdenoise/vertex_update.h"
 
 namespace meshdenoise {
@@ -27,6 +28,7 @@ struct BnfLocalOptions {
   int iterations = 20;
   /// The paper's own vertex stage: Sun et al. 2007, 10 iterations.
   VertexUpdateOptions vertex{VertexUpdateScheme::Sun2007, 10, 0.001};
+  UnfoldOptions unfold;
 
   static const std::vector<Parameter<BnfLocalOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
@@ -44,6 +46,7 @@ struct BnfGlobalOptions {
   double sigma_s = 0.35;
   /// The paper's own vertex stage: Sun et al. 2007, 10 iterations.
   VertexUpdateOptions vertex{VertexUpdateScheme::Sun2007, 10, 0.001};
+  UnfoldOptions unfold;
 
   static const std::vector<Parameter<BnfGlobalOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
@@ -74,6 +77,7 @@ inline const std::vector<Parameter<BnfLocalOptions>>& BnfLocalOptions::parameter
                                    .doc = "normal filtering passes", .range = closed(1, 10000)}),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
     return t;
   }();
   return table;
@@ -92,6 +96,7 @@ inline const std::vector<Parameter<BnfGlobalOptions>>& BnfGlobalOptions::paramet
         parameter(&O::sigma_s, detail::bnf_sigma_s()),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
     return t;
   }();
   return table;

@@ -7,6 +7,7 @@
 #include "meshdenoise/methods.h"
 #include "meshdenoise/progress.h"
 #include "meshdenoise/stage.h"
+#include "meshdenoise/unfold.h"
 
 namespace meshdenoise {
 
@@ -20,8 +21,10 @@ struct DenoiseResult {
   double seconds_vertices = 0;
   int reoriented_faces = 0;  ///< faces processed with reversed winding for consistency
   int non_orientable_components = 0;
-  /// Phases of the run (for benchmarks): "topology", "orient", "reorder", then the stages' own
-  /// entries under "normals/" and "vertices/" (StageProfile, meshdenoise/stage.h).
+  UnfoldReport unfold_input;   ///< the fold repair of the input (unfold both), else all zero
+  UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both)
+  /// Phases of the run (for benchmarks): "topology", "orient", "reorder", "unfold", then the
+  /// stages' own entries under "normals/" and "vertices/" (StageProfile, meshdenoise/stage.h).
   StageProfile profile;
 };
 

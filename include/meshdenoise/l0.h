@@ -18,6 +18,7 @@
 #include "meshdenoise/progress.h"
 #include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 
 namespace meshdenoise {
 
@@ -46,6 +47,7 @@ struct L0Options {
   CgPreconditioner cg_preconditioner = CgPreconditioner::IncompleteCholesky;
   /// Diagnostics, not a method parameter: fill L0Report::rounds (costs energy evaluations).
   bool record_rounds = false;
+  UnfoldOptions unfold;
 
   static const std::vector<Parameter<L0Options>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range, or beta_min >= beta_max,
@@ -94,6 +96,7 @@ inline const std::vector<Parameter<L0Options>>& L0Options::parameters() {
     };
     for (auto* p : {&t[t.size() - 3], &t[t.size() - 2], &t.back()})
       p->applies = [](const O& o) { return o.solver == LinearSolver::ConjugateGradient; };
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
     return t;
   }();
   return table;

@@ -15,6 +15,7 @@
 #include "meshdenoise/progress.h"
 #include "meshdenoise/stage.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 
 namespace meshdenoise {
 
@@ -29,6 +30,7 @@ struct RhmOptions {
   double fairing = 0.2;
   double fairing_decay = 0.7;
   int vertex_iterations = 1;
+  UnfoldOptions unfold;
 
   static const std::vector<Parameter<RhmOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
@@ -37,7 +39,8 @@ struct RhmOptions {
 
 inline const std::vector<Parameter<RhmOptions>>& RhmOptions::parameters() {
   using O = RhmOptions;
-  static const std::vector<Parameter<O>> table{
+  static const std::vector<Parameter<O>> table = [] {
+    std::vector<Parameter<O>> t{
       parameter(&O::iterations,
                 {.name = "iterations",
                  .doc = "outer iterations, each a normal pass, a vertex step and a fairing step",
@@ -62,7 +65,10 @@ inline const std::vector<Parameter<RhmOptions>>& RhmOptions::parameters() {
                 {.name = "vertex-iterations",
                  .doc = "Sun et al. 2007 vertex steps per outer iteration",
                  .range = closed(1, 1000)}),
-  };
+    };
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
+    return t;
+  }();
   return table;
 }
 

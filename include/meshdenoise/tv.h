@@ -19,6 +19,7 @@ struct TvOptions {
   /// The Sun-style iterative update of the TV paper's family (Sun et al. 2007), 20 iterations;
   /// VertexUpdateScheme::Zhang2018 compares it on ASO's vertex stage.
   VertexUpdateOptions vertex{VertexUpdateScheme::Sun2007, 20, 0.001};
+  UnfoldOptions unfold;
 
   /// The fields shared with ASO are described as in AsoOptions::parameters().
   static const std::vector<Parameter<TvOptions>>& parameters();
@@ -41,6 +42,7 @@ inline const std::vector<Parameter<TvOptions>>& TvOptions::parameters() {
         parameter(&O::solver, info("solver")),       parameter(&O::cg_tolerance, info("cg-tolerance")),
     };
     append_nested(t, &O::vertex, VertexUpdateOptions::parameters());
+    append_nested(t, &O::unfold, UnfoldOptions::parameters());
     return t;
   }();
   return table;

@@ -29,7 +29,7 @@ __version__ = _core.__version__
 __all__ = [
     "Error", "IoError", "InvalidMeshError", "InvalidParameterError", "MismatchError",
     "DroppedAttributesWarning", "Attributes", "Mesh", "Result", "NormalsResult", "VerticesResult",
-    "denoise", "filter_normals", "update_vertices", "add_noise",
+    "UnfoldResult", "denoise", "filter_normals", "update_vertices", "unfold", "add_noise",
     "msae", "ev2", "face_normal_angles", "evaluate", "info",
     "read", "write", "methods", "presets", "shape", "batch", "from_open3d", "to_open3d",
 ]
@@ -83,6 +83,10 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    #: the fold repair (parameter unfold) of the input / of the result: {"folded_faces",
+    #: "folded_faces_left", "moved_vertices", "rounds"}, None where it did not run
+    unfold_input: Optional[Dict[str, int]] = None
+    unfold_output: Optional[Dict[str, int]] = None
     #: preset "auto": {"noise_level", "feature_score", "reason"} the parameters came from
     auto: Optional[Dict[str, Any]] = None
 
@@ -112,6 +116,19 @@ class VerticesResult:
     seconds: float
     reoriented_faces: int
     parameters: Dict[str, Any]
+
+
+@_dataclasses.dataclass
+class UnfoldResult:
+    """What unfold() returns."""
+
+    V: _np.ndarray
+    folded_faces: int
+    folded_faces_left: int
+    moved_vertices: int
+    rounds: int
+    seconds: float
+    reoriented_faces: int
 
 
 ProgressCallable = Callable[[str, int, int, float], Any]
@@ -153,6 +170,16 @@ def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -
 
 def update_vertices(V, F, normals, progress=None, **params) -> VerticesResult:
     return VerticesResult(**_core.update_vertices(V, F, normals, params, progress))
+
+
+def unfold(V, F) -> UnfoldResult:
+    """Repair the faces of (V, F) folded over their neighbours (a face whose normal points
+    against the vertex normals at all three corners, which noise with a tangential component
+    makes): their corners move in their tangent planes to their rings' centroids, in rounds,
+    until none is left or after 10 rounds; vertices on boundary or non-manifold edges stay. A
+    mesh without folds comes back unchanged. denoise(..., unfold="output") is denoise with
+    unfold="off" followed by this, bit for bit (docs/methods/unfold.md)."""
+    return UnfoldResult(**_core.unfold(V, F))
 
 
 denoise.__doc__ = _docs.denoise_doc()

@@ -64,6 +64,8 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    unfold_input: Optional[Dict[str, int]] = None
+    unfold_output: Optional[Dict[str, int]] = None
     auto: Optional[Dict[str, Any]] = None
 
 class NormalsResult:
@@ -84,6 +86,15 @@ class VerticesResult:
     seconds: float
     reoriented_faces: int
     parameters: Dict[str, Any]
+
+class UnfoldResult:
+    V: npt.NDArray[np.float64]
+    folded_faces: int
+    folded_faces_left: int
+    moved_vertices: int
+    rounds: int
+    seconds: float
+    reoriented_faces: int
 
 Vertices = npt.NDArray[np.float64]
 Faces = npt.NDArray[Any]
@@ -115,6 +126,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -135,8 +147,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='aso': ASO: anisotropic second-order normal filtering (Liu et al. 2019)
       presets: 'cad' (sharp features (CAD parts): the defaults); 'smooth' (organic shapes and scans)
@@ -178,6 +192,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -194,6 +210,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -214,8 +231,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='bnf-local': local bilateral normal filtering (Zheng et al. 2011)
       sigma_c : float, default 1, range (0, 100]
@@ -230,6 +249,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -246,6 +267,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -266,8 +288,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='bnf-global': global bilateral normal filtering (Zheng et al. 2011)
       lambda_ : float, default 0.003, range (0, 1)
@@ -282,6 +306,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -301,6 +327,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -321,8 +348,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='tv': TV normal filtering (Zhang et al. 2015a)
       alpha : float, default 4, range (0, 1e8]
@@ -343,6 +372,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -363,6 +394,7 @@ def denoise(
     cg_tolerance: Optional[float] = None,
     cg_max_iterations: Optional[int] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -383,8 +415,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='l0': L0 minimisation (He and Schaefer 2013)
       lambda_ : float, default 0.02, range (0, 100]
@@ -407,6 +441,8 @@ def denoise(
           CG iterations per coordinate and round before falling back to Cholesky; only with solver='cg'.
       cg_preconditioner : str, default 'ichol', one of 'auto', 'ichol', 'jacobi'
           preconditioner of the position system's CG: ichol (incomplete Cholesky, refreshed every round), jacobi (the diagonal, as earlier versions), or auto: ichol from 150000 vertices on, jacobi below; only with solver='cg'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -423,6 +459,7 @@ def denoise(
     fairing: Optional[float] = None,
     fairing_decay: Optional[float] = None,
     vertex_iterations: Optional[int] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -443,8 +480,10 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, method, preset, parameters (every parameter's value, None where it
-    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox, auto
-    ({noise_level, feature_score, reason} with preset "auto", else None).
+    does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
+    unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
+    moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
+    feature_score, reason} with preset "auto", else None).
 
     method='rhm': robust and high fidelity mesh denoising (Yadav et al. 2018b)
       iterations : int, default 100, range [1, 10000]
@@ -459,6 +498,8 @@ def denoise(
           multiplier of the fairing factor per outer iteration.
       vertex_iterations : int, default 1, range [1, 1000]
           Sun et al. 2007 vertex steps per outer iteration.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -488,6 +529,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -537,6 +579,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -553,6 +597,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -575,6 +620,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -591,6 +638,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -613,6 +661,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -632,6 +682,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -660,6 +711,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      unfold : str, default 'off', one of 'off', 'output', 'both'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
     ...
 def update_vertices(
@@ -692,6 +745,7 @@ def update_vertices(
 
 def add_noise(V: Vertices, F: Faces, level: float = 0.2, direction: Literal['normal', 'random'] = 'normal',
               fraction: float = 1.0, seed: int = 1) -> npt.NDArray[np.float64]: ...
+def unfold(V: Vertices, F: Faces) -> UnfoldResult: ...
 def msae(V: Vertices, F: Faces, V_ref: Vertices) -> float: ...
 def face_normal_angles(V: Vertices, F: Faces, V_ref: Vertices) -> npt.NDArray[np.float64]: ...
 def ev2(V: Vertices, F: Faces, V_ref: Vertices, F_ref: Faces) -> float: ...

@@ -80,6 +80,8 @@ class Result:
     preset: Optional[str]
     parameters: Dict[str, Any]
     alpha_bbox: Optional[float]
+    unfold_input: Optional[Dict[str, int]] = None
+    unfold_output: Optional[Dict[str, int]] = None
     auto: Optional[Dict[str, Any]] = None
 
 class NormalsResult:
@@ -101,6 +103,15 @@ class VerticesResult:
     reoriented_faces: int
     parameters: Dict[str, Any]
 
+class UnfoldResult:
+    V: npt.NDArray[np.float64]
+    folded_faces: int
+    folded_faces_left: int
+    moved_vertices: int
+    rounds: int
+    seconds: float
+    reoriented_faces: int
+
 Vertices = npt.NDArray[np.float64]
 Faces = npt.NDArray[Any]
 '''
@@ -108,6 +119,7 @@ Faces = npt.NDArray[Any]
 FOOTER = '''
 def add_noise(V: Vertices, F: Faces, level: float = 0.2, direction: Literal['normal', 'random'] = 'normal',
               fraction: float = 1.0, seed: int = 1) -> npt.NDArray[np.float64]: ...
+def unfold(V: Vertices, F: Faces) -> UnfoldResult: ...
 def msae(V: Vertices, F: Faces, V_ref: Vertices) -> float: ...
 def face_normal_angles(V: Vertices, F: Faces, V_ref: Vertices) -> npt.NDArray[np.float64]: ...
 def ev2(V: Vertices, F: Faces, V_ref: Vertices, F_ref: Faces) -> float: ...

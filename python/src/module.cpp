@@ -593,6 +593,18 @@ py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::s
   d["seconds_vertices"] = r.seconds_vertices;
   d["reoriented_faces"] = r.reoriented_faces;
   d["non_orientable_components"] = r.non_orientable_components;
+  // The fold repair's reports, as `denoise --json` has them: None where it did not run.
+  const UnfoldMode unfold = std::visit([](const auto& o) { return o.unfold.mode; }, options);
+  const auto report = [](const UnfoldReport& u) {
+    py::dict x;
+    x["folded_faces"] = u.folded_before;
+    x["folded_faces_left"] = u.folded_after;
+    x["moved_vertices"] = u.moved_vertices;
+    x["rounds"] = u.rounds;
+    return x;
+  };
+  d["unfold_input"] = unfold == UnfoldMode::Both ? py::object(report(r.unfold_input)) : py::none();
+  d["unfold_output"] = unfold != UnfoldMode::Off ? py::object(report(r.unfold_output)) : py::none();
   d["parameters"] = parameters_dict(options);
   if (find_parameter(m, "alpha"))
     d["alpha_bbox"] = alpha_bbox_equivalent(std::get<double>(get_parameter(options, "alpha")),
@@ -652,6 +664,35 @@ py::dict py_filter_normals(const py::handle& Vobj, const py::handle& Fobj,
   d["reoriented_faces"] = out.flipped;
   d["non_orientable_components"] = out.non_orientable;
   d["parameters"] = parameters_dict(options);
+  return d;
+}
+
+py::dict py_unfold(const py::handle& Vobj, const py::handle& Fobj) {
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  struct Out {
+    Vertices V;
+    UnfoldReport r;
+    double seconds = 0;
+    int flipped = 0;
+  };
+  Out out = without_gil([&] {
+    validate_mesh(TriMeshRef{V, F});
+    const auto t0 = std::chrono::steady_clock::now();
+    const Oriented o = orient(V, F);  // folds are judged in a consistent winding, as denoise() does
+    Out x{Vertices(V.ref()), {}, 0, o.flipped};
+    x.r = unfold(x.V, o.F, o.topo);
+    x.seconds = seconds_since(t0);
+    return x;
+  });
+  py::dict d;
+  d["V"] = owned(std::move(out.V));
+  d["folded_faces"] = out.r.folded_before;
+  d["folded_faces_left"] = out.r.folded_after;
+  d["moved_vertices"] = out.r.moved_vertices;
+  d["rounds"] = out.r.rounds;
+  d["seconds"] = out.seconds;
+  d["reoriented_faces"] = out.flipped;
   return d;
 }
 
@@ -1091,6 +1132,7 @@ PYBIND11_MODULE(_meshdenoise, m) {
         py::arg("preset"), py::arg("params"), py::arg("progress"));
   m.def("update_vertices", &py_update_vertices, py::arg("V"), py::arg("F"), py::arg("normals"),
         py::arg("params"), py::arg("progress"));
+  m.def("unfold", &py_unfold, py::arg("V"), py::arg("F"));
   m.def("add_noise", &py_add_noise, py::arg("V"), py::arg("F"), py::arg("level"),
         py::arg("direction"), py::arg("fraction"), py::arg("seed"));
   m.def("normal_error", &py_normal_error, py::arg("V"), py::arg("F"), py::arg("V_ref"));

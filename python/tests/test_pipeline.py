@@ -17,7 +17,27 @@ def test_two_stages_equal_denoise(noisy, method):
     assert n.parameters == whole.parameters
     vertex = {k: v for k, v in whole.parameters.items() if k.startswith("vertex_") and v is not None}
     v = md.update_vertices(V, F, n.normals, **vertex)
-    assert np.array_equal(v.V, whole.V)
+    assert whole.parameters["unfold"] == "output"  # auto's, after the method
+    assert np.array_equal(md.unfold(v.V, F).V, whole.V)
+
+
+def test_unfold_before_and_after_is_unfold_around_the_method():
+    clean = md.shape("icosphere", 3)
+    V = md.add_noise(clean.V, clean.F, 0.5, direction="random")
+    F = clean.F
+    pre = md.unfold(V, F)
+    assert pre.folded_faces > 0 and pre.moved_vertices > 0
+    both = md.denoise(V, F, method="aso", preset="cad", unfold="both")
+    assert both.unfold_input == {k: getattr(pre, k) for k in ("folded_faces", "folded_faces_left",
+                                                             "moved_vertices", "rounds")}
+    plain = md.denoise(pre.V, F, method="aso", preset="cad", unfold="off")
+    assert plain.unfold_input is None and plain.unfold_output is None
+    post = md.unfold(plain.V, F)
+    assert both.unfold_output["folded_faces"] == post.folded_faces
+    assert np.array_equal(post.V, both.V)
+    # Nothing folded, nothing moved: the same array back.
+    same = md.unfold(clean.V, F)
+    assert same.folded_faces == 0 and np.array_equal(same.V, clean.V)
 
 
 def test_inconsistent_winding_is_handled_like_denoise(noisy):

@@ -1,0 +1,151 @@
+// Fold repair on hand-built meshes: which faces count as folded, what moves and what stays, and
+// what it does inside denoise() on random-direction noise.
+#include <gtest/gtest.h>
+
+#include "meshdenoise/aso.h"
+#include "meshdenoise/denoise.h"
+#include "meshdenoise/metrics.h"
+#include "meshdenoise/noise.h"
+#include "meshdenoise/shapes.h"
+#include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
+#include "test_support.h"
+
+using namespace meshdenoise;
+using namespace meshdenoise::test;
+
+namespace {
+
+// plane_grid(6): vertex (3, 3), index 24, pushed by 1.5 grid spacings along x, across its
+// neighbour (4, 3): the faces of its fan beyond that neighbour turn over.
+TriMesh folded_grid() {
+  TriMesh m = plane_grid(6);
+  m.V(24, 0) += 1.5 / 6;
+  return m;
+}
+
+double signed_area_z(const TriMesh& m, int f) {
+  const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+  return (b - a).cross(c - a).z();
+}
+
+}  // namespace
+
+TEST(Unfold, FoldedFacesAreTheTurnedOverOnesOfAPlanarFan) {
+  const TriMesh m = folded_grid();
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const std::vector<char> folded = folded_faces(m.V, m.F, t);
+  int count = 0;
+  // A planar fan's summed cross products are twice its outline's area: +z at every vertex, so a
+  // face is folded exactly when its own area is negative.
+  for (int f = 0; f < m.F.rows(); ++f) {
+    EXPECT_EQ(folded[f] != 0, signed_area_z(m, f) < 0) << f;
+    count += folded[f];
+  }
+  EXPECT_GT(count, 0);
+}
+
+TEST(Unfold, MovesTheFoldsCornersInTheirPlaneUntilNoneIsLeft) {
+  TriMesh m = folded_grid();
+  const TriMesh before = m;
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const UnfoldReport r = unfold(m.V, m.F, t);
+  EXPECT_GT(r.folded_before, 0);
+  EXPECT_EQ(r.folded_after, 0);
+  ASSERT_EQ(r.rounds, 1);  // one round unfolds this fan, so what moved is known exactly
+  EXPECT_GT(r.moved_vertices, 0);
+  for (int f = 0; f < m.F.rows(); ++f) EXPECT_GT(signed_area_z(m, f), 0) << f;
+  std::vector<char> corner(m.V.rows(), 0);
+  for (int f = 0; f < before.F.rows(); ++f)
+    if (signed_area_z(before, f) < 0)
+      for (int k = 0; k < 3; ++k) corner[before.F(f, k)] = 1;
+  for (int i = 0; i < m.V.rows(); ++i) {
+    EXPECT_EQ(m.V(i, 2), 0.0) << i;  // tangential: the plane's normal is exactly +z
+    const bool on_boundary = i % 7 == 0 || i % 7 == 6 || i < 7 || i >= 42;
+    if (on_boundary || !corner[i])
+      EXPECT_EQ(m.V.row(i), before.V.row(i)) << i;  // pinned, or never a corner of a fold
+  }
+  // The pushed vertex went to its ring's centroid: its grid point, the ring being unmoved then.
+  EXPECT_NEAR(m.V(24, 0), plane_grid(6).V(24, 0), 1e-15);
+  EXPECT_NEAR(m.V(24, 1), plane_grid(6).V(24, 1), 1e-15);
+}
+
+TEST(Unfold, LeavesAMeshWithoutFoldsBitForBit) {
+  const TriMesh clean = cad_part(12);
+  TriMesh m = with_noise(clean, 5, 0.1);
+  const Vertices before = m.V;
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  ASSERT_EQ(folded_faces(m.V, m.F, t), std::vector<char>(m.F.rows(), 0));
+  const UnfoldReport r = unfold(m.V, m.F, t);
+  EXPECT_EQ(r.folded_before, 0);
+  EXPECT_EQ(r.moved_vertices, 0);
+  EXPECT_TRUE((m.V.array() == before.array()).all());
+}
+
+TEST(Unfold, DenoiseRepairsWhatRandomDirectionNoiseFoldsAndReportsIt) {
+  const TriMesh clean = icosphere(4);
+  NoiseOptions n;
+  n.level = 0.4;
+  n.direction = NoiseDirection::Random;
+  const TriMesh noisy{add_noise(clean.V, clean.F, n), clean.F};
+  AsoOptions off = AsoOptions::preset("cad");
+  AsoOptions output = off, both = off;
+  output.unfold.mode = UnfoldMode::Output;
+  both.unfold.mode = UnfoldMode::Both;
+  const DenoiseResult a = denoise(noisy, off), b = denoise(noisy, output), c = denoise(noisy, both);
+  EXPECT_EQ(a.unfold_output.folded_before, 0);  // off: not even counted
+  EXPECT_EQ(b.unfold_input.folded_before, 0);
+  EXPECT_GT(c.unfold_input.folded_before, 0);
+  const Topology t = build_topology(clean.F, static_cast<int>(clean.V.rows()));
+  int left = 0;
+  for (char f : folded_faces(a.V, clean.F, t)) left += f;
+  ASSERT_GT(left, 0) << "the method alone leaves folds: the case tests nothing otherwise";
+  EXPECT_EQ(b.unfold_output.folded_before, left);
+  EXPECT_LT(b.unfold_output.folded_after, left / 4 + 1);
+  const double e_off = normal_error(a.V, clean.V, clean.F).msae;
+  const double e_out = normal_error(b.V, clean.V, clean.F).msae;
+  const double e_both = normal_error(c.V, clean.V, clean.F).msae;
+  EXPECT_LT(e_out, 0.8 * e_off) << e_off;
+  EXPECT_LT(e_both, 0.8 * e_off) << e_off;
+}
+
+TEST(Unfold, SameBitsOnOneAndTwoThreads) {
+  const TriMesh clean = icosphere(3);
+  NoiseOptions n;
+  n.level = 0.5;
+  n.direction = NoiseDirection::Random;
+  TriMesh one{add_noise(clean.V, clean.F, n), clean.F};
+  TriMesh two = one;
+  const Topology t = build_topology(clean.F, static_cast<int>(clean.V.rows()));
+  UnfoldReport r1, r2;
+  {
+    const ScopedThreads s(1);
+    r1 = unfold(one.V, one.F, t);
+  }
+  {
+    const ScopedThreads s(2);
+    r2 = unfold(two.V, two.F, t);
+  }
+  ASSERT_GT(r1.folded_before, 0);
+  EXPECT_EQ(r1.moved_vertices, r2.moved_vertices);
+  EXPECT_TRUE((one.V.array() == two.V.array()).all());
+}
+
+TEST(Unfold, SameBitsUnderAnyNumbering) {
+  const TriMesh clean = icosphere(3);
+  NoiseOptions n;
+  n.level = 0.5;
+  n.direction = NoiseDirection::Random;
+  TriMesh a{add_noise(clean.V, clean.F, n), clean.F};
+  // b: vertices and faces in reverse order, each face's corners kept in order.
+  const int nv = static_cast<int>(a.V.rows()), nf = static_cast<int>(a.F.rows());
+  TriMesh b{a.V.colwise().reverse(), a.F.colwise().reverse()};
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) b.F(f, k) = nv - 1 - b.F(f, k);
+  const UnfoldReport ra = unfold(a.V, a.F, build_topology(a.F, nv));
+  const UnfoldReport rb = unfold(b.V, b.F, build_topology(b.F, nv));
+  ASSERT_GT(ra.moved_vertices, 0);
+  EXPECT_EQ(ra.moved_vertices, rb.moved_vertices);
+  EXPECT_EQ(ra.folded_after, rb.folded_after);
+  EXPECT_TRUE((a.V.array() == b.V.colwise().reverse().array()).all());
+}
