@@ -9,6 +9,7 @@
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 
 namespace meshdenoise::cli {
 
@@ -43,6 +44,8 @@ Command register_info(CLI::App& parent) {
     Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
     const OrientationReport orient = orient_consistently(mesh.V, oriented, topo);
     const int degenerate = count_degenerate_faces(mesh.V, mesh.F);
+    int folded = 0;  // in the consistent winding, as denoise() judges them
+    for (const char f : folded_faces(mesh.V, oriented, topo)) folded += f;
     const double edge = mean_edge_length(mesh.V, mesh.F);
     const double diagonal = bounding_box_diagonal(mesh.V, mesh.F);
     const int V = static_cast<int>(mesh.V.rows()), F = static_cast<int>(mesh.F.rows());
@@ -63,7 +66,7 @@ Command register_info(CLI::App& parent) {
           .add("inconsistent_edges", topo.num_inconsistent_edges)
           .add("components", topo.num_components)
           .add("non_orientable_components", orient.non_orientable_components)
-          .add("degenerate_faces", degenerate)
+          .add("degenerate_faces", degenerate).add("folded_faces", folded)
           .add("unreferenced_vertices", topo.num_unreferenced_vertices)
           .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
@@ -100,6 +103,9 @@ Command register_info(CLI::App& parent) {
                 << "  inconsistent edges      " << topo.num_inconsistent_edges << "\n"
                 << "  non-orientable comps    " << orient.non_orientable_components << "\n"
                 << "  degenerate faces        " << degenerate << "\n"
+                << "  folded faces            " << folded
+                << (folded > 0 ? " (turned over their neighbours: --unfold repairs them)" : "")
+                << "\n"
                 << "  unreferenced vertices   " << topo.num_unreferenced_vertices << "\n";
       if (report.format == "stl")
         std::cout << "  welded vertices         " << report.welded_vertices << "\n";

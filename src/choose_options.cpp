@@ -81,11 +81,12 @@ std::string describe(const MethodOptions& options) {
   return buf;
 }
 
-// Auto repairs the folds its method leaves (docs/methods/unfold.md). The trial on patches runs
+// Auto repairs the input's folds before its method and the result's after it
+// (docs/methods/unfold.md, where `both` is measured against `output`). The trial on patches runs
 // the candidates without it, so the choice is that of the methods as published.
 AutoChoice with_fold_repair(AutoChoice c) {
-  std::visit([](auto& o) { o.unfold.mode = UnfoldMode::Output; }, c.options);
-  c.reason += "; unfold output";
+  std::visit([](auto& o) { o.unfold.mode = UnfoldMode::Both; }, c.options);
+  c.reason += "; unfold both";
   return c;
 }
 

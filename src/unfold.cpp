@@ -2,65 +2,104 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 
 namespace meshdenoise {
 namespace {
 
 using Row = Eigen::RowVector3d;
 
+bool lex_less(const Row& a, const Row& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
 // Sums in lexicographic order of the terms: the same bits however the mesh is numbered, so
 // unfold() on the caller's mesh equals denoise()'s repair on its renumbered copy.
 Row canonical_sum(std::vector<Row>& terms) {
-  std::sort(terms.begin(), terms.end(), [](const Row& a, const Row& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
+  std::sort(terms.begin(), terms.end(), lex_less);
   Row s = Row::Zero();
   for (const Row& t : terms) s += t;
   return s;
 }
 
-Row cross_of(const Vertices& V, const FacesRef& F, Eigen::Index f) {
-  const Row a = V.row(F(f, 0));
-  return (Row(V.row(F(f, 1))) - a).cross(Row(V.row(F(f, 2))) - a);
-}
-
-// Per face its cross product, per vertex the sum over its faces, and the folded flags.
-struct Fold {
-  Vectors c, m;
-  std::vector<char> folded;
-  int count = 0;
-};
-
-Fold find_folds(const Vertices& V, const FacesRef& F, const Topology& topo) {
-  const Eigen::Index nf = F.rows(), nv = V.rows();
-  Fold r;
-  r.c.resize(nf, 3);
-  r.m.resize(nv, 3);
-  r.folded.assign(nf, 0);
+// The state of the search, kept up to date around each round's moves: per face its cross
+// product and folded flag, per vertex the sum of its faces' cross products.
+class Folds {
+ public:
+  Folds(const Vertices& V, const FacesRef& F, const Topology& topo)
+      : V_(V), F_(F), topo_(topo), c_(F.rows(), 3), m_(V.rows(), 3), folded_(F.rows(), 0) {
+    const Eigen::Index nf = F.rows(), nv = V.rows();
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index f = 0; f < nf; ++f) r.c.row(f) = cross_of(V, F, f);
+    for (Eigen::Index f = 0; f < nf; ++f) c_.row(f) = cross(f);
 #pragma omp parallel
-  {
-    std::vector<Row> terms;
+    {
+      std::vector<Row> terms;
 #pragma omp for schedule(static)
-    for (Eigen::Index i = 0; i < nv; ++i) {
-      terms.clear();
-      for (int k = topo.vertex_face_offsets[i]; k < topo.vertex_face_offsets[i + 1]; ++k)
-        terms.push_back(r.c.row(topo.vertex_faces[k]));
-      r.m.row(i) = canonical_sum(terms);
+      for (Eigen::Index i = 0; i < nv; ++i) m_.row(i) = vertex_sum(i, terms);
+    }
+    int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+    for (Eigen::Index f = 0; f < nf; ++f) count += folded_[f] = is_folded(f);
+    count_ = count;
+  }
+
+  int count() const { return count_; }
+  const std::vector<char>& flags() const { return folded_; }
+  const Row m(int i) const { return m_.row(i); }
+
+  // After the vertices in `moved` changed: their faces' cross products, those faces' vertices'
+  // sums, and the flags of every face at one of those vertices.
+  void update(const std::vector<int>& moved) {
+    std::vector<int> faces = faces_at(moved), vertices;
+    for (int f : faces) c_.row(f) = cross(f);
+    for (int f : faces)
+      for (int k = 0; k < 3; ++k) vertices.push_back(F_(f, k));
+    unique(vertices);
+    std::vector<Row> terms;
+    for (int i : vertices) m_.row(i) = vertex_sum(i, terms);
+    for (int f : faces_at(vertices)) {
+      const char now = is_folded(f);
+      count_ += now - folded_[f];
+      folded_[f] = now;
     }
   }
-  int count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    bool all = true;
-    for (int k = 0; k < 3 && all; ++k) all = r.c.row(f).dot(r.m.row(F(f, k))) < 0;
-    r.folded[f] = all;
-    count += all;
+
+ private:
+  Row cross(Eigen::Index f) const {
+    const Row a = V_.row(F_(f, 0));
+    return (Row(V_.row(F_(f, 1))) - a).cross(Row(V_.row(F_(f, 2))) - a);
   }
-  r.count = count;
-  return r;
-}
+  Row vertex_sum(Eigen::Index i, std::vector<Row>& terms) const {
+    terms.clear();
+    for (int k = topo_.vertex_face_offsets[i]; k < topo_.vertex_face_offsets[i + 1]; ++k)
+      terms.push_back(c_.row(topo_.vertex_faces[k]));
+    return canonical_sum(terms);
+  }
+  char is_folded(Eigen::Index f) const {
+    for (int k = 0; k < 3; ++k)
+      if (!(c_.row(f).dot(m_.row(F_(f, k))) < 0)) return 0;
+    return 1;
+  }
+  std::vector<int> faces_at(const std::vector<int>& vertices) const {
+    std::vector<int> faces;
+    for (int i : vertices)
+      for (int k = topo_.vertex_face_offsets[i]; k < topo_.vertex_face_offsets[i + 1]; ++k)
+        faces.push_back(topo_.vertex_faces[k]);
+    unique(faces);
+    return faces;
+  }
+  static void unique(std::vector<int>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+
+  const Vertices& V_;
+  const FacesRef& F_;
+  const Topology& topo_;
+  Vectors c_, m_;
+  std::vector<char> folded_;
+  int count_ = 0;
+};
 
 // Vertices on a boundary or non-manifold edge: their ring centroid lies off the surface's side.
 std::vector<char> pinned_vertices(const Topology& topo) {
@@ -74,57 +113,60 @@ std::vector<char> pinned_vertices(const Topology& topo) {
 
 std::vector<char> folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
   check_topology(topo, V, F, "folded_faces");
-  return find_folds(Vertices(V), F, topo).folded;
+  const Vertices X = V;
+  return Folds(X, F, topo).flags();
 }
 
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
   check_topology(topo, V, F, "unfold");
   UnfoldReport report;
-  Fold fold = find_folds(V, F, topo);
-  report.folded_before = fold.count;
-  if (fold.count == 0) return report;
+  Folds folds(V, F, topo);
+  report.folded_before = report.folded_after = folds.count();
+  if (folds.count() == 0) return report;
   const std::vector<char> pinned = pinned_vertices(topo);
-  const Eigen::Index nv = V.rows();
-  std::vector<char> moving(nv);
-  Vectors step(nv, 3);
-  for (int round = 0; round < UnfoldOptions::kMaxRounds && fold.count > 0; ++round) {
-    std::fill(moving.begin(), moving.end(), 0);
+  std::vector<char> marked(V.rows(), 0);
+  std::vector<int> moving;
+  std::vector<Row> steps, corners;
+  for (int round = 0; round < UnfoldOptions::kMaxRounds && folds.count() > 0; ++round) {
+    moving.clear();
     for (Eigen::Index f = 0; f < F.rows(); ++f)
-      if (fold.folded[f])
-        for (int k = 0; k < 3; ++k) moving[F(f, k)] = !pinned[F(f, k)];
-    int moved = 0;
-    // Steps from this round's positions, then applied together (a Jacobi sweep).
-#pragma omp parallel reduction(+ : moved)
-    {
-      std::vector<Row> corners;
-#pragma omp for schedule(static)
-      for (Eigen::Index i = 0; i < nv; ++i) {
-        step.row(i).setZero();
-        const double len = fold.m.row(i).norm();
-        if (!moving[i] || !(len > 0)) continue;
-        corners.clear();
-        for (int k = topo.vertex_face_offsets[i]; k < topo.vertex_face_offsets[i + 1]; ++k) {
-          const int f = topo.vertex_faces[k];
-          for (int j = 0; j < 3; ++j)
-            if (F(f, j) != i) corners.push_back(V.row(F(f, j)));
+      if (folds.flags()[f])
+        for (int k = 0; k < 3; ++k) {
+          const int i = F(f, k);
+          if (!pinned[i] && !marked[i]) {
+            marked[i] = 1;
+            moving.push_back(i);
+          }
         }
-        if (corners.empty()) continue;
-        const Row centroid = canonical_sum(corners) / static_cast<double>(corners.size());
-        const Row n = fold.m.row(i) / len;
-        Row d = centroid - Row(V.row(i));
-        d -= d.dot(n) * n;
-        step.row(i) = d;
-        ++moved;
+    std::sort(moving.begin(), moving.end());
+    // Steps from this round's positions, then applied together (a Jacobi sweep).
+    steps.assign(moving.size(), Row::Zero());
+    for (size_t s = 0; s < moving.size(); ++s) {
+      const int i = moving[s];
+      marked[i] = 0;
+      const Row m = folds.m(i);
+      const double len = m.norm();
+      if (!(len > 0)) continue;
+      corners.clear();
+      for (int k = topo.vertex_face_offsets[i]; k < topo.vertex_face_offsets[i + 1]; ++k) {
+        const int f = topo.vertex_faces[k];
+        for (int j = 0; j < 3; ++j)
+          if (F(f, j) != i) corners.push_back(V.row(F(f, j)));
       }
+      if (corners.empty()) continue;
+      const Row centroid = canonical_sum(corners) / static_cast<double>(corners.size());
+      const Row n = m / len;
+      Row d = centroid - Row(V.row(i));
+      d -= d.dot(n) * n;
+      steps[s] = d;
     }
-    if (moved == 0) break;
-    for (Eigen::Index i = 0; i < nv; ++i)
-      if (moving[i]) V.row(i) += step.row(i);
-    report.moved_vertices += moved;
+    if (moving.empty()) break;
+    for (size_t s = 0; s < moving.size(); ++s) V.row(moving[s]) += steps[s];
+    report.moved_vertices += static_cast<int>(moving.size());
     report.rounds = round + 1;
-    fold = find_folds(V, F, topo);
+    folds.update(moving);
   }
-  report.folded_after = fold.count;
+  report.folded_after = folds.count();
   return report;
 }
 

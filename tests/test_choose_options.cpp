@@ -52,17 +52,17 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   EXPECT_EQ(rule.alpha, param(b.options, "alpha"));
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
   // The result is the winner's options, field by field (ASO's or, where it switched, RHM's),
-  // with the fold repair of the output on; the candidates ran without it.
+  // with the fold repair on (before and after the method); the candidates ran without it.
   const MethodOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
   ASSERT_EQ(method_name(a.options), method_name(won));
   for (const ParameterInfo& p : method_info(method_name(won)).parameters)
     if (p.name != "unfold")
       EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
   EXPECT_EQ(get_parameter(won, "unfold"), ParameterValue(std::string("off")));
-  EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(std::string("output")));
-  EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(std::string("output")));
+  EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(std::string("both")));
+  EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(std::string("both")));
   // The rule's line, then the trial, then the repair.
-  const std::string repair = "; unfold output";
+  const std::string repair = "; unfold both";
   ASSERT_GT(b.reason.size(), repair.size());
   EXPECT_EQ(b.reason.substr(b.reason.size() - repair.size()), repair) << b.reason;
   EXPECT_EQ(a.reason.substr(a.reason.size() - repair.size()), repair) << a.reason;
@@ -90,7 +90,7 @@ TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
     for (const ParameterInfo& p : method_info(method).parameters)
       if (p.name != "unfold")
         EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
-    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("output")));
+    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("both")));
     EXPECT_NE(c.reason.find("no noise estimate"), std::string::npos) << c.reason;
     EXPECT_EQ(c.selection.patches, 0);  // nothing tried either
     EXPECT_NO_THROW(denoise(t, c.options));

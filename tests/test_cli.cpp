@@ -23,6 +23,7 @@
 #include "meshdenoise/aso.h"
 #include "meshdenoise/choose_options.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/shapes.h"
 
 #include "cli_support.h"
 
@@ -589,6 +590,36 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("non-manifold"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("noise level             n/a"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoCountsFoldedFacesAndDenoiseRepairsThem) {
+  // A 4 x 4 grid whose vertex (2, 2) is pushed across its neighbour (3, 2): the faces of its fan
+  // beyond that neighbour turn over (a planar fan's vertex normals are all +z).
+  meshdenoise::TriMesh m = meshdenoise::plane_grid(4);
+  m.V(12, 0) += 1.4 / 4;
+  int turned = 0;
+  for (int f = 0; f < m.F.rows(); ++f) {
+    const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    turned += (b - a).cross(c - a).z() < 0;
+  }
+  ASSERT_GT(turned, 0);
+  meshdenoise::write_mesh(path("folded.obj"), m);
+  EXPECT_EQ(num(run_json("info " + qpath("folded.obj") + " --json"), "folded_faces"), turned);
+  const Json off = run_json("denoise " + qpath("folded.obj") + " -o " + qpath("off.obj") +
+                            " --method aso --preset cad --json");
+  EXPECT_EQ(off["unfold_input"].type, Json::Null);
+  EXPECT_EQ(off["unfold_output"].type, Json::Null);
+  const Json both = run_json("denoise " + qpath("folded.obj") + " -o " + qpath("both.obj") +
+                             " --method aso --preset cad --unfold both --json");
+  const Json& in = both["unfold_input"];
+  ASSERT_EQ(in.type, Json::Object);
+  EXPECT_EQ(num(in, "folded_faces"), turned);
+  EXPECT_EQ(num(in, "folded_faces_left"), 0);
+  EXPECT_EQ(num(both["unfold_output"], "folded_faces"), 0);
+  EXPECT_EQ(num(run_json("info " + qpath("both.obj") + " --json"), "folded_faces"), 0);
+  const CliRun r = run("info " + qpath("folded.obj"));
+  EXPECT_NE(r.out.find("folded faces            " + std::to_string(turned)), std::string::npos)
+      << r.out;
 }
 
 TEST_F(Cli, InfoEstimatesNoise) {

@@ -39,6 +39,7 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
+#include "meshdenoise/unfold.h"
 #include "meshdenoise/vertex_update.h"
 
 namespace py = pybind11;
@@ -869,7 +870,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   struct Out {
     Topology topo;
     OrientationReport orient;
-    int degenerate = 0;
+    int degenerate = 0, folded = 0;
     double edge = 0, diagonal = 0;
     std::optional<MeshEstimate> est;  // none for a mesh too small to fit, as in the CLI
   };
@@ -884,6 +885,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     Faces oriented = mesh.F;
     x.orient = orient_consistently(mesh.V, oriented, x.topo);
     x.degenerate = count_degenerate_faces(mesh.V, mesh.F);
+    for (const char f : folded_faces(mesh.V, oriented, x.topo)) x.folded += f;
     x.edge = mean_edge_length(mesh.V, mesh.F);
     x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
     return x;
@@ -898,6 +900,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["components"] = o.topo.num_components;
   d["non_orientable_components"] = o.orient.non_orientable_components;
   d["degenerate_faces"] = o.degenerate;
+  d["folded_faces"] = o.folded;
   d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
   d["mean_edge_length"] = o.edge;
   d["bbox_diagonal"] = o.diagonal;

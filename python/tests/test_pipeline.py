@@ -10,14 +10,31 @@ NORMAL_FILTERS = [m["name"] for m in md.methods() if m["normal_filter"]]
 @pytest.mark.parametrize("method", NORMAL_FILTERS)
 def test_two_stages_equal_denoise(noisy, method):
     V, F = noisy
-    whole = md.denoise(V, F, method=method)
+    whole = md.denoise(V, F, method=method, unfold="off")
     n = md.filter_normals(V, F, method=method)
     assert np.array_equal(n.normals, whole.normals)
     assert n.iterations == whole.iterations and n.residual == whole.residual
-    assert n.parameters == whole.parameters
+    assert n.parameters == {**whole.parameters, "unfold": n.parameters["unfold"]}
     vertex = {k: v for k, v in whole.parameters.items() if k.startswith("vertex_") and v is not None}
     v = md.update_vertices(V, F, n.normals, **vertex)
-    assert whole.parameters["unfold"] == "output"  # auto's, after the method
+    assert np.array_equal(v.V, whole.V)
+
+
+@pytest.mark.parametrize("method", NORMAL_FILTERS)
+def test_auto_is_its_method_between_two_fold_repairs(method):
+    clean = md.shape("icosphere", 3)
+    V = md.add_noise(clean.V, clean.F, 0.4, direction="random")
+    F = clean.F
+    whole = md.denoise(V, F, method=method)
+    assert whole.parameters["unfold"] == "both"  # auto's
+    pre = md.unfold(V, F)
+    assert pre.moved_vertices > 0
+    chosen = {k: v for k, v in whole.parameters.items()
+              if v is not None and k != "unfold" and not k.startswith("vertex_")}
+    n = md.filter_normals(pre.V, F, method=method, preset=None, **chosen)
+    assert np.array_equal(n.normals, whole.normals)
+    vertex = {k: v for k, v in whole.parameters.items() if k.startswith("vertex_") and v is not None}
+    v = md.update_vertices(pre.V, F, n.normals, **vertex)
     assert np.array_equal(md.unfold(v.V, F).V, whole.V)
 
 
@@ -44,7 +61,8 @@ def test_inconsistent_winding_is_handled_like_denoise(noisy):
     V, F = noisy
     F = F.copy()
     F[::7] = F[::7, ::-1]  # flip every seventh face
-    whole = md.denoise(V, F, method="aso")  # filter_normals is ASO's stage: no method switch
+    # filter_normals is ASO's stage (no method switch), without auto's fold repair
+    whole = md.denoise(V, F, method="aso", unfold="off")
     assert whole.reoriented_faces > 0
     n = md.filter_normals(V, F)
     assert n.reoriented_faces == whole.reoriented_faces
