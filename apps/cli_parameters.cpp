@@ -132,7 +132,14 @@ void MethodArguments::add_to(CLI::App* app, bool with_auto) {
 
 bool MethodArguments::method_pinned() const {
   if (method_option_ && method_option_->count() > 0) return true;
-  return std::any_of(given_.begin(), given_.end(), [](const auto& g) { return g.second->count() > 0; });
+  // A parameter every method has (unfold) applies whichever method auto ends with.
+  const auto everywhere = [](const std::string& name) {
+    return std::all_of(methods().begin(), methods().end(),
+                       [&](const MethodInfo& m) { return find_parameter(m, name) != nullptr; });
+  };
+  return std::any_of(given_.begin(), given_.end(), [&](const auto& g) {
+    return g.second->count() > 0 && !everywhere(g.first);
+  });
 }
 
 std::string MethodArguments::preset() const {

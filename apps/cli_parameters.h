@@ -31,8 +31,9 @@ class MethodArguments {
   std::string preset() const;
   /// True when the parameters are to come from choose_options().
   bool is_auto() const { return preset_ == "auto"; }
-  /// True when --method or a method parameter was given: auto then keeps the method instead of
-  /// switching to another one where it wins (SelectMethods::All).
+  /// True when --method or a parameter of the method (not one every method has, as --unfold)
+  /// was given: auto then keeps the method instead of switching to another one where it wins
+  /// (SelectMethods::All).
   bool method_pinned() const;
 
  private:

@@ -79,13 +79,17 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   if (unfold_mode == UnfoldMode::Both) {
     result.unfold_input = unfold(V, F, topo);
     if (result.unfold_input.moved_vertices > 0) {
-      // The method then runs as if given the repaired mesh: renumbered from its positions.
+      // The method then runs as if given the repaired mesh: renumbered from its positions
+      // (mostly the order it had, and then V, F and the topology stand).
       const Vertices repaired = detail::vertices_to_input_order(V, order);
       const FacesRef caller_F = result.reoriented_faces > 0 ? FacesRef(oriented) : mesh.F;
-      order = detail::locality_order(repaired, caller_F);
-      V = detail::reorder_vertices(repaired, order);
-      F = detail::reorder_faces(caller_F, order);
-      topo = build_topology(F, nv);
+      detail::MeshOrder again = detail::locality_order(repaired, caller_F);
+      if (again.face_order != order.face_order || again.vertex_order != order.vertex_order) {
+        order = std::move(again);
+        V = detail::reorder_vertices(repaired, order);
+        F = detail::reorder_faces(caller_F, order);
+        topo = build_topology(F, nv);
+      }
     }
     result.profile.add_seconds("unfold", clock.lap());
   }

@@ -141,7 +141,9 @@ def _resolve_auto(V, F, method, preset, params, may_switch):
     option). Returns (method, preset, params, auto record or None)."""
     if preset != "auto":
         return method, preset, params, None
-    given_any = any(v is not None for v in params.values())
+    # A keyword every method has (unfold) applies whichever method auto ends with.
+    everywhere = set.intersection(*({p["name"] for p in m["parameters"]} for m in methods()))
+    given_any = any(v is not None and k.rstrip("_") not in everywhere for k, v in params.items())
     c = _core.choose_options(V, F, method, may_switch and not given_any)
     # The caller's keywords win, under either spelling (lambda_ or lambda).
     given = {k.rstrip("_") for k, v in params.items() if v is not None}

@@ -118,6 +118,13 @@ def test_no_method_may_switch_as_the_cli_without_method(tmp_path):
     assert r.parameters == j["parameters"]
     pinned = md.denoise(*md.read(src), method="aso")
     assert pinned.method == "aso" and "method level" not in pinned.auto["reason"]
+    # unfold, which every method has, does not pin the method (nor does --unfold).
+    j_off = json.loads(run_cli("denoise", src, "-o", out, "--unfold", "off", "--json").stdout)
+    off = md.denoise(*md.read(src), unfold="off")
+    assert off.method == j_off["method"] == "rhm"
+    assert off.parameters == j_off["parameters"] and off.parameters["unfold"] == "off"
+    assert np.array_equal(md.read(out).V, off.V)
+    assert md.denoise(*md.read(src), alpha=3).method == "aso"  # a method's own parameter pins
 
 
 def bumpy_sphere_through_both(tmp_path, level, seed):
