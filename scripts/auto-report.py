@@ -77,7 +77,8 @@ def main():
     w("MSAE x 1e-3 rad^2 (mean squared angle between result and ground-truth face normals). "
       "auto: `meshdenoise denoise IN -o OUT` with no flags; cad / smooth: `--preset cad` / "
       "`--preset smooth`; tuned: the best of a 5 x 4 grid (alpha 3, 5, 8, 13, 21 x sigma 0.5, 0.8, "
-      "1.3, 3) and the two presets, chosen on the ground truth, run on the shared pairs and on fandisk / block at seed "
+      "1.3, 3), each point with and without the fold repair auto applies (`unfold both`, "
+      "docs/methods/unfold.md; marked unfold), and the two presets, chosen on the ground truth, run on the shared pairs and on fandisk / block at seed "
       "1 only (cut for time). true: the noise level added (pairs: the published level); est.: "
       "`meshdenoise info`'s noise_level; score: its feature_score; rule: the fitted rule alone "
       "(auto before the trial on patches, `auto_eval --setting rule`); chosen: the candidate "
@@ -135,6 +136,7 @@ def main():
             chosen = f"rhm: sigma-s {float(kv['sigma-s']):.3g}, radius {float(kv['radius']):.3g}"
         cand = candidate(kv, ru) if a else "–"
         tch = (t["setting"].replace("alpha=", "").replace(" sigma=", ", ").replace("preset=", "")
+               .replace(" unfold=both", ", unfold")
                if t else "")
         w(f"| {label(k)} | {k[2]:g} | {float(any_row['noise_level']):.3f} | "
           f"{float(any_row['feature_score']):.3f} | {f3(mr)} | {cand} | {chosen} | {f3(ma)} | "

@@ -32,7 +32,9 @@ for stage in "${stages[@]}"; do
     presets) ev --inputs "$all" --setting preset=cad --setting preset=smooth > "$out/presets.csv" ;;
     tuned)
       grid=()
-      for a in 3 5 8 13 21; do for s in 0.5 0.8 1.3 3; do grid+=(--setting "alpha=$a sigma=$s"); done; done
+      for a in 3 5 8 13 21; do for s in 0.5 0.8 1.3 3; do
+        grid+=(--setting "alpha=$a sigma=$s" --setting "alpha=$a sigma=$s unfold=both")
+      done; done
       ev --inputs "$tuned_inputs" "${grid[@]}" > "$out/tuned.csv" ;;
     rule) ev --inputs "$all" --setting rule > "$out/rule.csv" ;;
     auto) ev --inputs "$all" --setting auto > "$out/auto.csv" ;;
