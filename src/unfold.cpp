@@ -1,6 +1,8 @@
 #include "meshdenoise/unfold.h"
 
 #include <Eigen/Core>
+
+#include "meshdenoise/errors.h"
 #include <algorithm>
 #include <array>
 
@@ -26,7 +28,8 @@ Row canonical_sum(std::vector<Row>& terms) {
 // product and folded flag, per vertex the sum of its faces' cross products.
 class Folds {
  public:
-  Folds(const Vertices& V, const FacesRef& F, const Topology& topo)
+  // V is viewed, not copied: unfold() moves its rows between the updates.
+  Folds(const VerticesRef& V, const FacesRef& F, const Topology& topo)
       : V_(V), F_(F), topo_(topo), c_(F.rows(), 3), m_(V.rows(), 3), folded_(F.rows(), 0) {
     const Eigen::Index nf = F.rows(), nv = V.rows();
 #pragma omp parallel for schedule(static)
@@ -45,7 +48,7 @@ class Folds {
 
   int count() const { return count_; }
   const std::vector<char>& flags() const { return folded_; }
-  const Row m(int i) const { return m_.row(i); }
+  Row m(int i) const { return m_.row(i); }
 
   // After the vertices in `moved` changed: their faces' cross products, those faces' vertices'
   // sums, and the flags of every face at one of those vertices.
@@ -93,8 +96,8 @@ class Folds {
     v.erase(std::unique(v.begin(), v.end()), v.end());
   }
 
-  const Vertices& V_;
-  const FacesRef& F_;
+  VerticesRef V_;
+  FacesRef F_;
   const Topology& topo_;
   Vectors c_, m_;
   std::vector<char> folded_;
@@ -113,12 +116,14 @@ std::vector<char> pinned_vertices(const Topology& topo) {
 
 std::vector<char> folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
   check_topology(topo, V, F, "folded_faces");
-  const Vertices X = V;
-  return Folds(X, F, topo).flags();
+  if (!V.allFinite()) throw InvalidMeshError("folded_faces: V has non-finite coordinates");
+  return Folds(V, F, topo).flags();
 }
 
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
   check_topology(topo, V, F, "unfold");
+  // The sort of canonical_sum needs ordered values (a method's NaN would make it undefined).
+  if (!V.allFinite()) throw InvalidMeshError("unfold: V has non-finite coordinates");
   UnfoldReport report;
   Folds folds(V, F, topo);
   report.folded_before = report.folded_after = folds.count();
@@ -160,11 +165,17 @@ UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
       d -= d.dot(n) * n;
       steps[s] = d;
     }
-    if (moving.empty()) break;
-    for (size_t s = 0; s < moving.size(); ++s) V.row(moving[s]) += steps[s];
-    report.moved_vertices += static_cast<int>(moving.size());
+    // Only the vertices that move count; a round that moves none cannot change the next one.
+    std::vector<int> moved;
+    for (size_t s = 0; s < moving.size(); ++s)
+      if (steps[s] != Row::Zero()) {
+        V.row(moving[s]) += steps[s];
+        moved.push_back(moving[s]);
+      }
+    if (moved.empty()) break;
+    report.moved_vertices += static_cast<int>(moved.size());
     report.rounds = round + 1;
-    folds.update(moving);
+    folds.update(moved);
   }
   report.folded_after = folds.count();
   return report;

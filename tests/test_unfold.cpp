@@ -2,8 +2,11 @@
 // what it does inside denoise() on random-direction noise.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "meshdenoise/aso.h"
 #include "meshdenoise/denoise.h"
+#include "meshdenoise/errors.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
@@ -148,4 +151,32 @@ TEST(Unfold, SameBitsUnderAnyNumbering) {
   EXPECT_EQ(ra.moved_vertices, rb.moved_vertices);
   EXPECT_EQ(ra.folded_after, rb.folded_after);
   EXPECT_TRUE((a.V.array() == b.V.colwise().reverse().array()).all());
+}
+
+TEST(Unfold, BoundaryVerticesStayWhereTheFoldTouchesTheBorder) {
+  // plane_grid(6): vertex (3, 1), index 10, pushed across its neighbour (3, 0) on the border:
+  // the faces between them turn over, and the border vertices among their corners stay.
+  TriMesh m = plane_grid(6);
+  m.V(10, 1) -= 1.4 / 6;
+  const TriMesh before = m;
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  std::vector<int> border_corners;
+  const std::vector<char> folded = folded_faces(m.V, m.F, t);
+  for (int f = 0; f < m.F.rows(); ++f)
+    if (folded[f])
+      for (int k = 0; k < 3; ++k)
+        if (m.F(f, k) < 7) border_corners.push_back(m.F(f, k));
+  ASSERT_FALSE(border_corners.empty()) << "the fold must touch the border for this test";
+  const UnfoldReport r = unfold(m.V, m.F, t);
+  EXPECT_GT(r.moved_vertices, 0);
+  for (int i : border_corners) EXPECT_EQ(m.V.row(i), before.V.row(i)) << i;
+  EXPECT_NE(m.V.row(10), before.V.row(10));  // the interior corner moved
+}
+
+TEST(Unfold, NonFiniteCoordinatesAreAnError) {
+  TriMesh m = folded_grid();
+  m.V(3, 0) = std::numeric_limits<double>::quiet_NaN();
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  EXPECT_THROW(unfold(m.V, m.F, t), InvalidMeshError);
+  EXPECT_THROW(folded_faces(m.V, m.F, t), InvalidMeshError);
 }

@@ -27,6 +27,8 @@ struct EnumNames<UnfoldMode> {
   static constexpr std::array<std::string_view, 3> names{"off", "output", "both"};
 };
 
+/// Applied by denoise() around the method; the stage functions (aso_filter_normals, ...,
+/// update_vertices) ignore it.
 struct UnfoldOptions {
   UnfoldMode mode = UnfoldMode::Off;
 
@@ -52,20 +54,24 @@ inline const std::vector<Parameter<UnfoldOptions>>& UnfoldOptions::parameters() 
 struct UnfoldReport {
   int folded_before = 0;  ///< folded faces found at the start
   int folded_after = 0;   ///< folded faces left at the end
-  int moved_vertices = 0; ///< vertex moves, summed over the rounds
-  int rounds = 0;         ///< rounds that moved vertices
+  int moved_vertices = 0; ///< vertex moves (non-zero steps), summed over the rounds
+  int rounds = 0;         ///< rounds that moved a vertex
 };
 
 /// Faces of (V, F) folded over their neighbours: c_f . m_i < 0 for each corner i of f, with c_f
 /// the face's cross product and m_i the sum of c_g over the faces g at vertex i. Returns #F
-/// flags (1 folded). topo = build_topology(F, #V).
+/// flags (1 folded). F consistently wound (orient_consistently: a face wound against its
+/// neighbours reads as folded), topo = build_topology(F, #V). Throws InvalidMeshError for
+/// non-finite V.
 std::vector<char> folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo);
 
 /// Moves each corner of every folded face, in rounds, to the centroid of its ring (the mean of
 /// the other two corners of its faces) projected onto its tangent plane (normal m_i), all
 /// corners of a round at once, until no face is folded or after kMaxRounds rounds. Vertices on
-/// a boundary or non-manifold edge stay. V (#V x 3) is changed in place; a mesh without folded
-/// faces is left bit for bit. Its sums run in a canonical order, so the result depends neither
+/// a boundary or non-manifold edge stay. F and topo as for folded_faces(); denoise() applies it
+/// as the method's `unfold` option says, the stage functions ignore that option. V (#V x 3) is
+/// changed in place; a mesh without folded faces is left bit for bit (non-finite V: throws
+/// InvalidMeshError). Its sums run in a canonical order, so the result depends neither
 /// on the thread count nor on the numbering (the same bits for any permutation of the rows of V
 /// and F that keeps each face's corners in order): unfold() on the caller's mesh gives what
 /// denoise() gets on its renumbered copy.

@@ -165,8 +165,14 @@ def denoise(V, F, method=None, preset="auto", progress=None, **params) -> Result
 
 
 def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -> NormalsResult:
+    # The fold repair belongs to denoise() (md.unfold does it alone): not taken here, and auto's
+    # choice of it not applied, so the parameters say what ran.
+    if params.get("unfold") not in (None, "off"):
+        raise InvalidParameterError("filter_normals: unfold applies to denoise() only; repair the "
+                                    "mesh with md.unfold(V, F) before or after the stages")
     # Normals only: auto keeps the method (it could switch to one without a normal stage).
     method, core_preset, params, _ = _resolve_auto(V, F, method, preset, params, False)
+    params = {**params, "unfold": "off"}
     return NormalsResult(**_core.filter_normals(V, F, method, core_preset, params, progress))
 
 

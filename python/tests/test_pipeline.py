@@ -14,7 +14,7 @@ def test_two_stages_equal_denoise(noisy, method):
     n = md.filter_normals(V, F, method=method)
     assert np.array_equal(n.normals, whole.normals)
     assert n.iterations == whole.iterations and n.residual == whole.residual
-    assert n.parameters == {**whole.parameters, "unfold": n.parameters["unfold"]}
+    assert n.parameters == whole.parameters  # unfold off in both: filter_normals never repairs
     vertex = {k: v for k, v in whole.parameters.items() if k.startswith("vertex_") and v is not None}
     v = md.update_vertices(V, F, n.normals, **vertex)
     assert np.array_equal(v.V, whole.V)
@@ -52,6 +52,17 @@ def test_unfold_before_and_after_is_unfold_around_the_method():
     post = md.unfold(plain.V, F)
     assert both.unfold_output["folded_faces"] == post.folded_faces
     assert np.array_equal(post.V, both.V)
+    with pytest.raises(md.InvalidParameterError, match="unfold applies to denoise"):
+        md.filter_normals(V, F, unfold="both")
+    # Faces wound against their neighbours are oriented first, as denoise() does.
+    G = F.copy()
+    G[::5] = G[::5, ::-1]
+    pre_g = md.unfold(V, G)
+    assert pre_g.reoriented_faces > 0 and pre_g.folded_faces == pre.folded_faces
+    both_g = md.denoise(V, G, method="aso", preset="cad", unfold="both")
+    plain_g = md.denoise(pre_g.V, G, method="aso", preset="cad", unfold="off")
+    assert np.array_equal(md.unfold(plain_g.V, G).V, both_g.V)
+    assert np.array_equal(plain_g.normals, both_g.normals)
     # Nothing folded, nothing moved: the same array back.
     same = md.unfold(clean.V, F)
     assert same.folded_faces == 0 and np.array_equal(same.V, clean.V)
