@@ -27,6 +27,15 @@ TriMesh folded_grid() {
   return m;
 }
 
+// An icosphere with random-direction noise: it folds faces (tangential moves).
+TriMesh random_noisy_sphere(int subdivisions, double level) {
+  const TriMesh clean = icosphere(subdivisions);
+  NoiseOptions n;
+  n.level = level;
+  n.direction = NoiseDirection::Random;
+  return {add_noise(clean.V, clean.F, n), clean.F};
+}
+
 double signed_area_z(const TriMesh& m, int f) {
   const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
   return (b - a).cross(c - a).z();
@@ -87,10 +96,7 @@ TEST(Unfold, LeavesAMeshWithoutFoldsBitForBit) {
 
 TEST(Unfold, DenoiseRepairsWhatRandomDirectionNoiseFoldsAndReportsIt) {
   const TriMesh clean = icosphere(4);
-  NoiseOptions n;
-  n.level = 0.4;
-  n.direction = NoiseDirection::Random;
-  const TriMesh noisy{add_noise(clean.V, clean.F, n), clean.F};
+  const TriMesh noisy = random_noisy_sphere(4, 0.4);
   AsoOptions off = AsoOptions::preset("cad");
   AsoOptions output = off, both = off;
   output.unfold.mode = UnfoldMode::Output;
@@ -113,13 +119,9 @@ TEST(Unfold, DenoiseRepairsWhatRandomDirectionNoiseFoldsAndReportsIt) {
 }
 
 TEST(Unfold, SameBitsOnOneAndTwoThreads) {
-  const TriMesh clean = icosphere(3);
-  NoiseOptions n;
-  n.level = 0.5;
-  n.direction = NoiseDirection::Random;
-  TriMesh one{add_noise(clean.V, clean.F, n), clean.F};
+  TriMesh one = random_noisy_sphere(3, 0.5);
   TriMesh two = one;
-  const Topology t = build_topology(clean.F, static_cast<int>(clean.V.rows()));
+  const Topology t = build_topology(one.F, static_cast<int>(one.V.rows()));
   UnfoldReport r1, r2;
   {
     const ScopedThreads s(1);
@@ -135,11 +137,7 @@ TEST(Unfold, SameBitsOnOneAndTwoThreads) {
 }
 
 TEST(Unfold, SameBitsUnderAnyNumbering) {
-  const TriMesh clean = icosphere(3);
-  NoiseOptions n;
-  n.level = 0.5;
-  n.direction = NoiseDirection::Random;
-  TriMesh a{add_noise(clean.V, clean.F, n), clean.F};
+  TriMesh a = random_noisy_sphere(3, 0.5);
   // b: vertices and faces in reverse order, each face's corners kept in order.
   const int nv = static_cast<int>(a.V.rows()), nf = static_cast<int>(a.F.rows());
   TriMesh b{a.V.colwise().reverse(), a.F.colwise().reverse()};
