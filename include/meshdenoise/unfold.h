@@ -32,7 +32,7 @@ struct EnumNames<UnfoldMode> {
 struct UnfoldOptions {
   UnfoldMode mode = UnfoldMode::Off;
 
-  /// Repair rounds at most; each moves every vertex of the folded faces left.
+  /// Repair rounds at most; each moves the free corners of the faces still folded.
   static constexpr int kMaxRounds = 10;
 
   static const std::vector<Parameter<UnfoldOptions>>& parameters();
