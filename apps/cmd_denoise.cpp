@@ -122,7 +122,7 @@ Command register_denoise(CLI::App& parent) {
           .add("reoriented_faces", result.reoriented_faces)
           .add("non_orientable_components", result.non_orientable_components)
           .add("parameters", method_parameters_json(options));
-      const UnfoldMode unfold = std::visit([](const auto& o) { return o.unfold.mode; }, options);
+      const UnfoldMode unfold = unfold_options(options).mode;
       if (unfold == UnfoldMode::Both) j.add("unfold_input", unfold_json(result.unfold_input));
       else j.add_null("unfold_input");
       if (unfold != UnfoldMode::Off) j.add("unfold_output", unfold_json(result.unfold_output));

@@ -85,7 +85,7 @@ std::string describe(const MethodOptions& options) {
 // (docs/methods/unfold.md, where `both` is measured against `output`). The trial on patches runs
 // the candidates without it, so the choice is that of the methods as published.
 AutoChoice with_fold_repair(AutoChoice c) {
-  std::visit([](auto& o) { o.unfold.mode = UnfoldMode::Both; }, c.options);
+  unfold_options(c.options).mode = UnfoldMode::Both;
   c.reason += "; unfold both";
   return c;
 }

@@ -75,7 +75,7 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
     result.profile.add_seconds("orient", clock.lap());
   }
 
-  const UnfoldMode unfold_mode = std::visit([](const auto& o) { return o.unfold.mode; }, options);
+  const UnfoldMode unfold_mode = unfold_options(options).mode;
   if (unfold_mode == UnfoldMode::Both) {
     result.unfold_input = unfold(V, F, topo);
     if (result.unfold_input.moved_vertices > 0) {

@@ -65,6 +65,14 @@ const ParameterInfo* find_parameter(const MethodInfo& method, std::string_view n
   return nullptr;
 }
 
+const UnfoldOptions& unfold_options(const MethodOptions& options) {
+  return std::visit([](const auto& o) -> const UnfoldOptions& { return o.unfold; }, options);
+}
+
+UnfoldOptions& unfold_options(MethodOptions& options) {
+  return std::visit([](auto& o) -> UnfoldOptions& { return o.unfold; }, options);
+}
+
 std::string_view method_name(const MethodOptions& options) {
   return std::visit([](const auto& o) { return o.method; }, options);
 }

@@ -129,26 +129,20 @@ UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
   report.folded_before = report.folded_after = folds.count();
   if (folds.count() == 0) return report;
   const std::vector<char> pinned = pinned_vertices(topo);
-  std::vector<char> marked(V.rows(), 0);
   std::vector<int> moving;
   std::vector<Row> steps, corners;
   for (int round = 0; round < UnfoldOptions::kMaxRounds && folds.count() > 0; ++round) {
     moving.clear();
     for (Eigen::Index f = 0; f < F.rows(); ++f)
       if (folds.flags()[f])
-        for (int k = 0; k < 3; ++k) {
-          const int i = F(f, k);
-          if (!pinned[i] && !marked[i]) {
-            marked[i] = 1;
-            moving.push_back(i);
-          }
-        }
+        for (int k = 0; k < 3; ++k)
+          if (!pinned[F(f, k)]) moving.push_back(F(f, k));
     std::sort(moving.begin(), moving.end());
+    moving.erase(std::unique(moving.begin(), moving.end()), moving.end());
     // Steps from this round's positions, then applied together (a Jacobi sweep).
     steps.assign(moving.size(), Row::Zero());
     for (size_t s = 0; s < moving.size(); ++s) {
       const int i = moving[s];
-      marked[i] = 0;
       const Row m = folds.m(i);
       const double len = m.norm();
       if (!(len > 0)) continue;

@@ -41,6 +41,9 @@ const MethodInfo& method_info(std::string_view name);
 const ParameterInfo* find_parameter(const MethodInfo& method, std::string_view name);
 
 std::string_view method_name(const MethodOptions& options);
+/// The fold repair of whichever method `options` holds (every method has one).
+const UnfoldOptions& unfold_options(const MethodOptions& options);
+UnfoldOptions& unfold_options(MethodOptions& options);
 /// Default options of a method, or those of one of its presets (empty: the defaults).
 /// Throws InvalidParameterError for an unknown method or preset.
 MethodOptions method_defaults(std::string_view name, std::string_view preset = {});

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy as _copy
 import dataclasses as _dataclasses
+import functools as _functools
 import os as _os
 import warnings as _warnings
 from typing import Any, Callable, Dict, List, Optional
@@ -134,6 +135,12 @@ class UnfoldResult:
 ProgressCallable = Callable[[str, int, int, float], Any]
 
 
+@_functools.lru_cache(maxsize=None)
+def _every_methods_parameters():
+    """The parameter names every method has (the tables do not change while the module lives)."""
+    return frozenset.intersection(*(frozenset(p["name"] for p in m["parameters"]) for m in methods()))
+
+
 def _resolve_auto(V, F, method, preset, params, may_switch):
     """preset "auto" (every method): the parameters choose_options() gives for the mesh's
     estimates, under the caller's own keywords. With may_switch and no keyword given, auto may
@@ -142,7 +149,7 @@ def _resolve_auto(V, F, method, preset, params, may_switch):
     if preset != "auto":
         return method, preset, params, None
     # A keyword every method has (unfold) applies whichever method auto ends with.
-    everywhere = set.intersection(*({p["name"] for p in m["parameters"]} for m in methods()))
+    everywhere = _every_methods_parameters()
     given_any = any(v is not None and k.rstrip("_") not in everywhere for k, v in params.items())
     c = _core.choose_options(V, F, method, may_switch and not given_any)
     # The caller's keywords win, under either spelling (lambda_ or lambda).

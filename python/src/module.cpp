@@ -570,6 +570,16 @@ py::dict py_options(const std::string& method, const py::object& preset, const p
   return parameters_dict(build_options(method, preset, params, "batch"));
 }
 
+// A fold repair's report under the keys of `denoise --json`'s unfold_input / unfold_output.
+py::dict unfold_report(const UnfoldReport& u) {
+  py::dict x;
+  x["folded_faces"] = u.folded_before;
+  x["folded_faces_left"] = u.folded_after;
+  x["moved_vertices"] = u.moved_vertices;
+  x["rounds"] = u.rounds;
+  return x;
+}
+
 py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
                     const py::object& preset, const py::dict& params, const py::object& progress) {
   const MethodOptions options = build_options(method, preset, params, "denoise");
@@ -595,17 +605,9 @@ py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::s
   d["reoriented_faces"] = r.reoriented_faces;
   d["non_orientable_components"] = r.non_orientable_components;
   // The fold repair's reports, as `denoise --json` has them: None where it did not run.
-  const UnfoldMode unfold = std::visit([](const auto& o) { return o.unfold.mode; }, options);
-  const auto report = [](const UnfoldReport& u) {
-    py::dict x;
-    x["folded_faces"] = u.folded_before;
-    x["folded_faces_left"] = u.folded_after;
-    x["moved_vertices"] = u.moved_vertices;
-    x["rounds"] = u.rounds;
-    return x;
-  };
-  d["unfold_input"] = unfold == UnfoldMode::Both ? py::object(report(r.unfold_input)) : py::none();
-  d["unfold_output"] = unfold != UnfoldMode::Off ? py::object(report(r.unfold_output)) : py::none();
+  const UnfoldMode unfold = unfold_options(options).mode;
+  d["unfold_input"] = unfold == UnfoldMode::Both ? py::object(unfold_report(r.unfold_input)) : py::none();
+  d["unfold_output"] = unfold != UnfoldMode::Off ? py::object(unfold_report(r.unfold_output)) : py::none();
   d["parameters"] = parameters_dict(options);
   if (find_parameter(m, "alpha"))
     d["alpha_bbox"] = alpha_bbox_equivalent(std::get<double>(get_parameter(options, "alpha")),
@@ -686,12 +688,8 @@ py::dict py_unfold(const py::handle& Vobj, const py::handle& Fobj) {
     x.seconds = seconds_since(t0);
     return x;
   });
-  py::dict d;
+  py::dict d = unfold_report(out.r);
   d["V"] = owned(std::move(out.V));
-  d["folded_faces"] = out.r.folded_before;
-  d["folded_faces_left"] = out.r.folded_after;
-  d["moved_vertices"] = out.r.moved_vertices;
-  d["rounds"] = out.r.rounds;
   d["seconds"] = out.seconds;
   d["reoriented_faces"] = out.flipped;
   return d;
