@@ -6,8 +6,8 @@ handling, so CAD meshes read high) fits a quadric height field to the 2-ring and
 3000 sampled vertices (uniform weights, the centre left out, the offset normalised by
 sqrt(1 + |a|^2) as in estimate.cpp), takes each scale's robust deviation s2, s3 (MAD) in mean edge
 lengths, and extrapolates to no detail with a fixed growth of the detail variance, (3/2)^q between
-the two rings: sigma^2 = (g s2^2 - s3^2) / (g - 1), g = 1.5^q, q = 3 (read off the clean meshes,
-where s3^2 / s2^2 was 2.3-5.4). Prints a Markdown table against the library's noise_level.
+the two rings: sigma^2 = max(g s2^2 - s3^2, 0) / (g - 1), g = 1.5^q, q = 3 (read off the clean meshes,
+where s3^2 / s2^2 was 2.3-9.4). Prints a Markdown table against the library's noise_level.
 Usage: PYTHONPATH=build/python python3 scripts/two-scale-study.py [DATA_DIR] [MESH ...]"""
 import os
 import sys
