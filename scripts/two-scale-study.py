@@ -7,7 +7,11 @@ handling, so CAD meshes read high) fits a quadric height field to the 2-ring and
 sqrt(1 + |a|^2) as in estimate.cpp), takes each scale's robust deviation s2, s3 (MAD) in mean edge
 lengths, and extrapolates to no detail with a fixed growth of the detail variance, (3/2)^q between
 the two rings: sigma^2 = max(g s2^2 - s3^2, 0) / (g - 1), g = 1.5^q, q = 3 (read off the clean meshes,
-where s3^2 / s2^2 was 2.3-9.4). Prints a Markdown table against the library's noise_level.
+where s3^2 / s2^2 was 2.3-9.4). The prototype's own deviations read low at high noise (plain
+averaged frames; an icosphere without detail reads s2 0.347 at level 0.4 and 0.547 at 0.8, while
+s3^2 / s2^2 stays 0.99-1.01), so it also prints the hybrid: the library's noise_level scaled by
+sqrt(max(g - r, 0) / (g - 1)), r = s3^2 / s2^2, which is 1 where r = 1. Prints a Markdown table:
+library / prototype / hybrid per cell.
 Usage: PYTHONPATH=build/python python3 scripts/two-scale-study.py [DATA_DIR] [MESH ...]"""
 import os
 import sys
@@ -21,7 +25,7 @@ data = args[0] if args else "../shared/data"
 names = args[1:] or ["ChineseDragon-10kv.off", "gargoyle.off", "man.off", "nicolo.obj", "bunny.obj",
                      "camel.off", "lion-head.off", "bear.off", "diplodocus.off",
                      "mannequin-devil.off"]
-levels = [0.0, 0.05, 0.1, 0.2, 0.4]
+levels = [0.0, 0.05, 0.1, 0.2, 0.4, 0.8]
 Q = 3.0
 G = 1.5 ** Q
 
@@ -102,9 +106,11 @@ def main():
         cells = []
         for level in levels:
             V = md.add_noise(c.V, c.F, level, seed=1) if level else c.V
-            two = two_scale(V, c.F, adj, sample)[0]
+            two, s2, s3 = two_scale(V, c.F, adj, sample)
             lib = md.info(V, c.F)["noise_level"]
-            cells.append(f"{lib:.3f} / {two:.3f}")
+            r = (s3 / s2) ** 2 if s2 > 0 else 1.0
+            hybrid = lib * np.sqrt(max(G - r, 0.0) / (G - 1))
+            cells.append(f"{lib:.3f} / {two:.3f} / {hybrid:.3f}")
         print(f"| {name.rsplit('.', 1)[0]} | " + " | ".join(cells) + " |", flush=True)
 
 
