@@ -44,8 +44,8 @@ Command register_info(CLI::App& parent) {
     Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
     const OrientationReport orient = orient_consistently(mesh.V, oriented, topo);
     const int degenerate = count_degenerate_faces(mesh.V, mesh.F);
-    int folded = 0;  // in the consistent winding, as denoise() judges them
-    for (const char f : folded_faces(mesh.V, oriented, topo)) folded += f;
+    // In the consistent winding, as denoise() judges them.
+    const int folded = count_folded_faces(mesh.V, oriented, topo);
     const double edge = mean_edge_length(mesh.V, mesh.F);
     const double diagonal = bounding_box_diagonal(mesh.V, mesh.F);
     const int V = static_cast<int>(mesh.V.rows()), F = static_cast<int>(mesh.F.rows());

@@ -120,6 +120,12 @@ std::vector<char> folded_faces(const VerticesRef& V, const FacesRef& F, const To
   return Folds(V, F, topo).flags();
 }
 
+int count_folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
+  check_topology(topo, V, F, "count_folded_faces");
+  if (!V.allFinite()) throw InvalidMeshError("count_folded_faces: V has non-finite coordinates");
+  return Folds(V, F, topo).count();
+}
+
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
   check_topology(topo, V, F, "unfold");
   // The sort of canonical_sum needs ordered values (a method's NaN would make it undefined).

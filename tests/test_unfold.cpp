@@ -55,6 +55,7 @@ TEST(Unfold, FoldedFacesAreTheTurnedOverOnesOfAPlanarFan) {
     count += folded[f];
   }
   EXPECT_GT(count, 0);
+  EXPECT_EQ(count_folded_faces(m.V, m.F, t), count);
 }
 
 TEST(Unfold, MovesTheFoldsCornersInTheirPlaneUntilNoneIsLeft) {
@@ -106,8 +107,7 @@ TEST(Unfold, DenoiseRepairsWhatRandomDirectionNoiseFoldsAndReportsIt) {
   EXPECT_EQ(b.unfold_input.folded_before, 0);
   EXPECT_GT(c.unfold_input.folded_before, 0);
   const Topology t = build_topology(clean.F, static_cast<int>(clean.V.rows()));
-  int left = 0;
-  for (char f : folded_faces(a.V, clean.F, t)) left += f;
+  const int left = count_folded_faces(a.V, clean.F, t);
   ASSERT_GT(left, 0) << "the method alone leaves folds: the case tests nothing otherwise";
   EXPECT_EQ(b.unfold_output.folded_before, left);
   EXPECT_LT(b.unfold_output.folded_after, left / 4 + 1);

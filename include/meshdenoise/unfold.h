@@ -64,6 +64,8 @@ struct UnfoldReport {
 /// neighbours reads as folded), topo = build_topology(F, #V). Throws InvalidMeshError for
 /// non-finite V.
 std::vector<char> folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo);
+/// How many faces folded_faces() flags (what `info` reports).
+int count_folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo);
 
 /// Moves each corner of every folded face, in rounds, to the centroid of its ring (the mean of
 /// the other two corners of its faces) projected onto its tangent plane (normal m_i), all

@@ -883,7 +883,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     Faces oriented = mesh.F;
     x.orient = orient_consistently(mesh.V, oriented, x.topo);
     x.degenerate = count_degenerate_faces(mesh.V, mesh.F);
-    for (const char f : folded_faces(mesh.V, oriented, x.topo)) x.folded += f;
+    x.folded = count_folded_faces(mesh.V, oriented, x.topo);
     x.edge = mean_edge_length(mesh.V, mesh.F);
     x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
     return x;
