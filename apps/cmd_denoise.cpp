@@ -135,6 +135,7 @@ Command register_denoise(CLI::App& parent) {
             .add("mean_edge_length", choice->estimate.mean_edge_length)
             .add("outlier_share", choice->estimate.outlier_share)
             .add("rms_level", choice->estimate.rms_level)
+            .add("detail_ratio", choice->estimate.detail_ratio)
             .add("samples", choice->estimate.samples)
             .add("faces", choice->estimate.faces_measured);
         if (choice->estimate.samples > 0) j.add("estimate", e);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -40,6 +41,19 @@ constexpr double kTrim = 5.0;
 constexpr double kRandomKurtosis = 2.4;
 // Excess kurtosis below this reads as no tangential noise (see the estimate).
 constexpr double kKurtosisMargin = 0.5;
+// Vertices sampled for the detail ratio (detail_ratio): its deviations are MADs, within a few per
+// cent at this many samples.
+constexpr int kDetailSamples = 3000;
+// Growth of fine detail's variance from the 2-ring fit to the 3-ring fit, (3/2)^3: with the
+// 2-ring residual s^2 = sigma^2 + D and the 3-ring's sigma^2 + g D, the noise is
+// sigma = s sqrt((g - r) / (g - 1)) for the ratio r of the two. Read off clean meshes (r 2-7 on
+// the shared organic ones, detail growing about like the cube of the ring's radius); a growth
+// that differs makes clean detail read a little above 0 (slower) or the noise read low (faster:
+// bumps of wavelength 6 at noise 0.05 read 0.01; three scales, fitting the growth, did worse).
+constexpr double kDetailGrowth = 3.375;
+// Ratios up to 1 + this read as no detail: white noise reads 0.97-1.05 on the shared meshes,
+// and the estimate should not move with the sampling error of a noisy input's ratio.
+constexpr double kRatioTolerance = 0.1;
 
 // Faces sharing a vertex with each face (itself included), CSR, weighted by area times the number
 // of shared vertices: the face itself counts 3, edge neighbours 2, vertex neighbours 1.
@@ -112,24 +126,37 @@ RowNormals smooth_face_normals(RowNormals M, const FaceRing& ring, int iteration
   return M;
 }
 
-// Uniform averaging of unit vertex normals over the edge neighbours, `passes` times.
-Vectors smooth_vertex_normals(Vectors N, const Topology& topo, int passes) {
-  const int nv = static_cast<int>(N.rows());
-  std::vector<int> offsets(static_cast<size_t>(nv) + 1, 0), adjacent;
+// Edge neighbours of each vertex, CSR (offsets #V+1, adjacent).
+struct VertexAdjacency {
+  std::vector<int> offsets, adjacent;
+};
+
+VertexAdjacency vertex_adjacency(const Topology& topo, int nv) {
+  VertexAdjacency g;
+  auto& offsets = g.offsets;
+  offsets.assign(static_cast<size_t>(nv) + 1, 0);
   for (int e = 0; e < topo.num_edges(); ++e)
     if (topo.edges(e, 0) != topo.edges(e, 1)) {
       ++offsets[static_cast<size_t>(topo.edges(e, 0)) + 1];
       ++offsets[static_cast<size_t>(topo.edges(e, 1)) + 1];
     }
   for (int v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
-  adjacent.resize(static_cast<size_t>(offsets[nv]));
+  g.adjacent.resize(static_cast<size_t>(offsets[nv]));
   std::vector<int> fill(offsets.begin(), offsets.end() - 1);
   for (int e = 0; e < topo.num_edges(); ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
     if (a == b) continue;
-    adjacent[static_cast<size_t>(fill[a]++)] = b;
-    adjacent[static_cast<size_t>(fill[b]++)] = a;
+    g.adjacent[static_cast<size_t>(fill[a]++)] = b;
+    g.adjacent[static_cast<size_t>(fill[b]++)] = a;
   }
+  return g;
+}
+
+// Uniform averaging of unit vertex normals over the edge neighbours, `passes` times.
+Vectors smooth_vertex_normals(Vectors N, const VertexAdjacency& g, int passes) {
+  const int nv = static_cast<int>(N.rows());
+  const auto& offsets = g.offsets;
+  const auto& adjacent = g.adjacent;
   Vectors next(nv, 3);
   for (int it = 0; it < passes; ++it) {
 #pragma omp parallel for schedule(static)
@@ -169,9 +196,10 @@ Eigen::Matrix<double, P, 1> basis(double u, double v) {
 // Var(r) = sigma^2 (1 + sum a_j^2) for independent noise of deviation sigma along n, whatever the
 // ring's size, shape and weights; z = r / sqrt(1 + sum a^2) has deviation sigma. Linear terms
 // make the residual insensitive to a tilted frame. P = 10 cubic, 6 quadric, 3 plane.
+enum class RingWeights { Gaussian, Uniform };
 template <int P>
 Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
-               const Eigen::RowVector3d& n, double L, FitScratch& s) {
+               const Eigen::RowVector3d& n, double L, FitScratch& s, RingWeights weights) {
   using Vec = Eigen::Matrix<double, P, 1>;
   using Mat = Eigen::Matrix<double, P, P>;
   const Eigen::RowVector3d t1 =
@@ -193,7 +221,8 @@ Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::
   Mat G = Mat::Zero();
   Vec b = Vec::Zero();
   for (auto& q : pts) {
-    q[3] = std::exp(-(q[0] * q[0] + q[1] * q[1]) / (2 * width2));
+    q[3] = weights == RingWeights::Uniform ? 1.0
+                                           : std::exp(-(q[0] * q[0] + q[1] * q[1]) / (2 * width2));
     const Vec x = basis<P>(q[0], q[1]);
     G.template selfadjointView<Eigen::Lower>().rankUpdate(x, q[3]);
     b += (q[3] * q[2]) * x;
@@ -224,10 +253,90 @@ Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::
 
 Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::RowVector3d& p,
                const Eigen::RowVector3d& n, double L, FitScratch& scratch) {
-  if (ring.size() >= 16) return fit_height<10>(V, ring, p, n, L, scratch);
-  if (ring.size() >= 10) return fit_height<6>(V, ring, p, n, L, scratch);
-  if (ring.size() >= 5) return fit_height<3>(V, ring, p, n, L, scratch);
+  constexpr RingWeights w = RingWeights::Gaussian;
+  if (ring.size() >= 16) return fit_height<10>(V, ring, p, n, L, scratch, w);
+  if (ring.size() >= 10) return fit_height<6>(V, ring, p, n, L, scratch, w);
+  if (ring.size() >= 5) return fit_height<3>(V, ring, p, n, L, scratch, w);
   return {};
+}
+
+// 1.4826 x the median absolute deviation from the median (the Gaussian's deviation); 0 if empty.
+double mad_scale(std::vector<double> z) {
+  if (z.empty()) return 0;
+  const auto mid = z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2);
+  std::nth_element(z.begin(), mid, z.end());
+  const double median = *mid;
+  for (double& x : z) x = std::abs(x - median);
+  std::nth_element(z.begin(), mid, z.end());
+  return 1.482602218505602 * *mid;
+}
+
+// The ratio r = s3^2 / s2^2 of the deviations of a centre's offset from a quadric fitted to its
+// 3-ring and to its 2-ring (uniform weights, the centre left out, normalised by its hat row as
+// in fit_height), on kDetailSamples evenly spaced vertices. White noise reads the same at both
+// sizes (r = 1); detail finer than the fit grows with the neighbourhood (r 2.3-9.4 on clean
+// scanned and organic meshes), so r tells what share of the 2-ring residual is detail.
+double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdjacency& g,
+                    const Vectors& frame, const RowNormals& M, double cos_side, double L) {
+  const int nv = static_cast<int>(V.rows());
+  const int n = std::min(nv, kDetailSamples);
+  constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> z2(static_cast<size_t>(n), unset), z3(static_cast<size_t>(n), unset);
+#pragma omp parallel
+  {
+    std::vector<int> mark(static_cast<size_t>(nv), -1), ring, frontier, next;
+    FitScratch scratch;
+#pragma omp for schedule(dynamic, 64)
+    for (int k = 0; k < n; ++k) {
+      const int i = static_cast<int>((2LL * k + 1) * nv / (2LL * n));
+      if (frame.row(i).squaredNorm() == 0) continue;
+      // Only the centre's side of a sharp feature: creases within the 3-ring would otherwise
+      // read as detail that grows with the ring (a mesh dense with features, as cheese, read 0).
+      Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+      double best = -2;
+      for (int q = topo.vertex_face_offsets[i]; q < topo.vertex_face_offsets[i + 1]; ++q) {
+        const Eigen::RowVector3d m = M.row(topo.vertex_faces[q]);
+        if (m.squaredNorm() > 0 && m.dot(frame.row(i)) > best) {
+          best = m.dot(frame.row(i));
+          c = m;
+        }
+      }
+      if (best == -2) continue;
+      const auto on_side = [&](int j) {
+        for (int q = topo.vertex_face_offsets[j]; q < topo.vertex_face_offsets[j + 1]; ++q)
+          if (M.row(topo.vertex_faces[q]).dot(c) > cos_side) return true;
+        return false;
+      };
+      ring.clear();
+      frontier.assign(1, i);
+      mark[i] = i;
+      for (int depth = 1; depth <= 3; ++depth) {
+        next.clear();
+        for (const int v : frontier)
+          for (int q = g.offsets[v]; q < g.offsets[v + 1]; ++q)
+            if (const int u = g.adjacent[q]; mark[u] != i) {
+              mark[u] = i;
+              if (on_side(u)) next.push_back(u);
+            }
+        ring.insert(ring.end(), next.begin(), next.end());
+        std::swap(frontier, next);
+        if (depth < 2) continue;
+        const Fit fit = ring.size() < 12 ? Fit{}
+                        : fit_height<6>(V, ring, V.row(i), frame.row(i), L, scratch, RingWeights::Uniform);
+        if (!fit.ok) break;
+        (depth == 2 ? z2 : z3)[static_cast<size_t>(k)] = fit.z;
+      }
+    }
+  }
+  // Both scales over the same vertices.
+  std::vector<double> a, b;
+  for (int k = 0; k < n; ++k)
+    if (!std::isnan(z3[static_cast<size_t>(k)])) {
+      a.push_back(z2[static_cast<size_t>(k)]);
+      b.push_back(z3[static_cast<size_t>(k)]);
+    }
+  const double s2 = mad_scale(a), s3 = mad_scale(b);
+  return s2 > 0 ? s3 * s3 / (s2 * s2) : 1.0;
 }
 
 // Robust standard deviation of zero-mean samples: RMS of those within kTrim deviations,
@@ -356,7 +465,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   const FaceRing face_rings = face_ring(Fo, A, topo);
   const RowNormals M = smooth_face_normals(face_normals(V, Fo), face_rings,
                                            options.smoothing_iterations, options.smoothing_sigma);
-  const Vectors frame = smooth_vertex_normals(vertex_normals(V, Fo), topo, kFramePasses);
+  const VertexAdjacency adjacency = vertex_adjacency(topo, nv);
+  const Vectors frame = smooth_vertex_normals(vertex_normals(V, Fo), adjacency, kFramePasses);
   const double cos_side = std::cos(options.feature_angle_deg * kPi / 180);
   const double cos_same = std::cos(0.5 * options.feature_angle_deg * kPi / 180);
 
@@ -454,6 +564,12 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
     s = next;
     if (done) break;
   }
+  // s counts detail finer than the 2-ring as noise; `detail` scales it to the noise alone (1 where
+  // the residual does not grow with the neighbourhood). The trimming and the kurtosis below use s
+  // itself: they describe the residuals' shape, not the noise's level.
+  const double ratio = s > 0 ? detail_ratio(V, topo, adjacency, frame, M, cos_side, L) : 1.0;
+  const double detail = std::sqrt(
+      std::clamp((kDetailGrowth - ratio) / (kDetailGrowth - 1 - kRatioTolerance), 0.0, 1.0));
 
   // Share of tangential noise: the excess kurtosis of the residuals against that of pure
   // random-direction noise (whose tangential deviation equals its normal one). Gaussian noise
@@ -509,7 +625,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   const double projected = sum / static_cast<double>(count);
   // Tangential noise beyond half an edge would fold most triangles (random-direction noise of
   // level 0.8 has 0.37); larger values come from a misread kurtosis and are capped.
-  const double tau = std::min(std::sqrt(tangential) * s * L, 0.5 * projected);
+  const double tau = std::min(std::sqrt(tangential) * detail * s * L, 0.5 * projected);
   double clean_edge = projected;
   if (tau > 0) {
     double lo = 0, hi = projected;
@@ -524,7 +640,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   out.input_mean_edge_length = L;
   out.samples = static_cast<int>(z.size());
   out.faces_measured = static_cast<int>(F.rows());
-  out.noise_std = s * L;
+  out.noise_std = detail * s * L;
+  out.detail_ratio = ratio;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;
   // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,
@@ -532,7 +649,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   if (s > 0) {
     const auto size = static_cast<long long>(z.size());
     out.outlier_share = static_cast<double>(size - n) / static_cast<double>(size);
-    out.rms_level = std::sqrt(all2 / static_cast<double>(z.size())) * L / clean_edge;
+    out.rms_level = detail * std::sqrt(all2 / static_cast<double>(z.size())) * L / clean_edge;
   }
 
   // Feature score: interior edges whose normals stay apart after more smoothing, wider with the

@@ -83,6 +83,12 @@ constexpr RhmCandidate kRhmCandidates[] = {
     {"rhm-wide-mid", 0, 1.0, 1.0, 3.0, true},
     {"rhm-wide", 0, 1.0, 1.0, 3.0, false},
 };
+// The trial's re-noise level on inputs that read as clean (or nearly): noise_level is 0 where
+// the residual is all detail (estimate.h, detail_ratio), and a clean input must still choose
+// between a candidate that keeps its detail and one that smooths it. At 0.01 the choice is that
+// of the trial at the levels the estimate read on such meshes before it told detail apart
+// (0.001-0.02: bnf-global at its highest fidelity on organic meshes, ASO on CAD parts).
+constexpr double kRenoiseFloor = 0.01;
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's sigma
 constexpr size_t kSmooth = 4;         // preset smooth among them
@@ -252,7 +258,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     s.first_stage = static_cast<int>(s.candidates.size());
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
-  if (patches.empty() || e.samples == 0 || !(e.noise_level > 0)) return s;
+  if (patches.empty() || e.samples == 0) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
   const size_t n = s.candidates.size();
   switch (o.stand_in) {
@@ -281,7 +287,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     s.faces += static_cast<int>(P.F.rows());
     for (size_t i = 0; i < n; ++i) s.candidates[i].correlation += scale * correlation[p][i];
     NoiseOptions no;
-    no.level = e.noise_level;
+    no.level = std::max(e.noise_level, kRenoiseFloor);
     no.seed = static_cast<std::uint64_t>(o.seed) + p;
     for (size_t k = 0; k < kAsoCandidates; ++k) R[p].push_back({add_noise(D[p][k], P.F, no), P.F});
     memo[p].assign(n, std::vector<double>(kAsoCandidates, -1.0));

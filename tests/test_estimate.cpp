@@ -79,6 +79,42 @@ TEST(Estimate, RandomDirectionNoiseReadsItsNormalComponent) {
     }
 }
 
+namespace {
+
+// A sphere with bumps of a wavelength of five mean edge lengths and an amplitude of 0.3: detail
+// finer than the 2-ring fits, which read 0.044 as noise before the detail ratio told it apart.
+TriMesh bumpy_sphere() {
+  TriMesh m = icosphere(5);
+  const double L = mean_edge_length(m.V, m.F), k = 2 * std::acos(-1.0) / (5 * L);
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    const Eigen::RowVector3d p = m.V.row(i);
+    m.V.row(i) *= 1 + 0.3 * L * std::sin(k * p(0)) * std::sin(k * p(1)) * std::sin(k * p(2));
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(Estimate, FineDetailIsNotNoise) {
+  const TriMesh m = bumpy_sphere();
+  const MeshEstimate clean = estimate(m.V, m.F);
+  EXPECT_GT(clean.detail_ratio, 2.0);  // measured 2.94
+  EXPECT_LT(clean.noise_level, 0.03);  // measured 0.019
+  for (const double level : {0.1, 0.2}) {
+    const MeshEstimate e = estimate(noisy(m, level).V, m.F);
+    EXPECT_NEAR(e.noise_level, level, 0.2 * level) << level;  // measured 0.099, 0.204
+  }
+}
+
+TEST(Estimate, WhiteNoiseReadsTheSameAtEveryScale) {
+  // No detail: the 3-ring fit's residual deviation equals the 2-ring's (measured 0.98-1.02 on
+  // the shared meshes), so the detail correction leaves the level as it is.
+  for (const double level : {0.1, 0.4}) {
+    const MeshEstimate e = estimate(noisy(icosphere(4), level).V, icosphere(4).F);
+    EXPECT_NEAR(e.detail_ratio, 1.0, 0.1) << level;
+  }
+}
+
 TEST(Estimate, InvariantUnderScalingAndRigidMotion) {
   const TriMesh m = noisy(cad_part(30), 0.2);
   const MeshEstimate e = estimate(m.V, m.F);

@@ -35,7 +35,7 @@ struct MeshEstimate {
   /// of the underlying clean mesh: the `level` of add_noise / `meshdenoise noise --level` for
   /// normal-direction noise. Random-direction noise of level k reads k / sqrt(3), the standard
   /// deviation of its normal component (about 10 % less at k = 0.8). 0 for a clean, smooth or
-  /// piecewise flat mesh; detail finer than two rings of edges reads as noise.
+  /// piecewise flat mesh; fine detail is told from noise by detail_ratio.
   double noise_level = 0;
   /// The same standard deviation in the mesh's length unit.
   double noise_std = 0;
@@ -60,6 +60,12 @@ struct MeshEstimate {
   /// for impulsive noise of level k on a fraction p of the vertices about k sqrt(p), where
   /// noise_level reads the smaller deviation of the bulk.
   double rms_level = 0;
+  /// r = s3^2 / s2^2, the variance of a vertex's offset from a quadric fitted to its 3-ring over
+  /// that of one fitted to its 2-ring (robust, on up to 3000 sampled vertices): 1 for white noise,
+  /// 2-10 on clean meshes with detail finer than the fit. noise_level and rms_level count only
+  /// the part that does not grow with the neighbourhood: the 2-ring residual's deviation times
+  /// sqrt(max(g - r, 0) / (g - 1)), g = 1.5^3 (docs/methods/estimate.md, "Detail").
+  double detail_ratio = 1;
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;
