@@ -136,6 +136,7 @@ Command register_denoise(CLI::App& parent) {
             .add("outlier_share", choice->estimate.outlier_share)
             .add("rms_level", choice->estimate.rms_level)
             .add("detail_ratio", choice->estimate.detail_ratio)
+            .add("detail_share", choice->estimate.detail_share)
             .add("samples", choice->estimate.samples)
             .add("faces", choice->estimate.faces_measured);
         if (choice->estimate.samples > 0) j.add("estimate", e);

@@ -642,6 +642,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   out.faces_measured = static_cast<int>(F.rows());
   out.noise_std = detail * s * L;
   out.detail_ratio = ratio;
+  out.detail_share = 1 - detail * detail;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;
   // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,

@@ -103,15 +103,26 @@ constexpr size_t kSmooth = 4;         // preset smooth among them
 // regime at low noise"). Its vertex stage is ASO's (Zhang et al. 2018, 30 iterations), not
 // bnf-global's default (Sun et al. 2007, 10): under random-direction noise Sun's left hundreds of
 // flipped faces (bunny at 0.3: 89e-3 against 25e-3).
+// Fine detail wants more fidelity than its noise level alone says: lambda = c (1 + b min(q,
+// q_max)) / level, q = detail_share / (1 - detail_share) the detail's variance over the noise's
+// (MeshEstimate). Fitted on docs/results/studies/bnf-lambda (ten organic meshes at noise 0.05 /
+// 0.1 / 0.2 and random 0.2, a lambda grid 0.03-0.7): 0.90 x the MSAE of c / level alone with c
+// 0.006, leave-one-mesh-out 0.92 x (the per-input best: 0.85 x). In auto, gargoyle at 0.05 29.0
+// -> 11.1e-3 (the input: 17.8e-3), the decimated dragon 88.3 -> 49.6e-3 (input 42.2e-3).
 struct SmoothBnfGlobal {
-  double lambda_times_level;   // c: lambda = c / estimated level, within [lambda_lo, lambda_hi]
+  double lambda_times_level;   // c
+  double detail_gain;          // b
+  double detail_cap;           // q_max
   double lambda_lo, lambda_hi;
   double sigma_s;
-  double lambda(double level) const {
-    return std::clamp(lambda_times_level / std::max(level, 1e-12), lambda_lo, lambda_hi);
+  double lambda(const MeshEstimate& e) const {
+    const double share = std::clamp(e.detail_share, 0.0, 1.0);
+    const double q = share >= detail_cap / (1 + detail_cap) ? detail_cap : share / (1 - share);
+    return std::clamp(lambda_times_level * (1 + detail_gain * q) / std::max(e.noise_level, 1e-12),
+                      lambda_lo, lambda_hi);
   }
 };
-constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.006, 0.05, 0.7, 1.0};
+constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.007, 4.0, 2.0, 0.05, 0.7, 1.0};
 
 // Stage 2 under SelectCriterion::Sure: ASO with the quadratic norm on preset smooth, sigma 1, at
 // the alphas that were best at noise 0.4 (1) and 0.7 (0.5) in docs/results/studies/quadratic
@@ -250,7 +261,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   if (o.methods == SelectMethods::AsoAndRhm && o.smooth_method == SelectSmooth::BnfGlobal &&
       !method_level && e.samples > 0) {
     BnfGlobalOptions g;
-    g.lambda = kSmoothBnfGlobal.lambda(e.noise_level);
+    g.lambda = kSmoothBnfGlobal.lambda(e);
     g.sigma_s = kSmoothBnfGlobal.sigma_s;
     g.vertex = smooth.vertex;  // ASO's vertex stage
     bnf = s.candidates.size();

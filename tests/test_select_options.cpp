@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
@@ -330,9 +332,12 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   // Chosen for the regime, not for its score, and the reason says so.
   EXPECT_GE(chosen(s).score, s.candidates.at(static_cast<size_t>(s.aso_chosen)).score);
   ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
+  char lambda[32];
+  std::snprintf(lambda, sizeof lambda, "%.3g", std::get<BnfGlobalOptions>(a.options).lambda);
   EXPECT_NE(a.reason.find("-> " + won + "; method level not tried (noise level below 0.25): the "
-                          "smooth regime runs bnf-global: lambda 0.05, sigma-s 1, vertex-update "
-                          "zhang, vertex-iterations 30 (method bnf-global instead of aso)"),
+                          "smooth regime runs bnf-global: lambda " + std::string(lambda) +
+                          ", sigma-s 1, vertex-update zhang, vertex-iterations 30 (method "
+                          "bnf-global instead of aso)"),
             std::string::npos) << a.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
   const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
@@ -409,7 +414,7 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
     const Selection s = select_aso_options(in.V, in.F, e, rule, SelectOptions{});
     const BnfGlobalOptions* g = std::get_if<BnfGlobalOptions>(&chosen(s).options);
     ASSERT_NE(g, nullptr) << level;
-    if (level == 0.15) EXPECT_EQ(g->lambda, 0.05);
+    EXPECT_GE(g->lambda, 0.05);  // the rule's floor
     EXPECT_GT(g->lambda, previous_lambda);
     previous_lambda = g->lambda;
   }
@@ -430,6 +435,29 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesAsTheNoiseFalls) {
     if (level == 0.05) EXPECT_LT(got, normal_error(low.V, clean.V, clean.F).msae);
   }
   EXPECT_EQ(compared, 2);
+}
+
+TEST(SelectOptions, TheSmoothRegimesFidelityRisesWithTheDetail) {
+  // At one noise level, the more of the residual the estimate reads as detail (detail_share),
+  // the higher bnf-global's lambda (fidelity), up to the rule's cap; no patches: the candidates
+  // alone.
+  const TriMesh in = noisy(bumpy_sphere(4), 0.08, 5);
+  MeshEstimate e = estimate(in.V, in.F);
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  SelectOptions none;
+  none.patches = 0;
+  e.noise_level = 0.08;
+  std::vector<double> lambdas;
+  for (const double share : {0.0, 0.2, 0.5, 0.9, 1.0}) {
+    e.detail_share = share;
+    const Selection s = select_aso_options(in.V, in.F, e, rule, none);
+    ASSERT_EQ(s.candidates.size(), 6u);
+    lambdas.push_back(std::get<BnfGlobalOptions>(s.candidates[5].options).lambda);
+  }
+  for (size_t k = 1; k < lambdas.size(); ++k) EXPECT_GE(lambdas[k], lambdas[k - 1]) << k;
+  EXPECT_GT(lambdas[2], 1.5 * lambdas[0]);
+  EXPECT_EQ(lambdas[3], lambdas[4]);  // capped
+  EXPECT_LE(lambdas[4], 0.7);
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {

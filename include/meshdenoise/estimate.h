@@ -66,6 +66,10 @@ struct MeshEstimate {
   /// the part that does not grow with the neighbourhood: the 2-ring residual's deviation times
   /// sqrt(max(g - r, 0) / (g - 1)), g = 1.5^3 (docs/methods/estimate.md, "Detail").
   double detail_ratio = 1;
+  /// The share in [0, 1] of the 2-ring residual's variance that detail_ratio attributes to detail
+  /// rather than noise, 1 - (noise_level / the 2-ring residual's level)^2: 0 for noise alone,
+  /// 1 where all of it grows like detail (noise_level 0).
+  double detail_share = 0;
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;

@@ -907,6 +907,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["outlier_share"] = o.est ? py::object(py::float_(o.est->outlier_share)) : py::object(py::none());
   d["rms_level"] = o.est ? py::object(py::float_(o.est->rms_level)) : py::object(py::none());
   d["detail_ratio"] = o.est ? py::object(py::float_(o.est->detail_ratio)) : py::object(py::none());
+  d["detail_share"] = o.est ? py::object(py::float_(o.est->detail_share)) : py::object(py::none());
   d["estimate_faces"] = o.est ? py::object(py::int_(o.est->faces_measured)) : py::object(py::none());
   return d;
 }
