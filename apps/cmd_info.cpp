@@ -116,6 +116,9 @@ Command register_info(CLI::App& parent) {
       if (est)
         std::cout << "  noise level             " << fmt(est->noise_level, 3)
                   << " (std along normals / mean edge length)\n"
+                  << "  fine detail             " << fmt(100 * est->detail_share, 3)
+                  << " % of the fit residual's variance (detail ratio "
+                  << fmt(est->detail_ratio, 3) << "; 1 for noise alone)\n"
                   << "  feature score           " << fmt(est->feature_score, 3)
                   << " (share of edges that stay sharp)\n"
                   << "  estimated on            "

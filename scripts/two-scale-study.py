@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""A lead for the noise estimate (docs/methods/estimate.md, "Limits"): detail finer than the fit
+"""The prototype of the noise estimate's detail step (docs/methods/estimate.md, Method, step 6;
+the library's version restricts the rings to the centre's side of sharp features; md.info now
+prints the corrected level, so the "library" column is corrected and the "hybrid" one applies
+the correction twice: kept as the record of the study): detail finer than the fit
 reads as noise, but its share grows with the size of the fitted neighbourhood while white noise
 reads the same at every size. This prototype (numpy only, not the library's estimator: no crease
 handling, so CAD meshes read high) fits a quadric height field to the 2-ring and to the 3-ring of

@@ -46,8 +46,8 @@ constexpr double kKurtosisMargin = 0.5;
 constexpr int kDetailSamples = 3000;
 // Growth of fine detail's variance from the 2-ring fit to the 3-ring fit, (3/2)^3: with the
 // 2-ring residual s^2 = sigma^2 + D and the 3-ring's sigma^2 + g D, the noise is
-// sigma = s sqrt((g - r) / (g - 1)) for the ratio r of the two. Read off clean meshes (r 2-7 on
-// the shared organic ones, detail growing about like the cube of the ring's radius); a growth
+// sigma = s sqrt((g - r) / (g - 1)) for the ratio r of the two. Read off clean meshes (r 2.1-5.8
+// on the shared organic ones, detail growing about like the cube of the ring's radius); a growth
 // that differs makes clean detail read a little above 0 (slower) or the noise read low (faster:
 // bumps of wavelength 6 at noise 0.05 read 0.01; three scales, fitting the growth, did worse).
 constexpr double kDetailGrowth = 3.375;
@@ -274,8 +274,8 @@ double mad_scale(std::vector<double> z) {
 // The ratio r = s3^2 / s2^2 of the deviations of a centre's offset from a quadric fitted to its
 // 3-ring and to its 2-ring (uniform weights, the centre left out, normalised by its hat row as
 // in fit_height), on kDetailSamples evenly spaced vertices. White noise reads the same at both
-// sizes (r = 1); detail finer than the fit grows with the neighbourhood (r 2.3-9.4 on clean
-// scanned and organic meshes), so r tells what share of the 2-ring residual is detail.
+// sizes (r = 1); detail finer than the fit grows with the neighbourhood (r 2.1-5.8 on the clean
+// shared organic meshes), so r tells what share of the 2-ring residual is detail.
 double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdjacency& g,
                     const Vectors& frame, const RowNormals& M, double cos_side, double L) {
   const int nv = static_cast<int>(V.rows());
@@ -321,8 +321,10 @@ double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdja
         ring.insert(ring.end(), next.begin(), next.end());
         std::swap(frontier, next);
         if (depth < 2) continue;
-        const Fit fit = ring.size() < 12 ? Fit{}
-                        : fit_height<6>(V, ring, V.row(i), frame.row(i), L, scratch, RingWeights::Uniform);
+        constexpr RingWeights uniform = RingWeights::Uniform;
+        const Fit fit = ring.size() < 12
+                            ? Fit{}
+                            : fit_height<6>(V, ring, V.row(i), frame.row(i), L, scratch, uniform);
         if (!fit.ok) break;
         (depth == 2 ? z2 : z3)[static_cast<size_t>(k)] = fit.z;
       }

@@ -585,6 +585,8 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_EQ(j["feature_score"].type, Json::Null);
   EXPECT_EQ(j["outlier_share"].type, Json::Null);
   EXPECT_EQ(j["rms_level"].type, Json::Null);
+  EXPECT_EQ(j["detail_ratio"].type, Json::Null);
+  EXPECT_EQ(j["detail_share"].type, Json::Null);
 
   const CliRun r = run("info " + qpath("defects.obj"));
   EXPECT_EQ(r.code, 0);
@@ -630,6 +632,9 @@ TEST_F(Cli, InfoEstimatesNoise) {
   // Gaussian noise: no outliers, the RMS is the level (estimate.h).
   EXPECT_LT(num(noisy, "outlier_share"), 1e-3);
   EXPECT_NEAR(num(noisy, "rms_level"), num(noisy, "noise_level"), 0.01 * num(noisy, "noise_level"));
+  // White noise on flat faces: the residual does not grow with the fit (no detail).
+  EXPECT_NEAR(num(noisy, "detail_ratio"), 1.0, 0.1);
+  EXPECT_EQ(num(noisy, "detail_share"), 0.0);
   const Json clean = run_json("info " + qpath("cube.obj") + " --json");
   EXPECT_LT(num(clean, "noise_level"), 1e-6);
   EXPECT_GT(num(clean, "feature_score"), 0.02);
@@ -637,6 +642,7 @@ TEST_F(Cli, InfoEstimatesNoise) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("noise level"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("feature score"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fine detail             0 %"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, EvalRejectsMismatchedConnectivity) {

@@ -61,10 +61,11 @@ struct MeshEstimate {
   /// noise_level reads the smaller deviation of the bulk.
   double rms_level = 0;
   /// r = s3^2 / s2^2, the variance of a vertex's offset from a quadric fitted to its 3-ring over
-  /// that of one fitted to its 2-ring (robust, on up to 3000 sampled vertices): 1 for white noise,
-  /// 2-10 on clean meshes with detail finer than the fit. noise_level and rms_level count only
+  /// that of one fitted to its 2-ring (robust, on up to 3000 sampled vertices, each ring on the
+  /// vertex's side of a sharp feature): 0.97-1.05 for white noise, 2.1-5.8 on the clean shared
+  /// organic meshes, whose detail is finer than the fit. noise_level and rms_level count only
   /// the part that does not grow with the neighbourhood: the 2-ring residual's deviation times
-  /// sqrt(max(g - r, 0) / (g - 1)), g = 1.5^3 (docs/methods/estimate.md, "Detail").
+  /// sqrt(clamp((g - r) / (g - 1.1), 0, 1)), g = 1.5^3 (docs/methods/estimate.md, step 6).
   double detail_ratio = 1;
   /// The share in [0, 1] of the 2-ring residual's variance that detail_ratio attributes to detail
   /// rather than noise, 1 - (noise_level / the 2-ring residual's level)^2: 0 for noise alone,
