@@ -153,6 +153,19 @@ TEST(SelectOptions, OffOrNothingToTryKeepsTheRule) {
   EXPECT_EQ(select_aso_options(many.V, many.F, e, AsoOptions{}, small).patches, 0);
 }
 
+TEST(SelectOptions, AMeshThatReadsCleanIsStillTried) {
+  // noise_level 0 (all of the residual read as detail, estimate.h): the trial re-noises at a
+  // floor instead of leaving the rule's values untried; on a clean CAD shape ASO keeps it.
+  const TriMesh clean = cube(12);
+  MeshEstimate e = estimate(clean.V, clean.F);
+  e.noise_level = 0;
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  const Selection s = select_aso_options(clean.V, clean.F, e, rule, SelectOptions{});
+  EXPECT_GT(s.patches, 0);
+  for (const SelectCandidate& c : s.candidates) EXPECT_GT(c.renoise_msae, 0) << c.label;
+  EXPECT_LT(normal_error(denoise(clean, chosen(s).options).V, clean.V, clean.F).msae, 1e-6);
+}
+
 TEST(SelectOptions, BadOptionsAndMeshesThrow) {
   const TriMesh m = cube(2);
   MeshEstimate e;
