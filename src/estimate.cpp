@@ -44,6 +44,8 @@ constexpr double kKurtosisMargin = 0.5;
 // Vertices sampled for the detail ratio (detail_ratio): its deviations are MADs, within a few per
 // cent at this many samples.
 constexpr int kDetailSamples = 3000;
+// Fewer vertices with both fits than this: too few for a ratio that can set the level to 0.
+constexpr size_t kMinDetailSamples = 100;
 // Growth of fine detail's variance from the 2-ring fit to the 3-ring fit, (3/2)^3: with the
 // 2-ring residual s^2 = sigma^2 + D and the 3-ring's sigma^2 + g D, the noise is
 // sigma = s sqrt((g - r) / (g - 1)) for the ratio r of the two. Read off clean meshes (r 2.1-5.8
@@ -51,7 +53,7 @@ constexpr int kDetailSamples = 3000;
 // that differs makes clean detail read a little above 0 (slower) or the noise read low (faster:
 // bumps of wavelength 6 at noise 0.05 read 0.01; three scales, fitting the growth, did worse).
 constexpr double kDetailGrowth = 3.375;
-// Ratios up to 1 + this read as no detail: white noise reads 0.97-1.05 on the shared meshes,
+// Ratios up to 1 + this read as no detail: normal noise reads 0.97-1.05 on the shared meshes,
 // and the estimate should not move with the sampling error of a noisy input's ratio.
 constexpr double kRatioTolerance = 0.1;
 
@@ -337,6 +339,7 @@ double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdja
       a.push_back(z2[static_cast<size_t>(k)]);
       b.push_back(z3[static_cast<size_t>(k)]);
     }
+  if (a.size() < kMinDetailSamples) return 1.0;
   const double s2 = mad_scale(a), s3 = mad_scale(b);
   return s2 > 0 ? s3 * s3 / (s2 * s2) : 1.0;
 }

@@ -105,10 +105,12 @@ constexpr size_t kSmooth = 4;         // preset smooth among them
 // flipped faces (bunny at 0.3: 89e-3 against 25e-3).
 // Fine detail wants more fidelity than its noise level alone says: lambda = c (1 + b min(q,
 // q_max)) / level, q = detail_share / (1 - detail_share) the detail's variance over the noise's
-// (MeshEstimate). Fitted on docs/results/studies/bnf-lambda (ten organic meshes at noise 0.05 /
-// 0.1 / 0.2 and random 0.2, a lambda grid 0.03-0.7): 0.90 x the MSAE of c / level alone with c
-// 0.006, leave-one-mesh-out 0.92 x (the per-input best: 0.85 x). In auto, gargoyle at 0.05 29.0
-// -> 11.1e-3 (the input: 17.8e-3), the decimated dragon 88.3 -> 49.6e-3 (input 42.2e-3).
+// (MeshEstimate). Fitted by scripts/bnf-lambda-fit.py on docs/results/studies/bnf-lambda (ten
+// organic meshes at noise 0.05 / 0.1 / 0.2 and random 0.2, a lambda grid 0.03-0.7): 0.90 x the
+// MSAE of the former rule (0.006 / level on the estimate before its detail step; c / level
+// refitted on the present estimate: 0.93 x), leave-one-mesh-out 0.92 x (the per-input best:
+// 0.85 x). In auto, against the same estimate with the former rule: gargoyle at 0.05 29.0 ->
+// 11.1e-3 (the input: 17.8e-3), the decimated dragon 88.3 -> 49.5e-3 (input 42.2e-3).
 struct SmoothBnfGlobal {
   double lambda_times_level;   // c
   double detail_gain;          // b
@@ -269,7 +271,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     s.first_stage = static_cast<int>(s.candidates.size());
   }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
-  if (patches.empty() || e.samples == 0) return s;
+  if (patches.empty() || e.samples == 0 || !(e.noise_level >= 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
   const size_t n = s.candidates.size();
   switch (o.stand_in) {

@@ -107,8 +107,8 @@ TEST(Estimate, FineDetailIsNotNoise) {
 }
 
 TEST(Estimate, WhiteNoiseReadsTheSameAtEveryScale) {
-  // No detail: the 3-ring fit's residual deviation equals the 2-ring's (measured 0.98-1.02 on
-  // the shared meshes), so the detail correction leaves the level as it is.
+  // No detail: the 3-ring fit's residual deviation equals the 2-ring's (the shared meshes:
+  // 0.97-1.05), so the detail correction leaves the level as it is.
   for (const double level : {0.1, 0.4}) {
     const MeshEstimate e = estimate(noisy(icosphere(4), level).V, icosphere(4).F);
     EXPECT_NEAR(e.detail_ratio, 1.0, 0.1) << level;

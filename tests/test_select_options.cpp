@@ -454,12 +454,12 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesWithTheDetail) {
   // At one noise level, the more of the residual the estimate reads as detail (detail_share),
   // the higher bnf-global's lambda (fidelity), up to the rule's cap; no patches: the candidates
   // alone.
-  const TriMesh in = noisy(bumpy_sphere(4), 0.08, 5);
+  const TriMesh in = noisy(bumpy_sphere(4), 0.2, 5);
   MeshEstimate e = estimate(in.V, in.F);
   const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
   SelectOptions none;
   none.patches = 0;
-  e.noise_level = 0.08;
+  e.noise_level = 0.2;  // below the method level, and where the cap binds before lambda's end
   std::vector<double> lambdas;
   for (const double share : {0.0, 0.2, 0.5, 0.9, 1.0}) {
     e.detail_share = share;
@@ -469,8 +469,8 @@ TEST(SelectOptions, TheSmoothRegimesFidelityRisesWithTheDetail) {
   }
   for (size_t k = 1; k < lambdas.size(); ++k) EXPECT_GE(lambdas[k], lambdas[k - 1]) << k;
   EXPECT_GT(lambdas[2], 1.5 * lambdas[0]);
-  EXPECT_EQ(lambdas[3], lambdas[4]);  // capped
-  EXPECT_LE(lambdas[4], 0.7);
+  EXPECT_EQ(lambdas[3], lambdas[4]);  // q capped
+  EXPECT_LT(lambdas[4], 0.7);         // not lambda's upper end
 }
 
 TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {

@@ -62,7 +62,8 @@ struct MeshEstimate {
   double rms_level = 0;
   /// r = s3^2 / s2^2, the variance of a vertex's offset from a quadric fitted to its 3-ring over
   /// that of one fitted to its 2-ring (robust, on up to 3000 sampled vertices, each ring on the
-  /// vertex's side of a sharp feature): 0.97-1.05 for white noise, 2.1-5.8 on the clean shared
+  /// vertex's side of a sharp feature; 1 with fewer than 100 of them): 0.97-1.05 for normal
+  /// noise, 0.7-0.97 for random-direction noise without detail, 2.1-5.8 on the clean shared
   /// organic meshes, whose detail is finer than the fit. noise_level and rms_level count only
   /// the part that does not grow with the neighbourhood: the 2-ring residual's deviation times
   /// sqrt(clamp((g - r) / (g - 1.1), 0, 1)), g = 1.5^3 (docs/methods/estimate.md, step 6).
