@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
 
@@ -128,37 +129,11 @@ RowNormals smooth_face_normals(RowNormals M, const FaceRing& ring, int iteration
   return M;
 }
 
-// Edge neighbours of each vertex, CSR (offsets #V+1, adjacent).
-struct VertexAdjacency {
-  std::vector<int> offsets, adjacent;
-};
-
-VertexAdjacency vertex_adjacency(const Topology& topo, int nv) {
-  VertexAdjacency g;
-  auto& offsets = g.offsets;
-  offsets.assign(static_cast<size_t>(nv) + 1, 0);
-  for (int e = 0; e < topo.num_edges(); ++e)
-    if (topo.edges(e, 0) != topo.edges(e, 1)) {
-      ++offsets[static_cast<size_t>(topo.edges(e, 0)) + 1];
-      ++offsets[static_cast<size_t>(topo.edges(e, 1)) + 1];
-    }
-  for (int v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
-  g.adjacent.resize(static_cast<size_t>(offsets[nv]));
-  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-  for (int e = 0; e < topo.num_edges(); ++e) {
-    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a == b) continue;
-    g.adjacent[static_cast<size_t>(fill[a]++)] = b;
-    g.adjacent[static_cast<size_t>(fill[b]++)] = a;
-  }
-  return g;
-}
-
 // Uniform averaging of unit vertex normals over the edge neighbours, `passes` times.
-Vectors smooth_vertex_normals(Vectors N, const VertexAdjacency& g, int passes) {
+Vectors smooth_vertex_normals(Vectors N, const VertexNeighbors& g, int passes) {
   const int nv = static_cast<int>(N.rows());
   const auto& offsets = g.offsets;
-  const auto& adjacent = g.adjacent;
+  const auto& adjacent = g.neighbors;
   Vectors next(nv, 3);
   for (int it = 0; it < passes; ++it) {
 #pragma omp parallel for schedule(static)
@@ -262,6 +237,15 @@ Fit fit_height(const VerticesRef& V, const std::vector<int>& ring, const Eigen::
   return {};
 }
 
+// Does a face around vertex j have a smoothed normal (M) within the feature angle of c: is j on
+// the side of a sharp feature that c faces?
+bool on_side(const Topology& topo, const RowNormals& M, int j, const Eigen::RowVector3d& c,
+             double cos_side) {
+  for (int q = topo.vertex_face_offsets[j]; q < topo.vertex_face_offsets[j + 1]; ++q)
+    if (M.row(topo.vertex_faces[q]).dot(c) > cos_side) return true;
+  return false;
+}
+
 // 1.4826 x the median absolute deviation from the median (the Gaussian's deviation); 0 if empty.
 double mad_scale(std::vector<double> z) {
   if (z.empty()) return 0;
@@ -278,7 +262,7 @@ double mad_scale(std::vector<double> z) {
 // in fit_height), on kDetailSamples evenly spaced vertices. White noise reads the same at both
 // sizes (r = 1); detail finer than the fit grows with the neighbourhood (r 2.1-5.8 on the clean
 // shared organic meshes), so r tells what share of the 2-ring residual is detail.
-double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdjacency& g,
+double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexNeighbors& g,
                     const Vectors& frame, const RowNormals& M, double cos_side, double L) {
   const int nv = static_cast<int>(V.rows());
   const int n = std::min(nv, kDetailSamples);
@@ -304,11 +288,6 @@ double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdja
         }
       }
       if (best == -2) continue;
-      const auto on_side = [&](int j) {
-        for (int q = topo.vertex_face_offsets[j]; q < topo.vertex_face_offsets[j + 1]; ++q)
-          if (M.row(topo.vertex_faces[q]).dot(c) > cos_side) return true;
-        return false;
-      };
       ring.clear();
       frontier.assign(1, i);
       mark[i] = i;
@@ -316,9 +295,9 @@ double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexAdja
         next.clear();
         for (const int v : frontier)
           for (int q = g.offsets[v]; q < g.offsets[v + 1]; ++q)
-            if (const int u = g.adjacent[q]; mark[u] != i) {
+            if (const int u = g.neighbors[q]; mark[u] != i) {
               mark[u] = i;
-              if (on_side(u)) next.push_back(u);
+              if (on_side(topo, M, u, c, cos_side)) next.push_back(u);
             }
         ring.insert(ring.end(), next.begin(), next.end());
         std::swap(frontier, next);
@@ -470,7 +449,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   const FaceRing face_rings = face_ring(Fo, A, topo);
   const RowNormals M = smooth_face_normals(face_normals(V, Fo), face_rings,
                                            options.smoothing_iterations, options.smoothing_sigma);
-  const VertexAdjacency adjacency = vertex_adjacency(topo, nv);
+  const VertexNeighbors adjacency = vertex_neighbors(topo);
   const Vectors frame = smooth_vertex_normals(vertex_normals(V, Fo), adjacency, kFramePasses);
   const double cos_side = std::cos(options.feature_angle_deg * kPi / 180);
   const double cos_same = std::cos(0.5 * options.feature_angle_deg * kPi / 180);
@@ -487,12 +466,6 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
     std::vector<int> ring, side;
     std::vector<Eigen::RowVector3d> candidates;
     FitScratch scratch;
-    // Does a face around j have a smoothed normal within the feature angle of c?
-    const auto on_side = [&](int j, const Eigen::RowVector3d& c) {
-      for (int p = topo.vertex_face_offsets[j]; p < topo.vertex_face_offsets[j + 1]; ++p)
-        if (M.row(topo.vertex_faces[p]).dot(c) > cos_side) return true;
-      return false;
-    };
 #pragma omp for schedule(dynamic, 256)
     for (int i = 0; i < nv; ++i) {
       const int b0 = topo.vertex_face_offsets[i], b1 = topo.vertex_face_offsets[i + 1];
@@ -528,7 +501,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
         if (seen) continue;
         candidates.push_back(c);
         size_t support = 0;
-        for (const int j : ring) support += on_side(j, c);
+        for (const int j : ring) support += on_side(topo, M, j, c, cos_side);
         if (support > best) {
           best = support;
           best_normal = c;
@@ -537,7 +510,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
       if (best < 5 || best == ring.size()) continue;
       side.clear();
       for (const int j : ring)
-        if (on_side(j, best_normal)) side.push_back(j);
+        if (on_side(topo, M, j, best_normal, cos_side)) side.push_back(j);
       out.side = fit_height(V, side, V.row(i), best_normal, L, scratch);
     }
   }

@@ -9,6 +9,28 @@
 
 namespace meshdenoise {
 
+VertexNeighbors vertex_neighbors(const Topology& topo) {
+  const int nv = topo.num_vertices, ne = topo.num_edges();
+  VertexNeighbors r;
+  r.offsets.assign(static_cast<size_t>(nv) + 1, 0);
+  for (int e = 0; e < ne; ++e) {
+    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
+    if (a == b) continue;
+    ++r.offsets[static_cast<size_t>(a) + 1];
+    ++r.offsets[static_cast<size_t>(b) + 1];
+  }
+  for (int v = 0; v < nv; ++v) r.offsets[v + 1] += r.offsets[v];
+  r.neighbors.resize(static_cast<size_t>(r.offsets[nv]));
+  std::vector<int> fill(r.offsets.begin(), r.offsets.end() - 1);
+  for (int e = 0; e < ne; ++e) {
+    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
+    if (a == b) continue;
+    r.neighbors[static_cast<size_t>(fill[a]++)] = b;
+    r.neighbors[static_cast<size_t>(fill[b]++)] = a;
+  }
+  return r;
+}
+
 FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
   const int nf = static_cast<int>(F.rows()), nv = topo.num_vertices;
   const std::vector<int>& vo = topo.vertex_face_offsets;

@@ -34,31 +34,16 @@ inline double tukey(double x2, double s2) {
 // Vertex one-rings for the fairing step, and which vertices it must leave alone: those on a
 // boundary or non-manifold edge (moving them towards the barycentre would shrink the boundary
 // or pull sheets together) and unreferenced ones.
-struct VertexRings {
-  std::vector<int> offsets, neighbors;
+struct VertexRings : VertexNeighbors {
   std::vector<char> fixed;
 };
 
 VertexRings vertex_rings(const Topology& topo) {
   const int nv = topo.num_vertices, ne = topo.num_edges();
-  VertexRings r;
-  r.offsets.assign(static_cast<size_t>(nv) + 1, 0);
-  r.fixed.assign(static_cast<size_t>(nv), 0);
+  VertexRings r{vertex_neighbors(topo), std::vector<char>(static_cast<size_t>(nv), 0)};
   for (int e = 0; e < ne; ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a == b) continue;
-    ++r.offsets[a + 1];
-    ++r.offsets[b + 1];
-    if (topo.edge_valence(e) != 2) r.fixed[a] = r.fixed[b] = 1;
-  }
-  for (int v = 0; v < nv; ++v) r.offsets[v + 1] += r.offsets[v];
-  r.neighbors.resize(r.offsets[nv]);
-  std::vector<int> fill(r.offsets.begin(), r.offsets.end() - 1);
-  for (int e = 0; e < ne; ++e) {
-    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a == b) continue;
-    r.neighbors[fill[a]++] = b;
-    r.neighbors[fill[b]++] = a;
+    if (a != b && topo.edge_valence(e) != 2) r.fixed[a] = r.fixed[b] = 1;
   }
   for (int v = 0; v < nv; ++v)
     if (r.offsets[v] == r.offsets[v + 1]) r.fixed[v] = 1;

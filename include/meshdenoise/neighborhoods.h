@@ -1,4 +1,5 @@
-// Face neighbourhoods shared by the bilateral filters and RHM, and their length unit.
+// Neighbourhoods shared by the methods (faces: the bilateral filters and RHM; vertices: RHM and
+// the estimate), and the faces' length unit.
 #pragma once
 
 #include <vector>
@@ -19,6 +20,15 @@ struct FaceRings {
   std::vector<int> faces;
 };
 FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo);
+
+/// The edge neighbours of every vertex, CSR: those of vertex v are
+/// neighbors[offsets[v] .. offsets[v+1]), in the order of Topology::edges; degenerate edges
+/// (both ends one vertex) are skipped.
+struct VertexNeighbors {
+  std::vector<int> offsets;  ///< #V + 1 (Topology::num_vertices)
+  std::vector<int> neighbors;
+};
+VertexNeighbors vertex_neighbors(const Topology& topo);
 
 /// Mean distance between the centroids of faces adjacent across manifold-interior edges: the
 /// length unit of sigma_c and of RhmOptions::radius. Without any such pair, the mean edge length
