@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "meshdenoise/errors.h"
+#include "rhm_candidates.h"
 
 namespace meshdenoise {
 namespace {
@@ -40,7 +41,9 @@ constexpr double kImpulsiveCap = 2.0;
 //   leave-one-mesh-out table in fit.md there).
 // - l0, bnf-local, bnf-global: `bash scripts/fit-auto-methods.sh` (corpus-methods.csv there; log
 //   in methods-fit.md).
-// Methods or parameters not listed (rhm, tv, every other field) keep their defaults.
+// rhm follows detail::kRhmByLevel (rhm_candidates.h), and from the method level's noise floor
+// RHM's settings of the method level ranked by the trial. Methods or parameters not listed (tv,
+// every other field) keep their defaults.
 constexpr Rule kRules[] = {
     // method, parameter, c0, cx, cf, cxf, lo, hi
     {"aso", "alpha", 0.3335, -0.7446, 0.8100, 0, 3, 34},
@@ -102,6 +105,16 @@ AutoChoice rule_choice(const MeshEstimate& estimate, std::string_view method) {
   std::snprintf(buf, sizeof buf, "estimated noise level %.3g mean edge lengths, feature score %.3g",
                 estimate.noise_level, estimate.feature_score);
   c.reason = buf;
+  if (m.name == "rhm") {
+    const detail::RhmCandidate& r = detail::kRhmByLevel;
+    c.options = r.options(estimate.noise_level, 0);
+    const RhmOptions& x = std::get<RhmOptions>(c.options);
+    std::snprintf(buf, sizeof buf, " -> sigma-s %.3g (%g x the level within [%g, %g]), radius %g",
+                  x.sigma_s, r.sigma_s_per_level, r.sigma_s_lo, r.sigma_s_hi, x.radius);
+    c.reason += buf;
+    validate(c.options);
+    return c;
+  }
   std::string set;
   for (const Rule& r : kRules) {
     if (r.method != m.name) continue;
@@ -115,6 +128,51 @@ AutoChoice rule_choice(const MeshEstimate& estimate, std::string_view method) {
   c.reason += set.empty() ? "; no fitted rule for " + std::string(m.name) + ": its defaults"
                           : " -> " + set + " (rule fitted on seeded noise, docs/methods/auto.md)";
   validate(c.options);
+  return c;
+}
+
+// `--method rhm`: from the method level's noise floor on, the RHM setting the method level ranks
+// first (the trial of ASO's candidates, whose results are the stand-ins, then RHM's settings
+// scored against them), the one auto puts against ASO's winner; below it the rule's.
+AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                     const SelectOptions& select, AutoChoice c) {
+  if (e.samples == 0 || !(e.noise_level >= select.method_min_noise)) {
+    if (e.samples > 0) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "; RHM's settings not tried (noise level below %g)",
+                    select.method_min_noise);
+      c.reason += buf;
+    }
+    return c;
+  }
+  SelectOptions o = select;
+  o.methods = SelectMethods::AsoAndRhm;  // RHM's settings are ranked in the method level
+  o.criterion = SelectCriterion::Renoise;  // SURE's runs would not change RHM's ranking
+  const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
+  c.selection = select_aso_options(V, F, e, aso, o);
+  const Selection& s = c.selection;
+  if (s.rhm_chosen < 0) {
+    c.reason += "; nothing tried (no patch of " + std::to_string(select.patch_faces) +
+                " faces to try on): the rule's values";
+    return c;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "; RHM's settings tried on %d patches (%d faces), score = "
+                "re-noised MSAE against each of ASO's %d candidates' results / the best one's "
+                "(geometric mean) x exp(%g x residual correlation):",
+                s.patches, s.faces, s.first_stage, o.correlation_weight);
+  c.reason += buf;
+  std::string sep = " ";
+  for (const SelectCandidate& t : s.candidates) {
+    if (!std::holds_alternative<RhmOptions>(t.options)) continue;
+    std::snprintf(buf, sizeof buf, "%s%s%s (%s) %.3g", sep.c_str(), t.probe ? "probe " : "",
+                  t.label.c_str(), describe(t.options).c_str(), t.method_score);
+    c.reason += buf;
+    sep = ", ";
+  }
+  const SelectCandidate& won = s.candidates[static_cast<size_t>(s.rhm_chosen)];
+  c.reason += " -> " + won.label;
+  c.options = won.options;
   return c;
 }
 
@@ -145,6 +203,7 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   "RMS level %.3g used as the noise level; ", 100 * e.outlier_share, e.rms_level);
     c.reason = buf + c.reason;
   }
+  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, e, select, c);
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
   c.selection = select_aso_options(V, F, e, *rule, select);

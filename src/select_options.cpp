@@ -13,6 +13,7 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
+#include "rhm_candidates.h"
 #include "select_margin.h"
 #include "timer.h"
 
@@ -61,28 +62,9 @@ double residual_correlation(const TriMesh& P, const Vertices& D) {
   return den > 0 ? num / den : 0.0;
 }
 
-// RHM's candidates under SelectMethods::AsoAndRhm: sigma-s, the width of the Tukey weight on
-// normal differences, either grows with the estimated noise level (normal differences across
-// edges grow with it) or sits at 1.0. A little above the best sigma-s RHM collapses: the weight
-// starts to reach across features, which then erode over the 100 iterations (block at noise 0.4,
-// radius 2: 6.7e-3 rad^2 at 1.0, 7.9e-3 at 1.1, 20e-3 at 1.2, 81e-3 at 1.3; no flipped faces).
-// The three cover RHM's grid optimum on 24 corpus inputs within 1.02x on average (1.22x at
-// worst). With SelectOptions::rhm_margin m, the fixed ones are also tried at 1 / m (`mid`: a
-// point a step below the cliff), and each contender is also run at m x its sigma-s (its upper
-// neighbour, a probe never chosen, shared when it is another contender) and judged by the worse
-// of the two (detail::pick_with_margin).
-struct RhmCandidate {
-  const char* label;
-  double sigma_s_per_level, sigma_s_lo, sigma_s_hi, radius;
-  bool mid;  // at sigma_s_hi / margin, only with a margin
-};
-constexpr RhmCandidate kRhmCandidates[] = {
-    {"rhm", 1.75, 0.35, 1.0, 2.0, false},
-    {"rhm-mid", 0, 1.0, 1.0, 2.0, true},
-    {"rhm-strong", 0, 1.0, 1.0, 2.0, false},
-    {"rhm-wide-mid", 0, 1.0, 1.0, 3.0, true},
-    {"rhm-wide", 0, 1.0, 1.0, 3.0, false},
-};
+// RHM's candidates under SelectMethods::AsoAndRhm: detail::kRhmCandidates (rhm_candidates.h).
+using detail::RhmCandidate;
+using detail::kRhmCandidates;
 // The trial's re-noise level on inputs that read as clean (or nearly): noise_level is 0 where
 // the residual is all detail (estimate.h, detail_ratio), and a clean input must still choose
 // between a candidate that keeps its detail and one that smooths it. At 0.01 the choice is that
@@ -231,11 +213,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     const double m = o.rhm_margin;
     for (const RhmCandidate& r : kRhmCandidates) {
       if (r.mid && m == 0) continue;
-      RhmOptions x;
-      x.sigma_s = std::clamp(r.sigma_s_per_level * e.noise_level, r.sigma_s_lo, r.sigma_s_hi);
-      if (r.mid) x.sigma_s /= m;
-      x.radius = r.radius;
-      add(r.label, x);
+      add(r.label, r.options(e.noise_level, m));
     }
     // Each contender's upper neighbour: another contender when one is there, else a probe.
     const size_t contenders = m == 0 ? 0 : s.candidates.size();
@@ -395,7 +373,17 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       s.candidates[contenders[j]].method_score = score2[j];
       s.candidates[contenders[j]].margin_score = margin[j];
     }
-    // Under SURE the pick is RHM's first, one of SURE's contenders (no margin, no probe).
+    // RHM's first: the ratios of the scores among RHM's settings do not depend on whether
+    // ASO's winner is scored beside them (each stand-in's best scales all alike), so it is the
+    // same under either criterion. Under SURE the pick is RHM's first, one of SURE's
+    // contenders (no margin, no probe).
+    for (size_t j = 0; j < contenders.size(); ++j) {
+      if (!std::holds_alternative<RhmOptions>(s.candidates[contenders[j]].options) || probe[j])
+        continue;
+      if (s.rhm_chosen < 0 ||
+          margin[j] < s.candidates[static_cast<size_t>(s.rhm_chosen)].margin_score)
+        s.rhm_chosen = static_cast<int>(contenders[j]);
+    }
     if (!contenders.empty()) {
       const size_t pick = contenders[detail::pick_with_margin(score2, neighbour, probe)];
       if (sure) best_rhm = pick;

@@ -76,6 +76,41 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   EXPECT_EQ(l.reason, choose_options(e, "l0").reason);
 }
 
+TEST(ChooseOptions, RhmFollowsTheLevelAndFromTheFloorTakesTheMethodLevelsSetting) {
+  // The rule alone: sigma-s 1.75 x the level within [0.35, 1], radius 2.
+  for (const auto& [level, sigma_s] : {std::pair{0.1, 0.35}, {0.4, 0.7}, {0.9, 1.0}}) {
+    const AutoChoice c = choose_options(estimate_of(level, 0.05), "rhm");
+    EXPECT_DOUBLE_EQ(param(c.options, "sigma-s"), sigma_s) << level;
+    EXPECT_EQ(param(c.options, "radius"), 2.0);
+  }
+  // Below the method level's floor (0.25) nothing is tried.
+  const TriMesh low = noisy(cad_part(12), 0.1);
+  const AutoChoice l = choose_options(low.V, low.F, "rhm");
+  EXPECT_EQ(l.selection.patches, 0);
+  EXPECT_EQ(l.selection.rhm_chosen, -1);
+  EXPECT_NE(l.reason.find("not tried"), std::string::npos) << l.reason;
+  EXPECT_DOUBLE_EQ(param(l.options, "sigma-s"), std::clamp(1.75 * l.estimate.noise_level, 0.35, 1.0));
+  // From it on: the RHM setting the method level ranks first, the same one auto's own trial
+  // (SURE criterion, ASO pinned or not) ranks first, option for option.
+  const TriMesh m = noisy(cad_part(12), 0.6);
+  SelectOptions pinned;
+  pinned.methods = SelectMethods::Aso;  // as the CLI's --method: RHM's trial overrides it
+  const AutoChoice r = choose_options(m.V, m.F, "rhm", pinned);
+  ASSERT_GE(r.estimate.noise_level, 0.25);
+  ASSERT_GE(r.selection.rhm_chosen, 0) << r.reason;
+  const SelectCandidate& won = r.selection.candidates.at(static_cast<size_t>(r.selection.rhm_chosen));
+  ASSERT_TRUE(std::holds_alternative<RhmOptions>(won.options));
+  for (const SelectCandidate& t : r.selection.candidates)
+    if (std::holds_alternative<RhmOptions>(t.options)) EXPECT_GE(t.method_score, won.method_score);
+  for (const ParameterInfo& p : method_info("rhm").parameters)
+    if (p.name != "unfold")
+      EXPECT_EQ(get_parameter(r.options, p.name), get_parameter(won.options, p.name)) << p.name;
+  EXPECT_NE(r.reason.find("-> " + won.label + "; unfold both"), std::string::npos) << r.reason;
+  const AutoChoice a = choose_options(m.V, m.F, "aso");
+  ASSERT_GE(a.selection.rhm_chosen, 0) << a.reason;
+  EXPECT_EQ(a.selection.candidates.at(static_cast<size_t>(a.selection.rhm_chosen)).label, won.label);
+}
+
 TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
   // A tetrahedron: no vertex has five neighbours, so there is no estimate.
   TriMesh t;

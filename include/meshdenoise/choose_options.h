@@ -32,6 +32,10 @@ struct AutoChoice {
 /// (select.smooth_method), which `reason` then says. Deterministic; the cost is that of
 /// estimate() (linear in the mesh size) plus, for ASO, the selection's (bounded: per patch of
 /// select.patch_faces faces, on select.patches patches; select_aso_options lists the runs).
+/// For "rhm": sigma-s = 1.75 x the noise level within [0.35, 1] at radius 2 (the method level's
+/// `rhm` setting), and from select.method_min_noise up the RHM setting the method level ranks
+/// first (select_aso_options with select.methods aso-and-rhm whatever it is given, the re-noise
+/// criterion; Selection::rhm_chosen): the same RHM that auto runs where it switches to RHM.
 /// Methods without a fitted rule keep their defaults, and `reason` says so; so does a mesh
 /// estimate() cannot measure (too small to fit: `estimate.samples` is 0), which is not tried
 /// either.

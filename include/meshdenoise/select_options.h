@@ -194,6 +194,9 @@ struct Selection {
   /// Candidates [0, first_stage) are stage 1's (ASO's five, then bnf-global below the method
   /// level's noise floor), the rest stage 2's
   int first_stage = 0;
+  /// Stage 2's first RHM setting by its re-noise score (with a margin: its margin score), the
+  /// one it puts against ASO's winner (or, under SURE, SURE's RHM contender); -1 without stage 2
+  int rhm_chosen = -1;
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
