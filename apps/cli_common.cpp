@@ -7,13 +7,21 @@
 
 #include <algorithm>
 #include <cctype>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <variant>
 
 namespace meshdenoise::cli {
+
+void add_estimate_fields(JsonObject& j, const MeshEstimate* e) {
+  for (const EstimateField& f : kEstimateFields) {
+    if (!e) j.add_null(f.key);
+    else std::visit([&](auto member) { j.add(f.key, e->*member); }, f.member);
+  }
+}
 
 void print_json(const JsonObject& object) { std::cout << object.str() << std::endl; }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "meshdenoise/denoise.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/progress.h"
 #include "meshdenoise_tools/common.h"
 #include "meshdenoise_tools/json.h"
@@ -53,6 +54,9 @@ Command register_bench(CLI::App& parent);
 
 /// Prints the object and a newline on stdout and flushes.
 void print_json(const JsonObject& object);
+
+/// Adds every kEstimateFields key of `e` to j (null values where e is null: nothing measured).
+void add_estimate_fields(JsonObject& j, const MeshEstimate* e);
 
 /// Progress on stderr from the library's ProgressCallback, as tools::progress_line (a bar, the
 /// iteration, the time left in the stage at its rate since its first report). Disabled: prints nothing. On a TTY: one

@@ -129,16 +129,7 @@ Command register_denoise(CLI::App& parent) {
       else j.add_null("unfold_output");
       if (choice) {
         JsonObject e;
-        e.add("noise_level", choice->estimate.noise_level)
-            .add("feature_score", choice->estimate.feature_score)
-            .add("noise_std", choice->estimate.noise_std)
-            .add("mean_edge_length", choice->estimate.mean_edge_length)
-            .add("outlier_share", choice->estimate.outlier_share)
-            .add("rms_level", choice->estimate.rms_level)
-            .add("detail_ratio", choice->estimate.detail_ratio)
-            .add("detail_share", choice->estimate.detail_share)
-            .add("samples", choice->estimate.samples)
-            .add("faces", choice->estimate.faces_measured);
+        add_estimate_fields(e, &choice->estimate);
         if (choice->estimate.samples > 0) j.add("estimate", e);
         else j.add_null("estimate");  // too small to measure: auto used the defaults
         j.add("auto_reason", choice->reason).add("seconds_auto", seconds_auto);

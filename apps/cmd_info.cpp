@@ -71,16 +71,7 @@ Command register_info(CLI::App& parent) {
           .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
           .add("bbox_diagonal", diagonal);
-      if (est) {
-        j.add("noise_level", est->noise_level).add("feature_score", est->feature_score)
-            .add("outlier_share", est->outlier_share).add("rms_level", est->rms_level)
-            .add("detail_ratio", est->detail_ratio).add("detail_share", est->detail_share)
-            .add("estimate_faces", est->faces_measured);
-      } else {
-        j.add_null("noise_level").add_null("feature_score").add_null("outlier_share")
-            .add_null("rms_level").add_null("detail_ratio").add_null("detail_share")
-            .add_null("estimate_faces");
-      }
+      add_estimate_fields(j, est ? &*est : nullptr);
       JsonObject attrs;
       for (const AttributeInfo& at : attributes) {
         JsonObject one;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -18,10 +19,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "meshdenoise/aso.h"
 #include "meshdenoise/choose_options.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/shapes.h"
 
@@ -587,6 +590,8 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_EQ(j["rms_level"].type, Json::Null);
   EXPECT_EQ(j["detail_ratio"].type, Json::Null);
   EXPECT_EQ(j["detail_share"].type, Json::Null);
+  for (const meshdenoise::EstimateField& f : meshdenoise::kEstimateFields)
+    EXPECT_EQ(j[std::string(f.key)].type, Json::Null) << f.key;
 
   const CliRun r = run("info " + qpath("defects.obj"));
   EXPECT_EQ(r.code, 0);
@@ -635,6 +640,18 @@ TEST_F(Cli, InfoEstimatesNoise) {
   // White noise on flat faces: the residual does not grow with the fit (no detail).
   EXPECT_NEAR(num(noisy, "detail_ratio"), 1.0, 0.1);
   EXPECT_EQ(num(noisy, "detail_share"), 0.0);
+  // Every field of the library's estimate, under the one list's keys, in info and in denoise's
+  // "estimate" (ints exactly, doubles to the printed digits).
+  const meshdenoise::TriMesh m = meshdenoise::read_mesh(path("noisy.obj"));
+  const meshdenoise::MeshEstimate e = meshdenoise::estimate(m.V, m.F);
+  const Json d = run_json("denoise " + qpath("noisy.obj") + " -o " + qpath("out.obj") +
+                          " --iterations 1 --json");
+  for (const meshdenoise::EstimateField& f : meshdenoise::kEstimateFields) {
+    const double want =
+        std::visit([&](auto member) { return static_cast<double>(e.*member); }, f.member);
+    EXPECT_NEAR(num(noisy, std::string(f.key)), want, 1e-12 * std::max(1.0, std::abs(want))) << f.key;
+    EXPECT_EQ(num(d["estimate"], std::string(f.key)), num(noisy, std::string(f.key))) << f.key;
+  }
   const Json clean = run_json("info " + qpath("cube.obj") + " --json");
   EXPECT_LT(num(clean, "noise_level"), 1e-6);
   EXPECT_GT(num(clean, "feature_score"), 0.02);

@@ -2,6 +2,9 @@
 // docs/methods/estimate.md describes the method and its measured accuracy.
 #pragma once
 
+#include <string_view>
+#include <variant>
+
 #include "meshdenoise/mesh.h"
 
 namespace meshdenoise {
@@ -78,6 +81,28 @@ struct MeshEstimate {
   /// Faces the estimate was made on: all of the mesh's, or those of the patches when it has more
   /// than EstimateOptions::max_faces.
   int faces_measured = 0;
+};
+
+/// A MeshEstimate field as the tools report it, under this key: `meshdenoise info --json` and
+/// md.info at their top level, `denoise --json` in its "estimate" object.
+struct EstimateField {
+  std::string_view key;
+  std::variant<double MeshEstimate::*, int MeshEstimate::*> member;
+};
+
+/// Every reported field, in the order printed (input_mean_edge_length is info's own
+/// mean_edge_length, so it is not repeated). The one list of them.
+inline constexpr EstimateField kEstimateFields[] = {
+    {"noise_level", &MeshEstimate::noise_level},
+    {"noise_std", &MeshEstimate::noise_std},
+    {"feature_score", &MeshEstimate::feature_score},
+    {"outlier_share", &MeshEstimate::outlier_share},
+    {"rms_level", &MeshEstimate::rms_level},
+    {"detail_ratio", &MeshEstimate::detail_ratio},
+    {"detail_share", &MeshEstimate::detail_share},
+    {"clean_mean_edge_length", &MeshEstimate::mean_edge_length},
+    {"estimate_samples", &MeshEstimate::samples},
+    {"estimate_faces", &MeshEstimate::faces_measured},
 };
 
 /// Estimates noise level and feature score of (V, F) in time linear in its size. Works on open,

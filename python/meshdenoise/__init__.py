@@ -258,7 +258,11 @@ def info(V, F=None) -> Dict[str, Any]:
     mesh (vertices, faces, edges, boundary_edges, nonmanifold_edges, inconsistent_edges,
     components, non_orientable_components, degenerate_faces, folded_faces (faces turned over
     their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
-    mean_edge_length, bbox_diagonal, noise_level, feature_score, outlier_share, rms_level, detail_ratio, detail_share, estimate_faces: the faces the estimate was made on, fewer than faces on a mesh of more than 250,000). info(mesh) of a Mesh read from a file adds the reader's
+    mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,
+    feature_score, outlier_share, rms_level, detail_ratio, detail_share, clean_mean_edge_length,
+    estimate_samples, estimate_faces: the faces the estimate was made on, fewer than faces on a
+    mesh of more than 250,000; None where the mesh is too small to measure; the library's
+    kEstimateFields, include/meshdenoise/estimate.h). info(mesh) of a Mesh read from a file adds the reader's
     keys (file, format, binary, polygons_read, non_triangles, welded_vertices): all of them."""
     V, F, mesh = _split_mesh(V, F, "info")
     d = _core.info(V, F)

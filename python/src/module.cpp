@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "meshdenoise/denoise.h"
@@ -902,13 +903,10 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
   d["mean_edge_length"] = o.edge;
   d["bbox_diagonal"] = o.diagonal;
-  d["noise_level"] = o.est ? py::object(py::float_(o.est->noise_level)) : py::object(py::none());
-  d["feature_score"] = o.est ? py::object(py::float_(o.est->feature_score)) : py::object(py::none());
-  d["outlier_share"] = o.est ? py::object(py::float_(o.est->outlier_share)) : py::object(py::none());
-  d["rms_level"] = o.est ? py::object(py::float_(o.est->rms_level)) : py::object(py::none());
-  d["detail_ratio"] = o.est ? py::object(py::float_(o.est->detail_ratio)) : py::object(py::none());
-  d["detail_share"] = o.est ? py::object(py::float_(o.est->detail_share)) : py::object(py::none());
-  d["estimate_faces"] = o.est ? py::object(py::int_(o.est->faces_measured)) : py::object(py::none());
+  for (const EstimateField& f : kEstimateFields)
+    d[py::str(std::string(f.key))] =
+        o.est ? std::visit([&](auto member) { return py::object(py::cast((*o.est).*member)); }, f.member)
+              : py::object(py::none());
   return d;
 }
 
