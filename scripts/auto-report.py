@@ -86,9 +86,10 @@ def main():
       "rule's alpha with cad's / smooth's sigma, cad, smooth; from estimated noise 0.25 up, the "
       "method level then puts the winner against RHM: rhm = sigma-s 1.75 x noise level, "
       "rhm-strong = sigma-s 1, rhm-wide = sigma-s 1 at radius 3, the first of them by the "
-      "re-noise score; and against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
-      "quadratic-strong = alpha 0.5; judged by SURE (docs/methods/auto.md); auto parameters "
-      "then are RHM's or the quadratic norm's; below that level bnf-global, the global bilateral filter, "
+      "re-noise score; against ASO's quadratic norm at sigma 1: quadratic = alpha 1, "
+      "quadratic-strong = alpha 0.5; and against bnf-global, the global bilateral filter, at "
+      "lambda from the level; judged by SURE (docs/methods/auto.md); auto parameters "
+      "then are RHM's, the quadratic norm's or bnf-global's; below that level bnf-global "
       "is scored beside ASO's five and runs where it scores best or a smooth-regime winner gives way). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")

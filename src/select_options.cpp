@@ -99,11 +99,13 @@ struct SmoothBnfGlobal {
   double detail_cap;           // q_max
   double lambda_lo, lambda_hi;
   double sigma_s;
-  double lambda(const MeshEstimate& e) const {
+  // lo: lambda_lo below the method level's floor; above it, as one of SURE's contenders, the
+  // rule reaches below that, down to bnf-global's default (0.0175 at level 0.4, 0.01 at 0.7).
+  double lambda(const MeshEstimate& e, double lo) const {
     const double share = std::clamp(e.detail_share, 0.0, 1.0);
     const double q = share >= detail_cap / (1 + detail_cap) ? detail_cap : share / (1 - share);
     return std::clamp(lambda_times_level * (1 + detail_gain * q) / std::max(e.noise_level, 1e-12),
-                      lambda_lo, lambda_hi);
+                      lo, lambda_hi);
   }
 };
 constexpr SmoothBnfGlobal kSmoothBnfGlobal{0.007, 4.0, 2.0, 0.05, 0.7, 1.0};
@@ -237,17 +239,26 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   }
   // Below the floor, bnf-global joins ASO's five in stage 1 (docs/methods/auto.md, "The smooth
   // regime at low noise"): the re-noise score keeps ASO on CAD parts and takes it on organic ones.
+  auto add_bnf_global = [&](double lambda_lo) {
+    BnfGlobalOptions g;
+    g.lambda = kSmoothBnfGlobal.lambda(e, lambda_lo);
+    g.sigma_s = kSmoothBnfGlobal.sigma_s;
+    g.vertex = smooth.vertex;  // ASO's vertex stage
+    add("bnf-global", g);
+    return s.candidates.size() - 1;
+  };
   size_t bnf = 0;  // its index when present (never 0)
   if (o.methods == SelectMethods::AsoAndRhm && o.smooth_method == SelectSmooth::BnfGlobal &&
       !method_level && e.samples > 0) {
-    BnfGlobalOptions g;
-    g.lambda = kSmoothBnfGlobal.lambda(e);
-    g.sigma_s = kSmoothBnfGlobal.sigma_s;
-    g.vertex = smooth.vertex;  // ASO's vertex stage
-    bnf = s.candidates.size();
-    add("bnf-global", g);
+    bnf = add_bnf_global(kSmoothBnfGlobal.lambda_lo);
     s.first_stage = static_cast<int>(s.candidates.size());
   }
+  // From the floor on, under SURE, bnf-global at the same rule is one more of SURE's contenders
+  // (docs/methods/auto.md, "bnf-global above the floor"): on organic shapes at noise 0.3-0.5 it
+  // beat ASO's low-pass and RHM, and SURE kept it off the CAD parts.
+  size_t bnf_sure = 0;  // its index when present (never 0)
+  if (method_level && sure && o.smooth_method == SelectSmooth::BnfGlobal)
+    bnf_sure = add_bnf_global(BnfGlobalOptions{}.lambda);
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level >= 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
@@ -396,7 +407,8 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     // settings by their normals: on the held-out set it picked a worse one as often as a better).
     std::vector<size_t> contenders{static_cast<size_t>(s.aso_chosen)};
     for (size_t i = kAsoCandidates; i < n; ++i)
-      if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm)
+      if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm ||
+          (bnf_sure && i == bnf_sure))
         contenders.push_back(i);
     const double sd = e.noise_level * e.mean_edge_length, eps = kSureStep * sd;
     std::vector<Vertices> B(np);

@@ -226,7 +226,7 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
   const AutoChoice a = choose_options(in.V, in.F, "aso");
   const Selection& s = a.selection;
   ASSERT_GT(s.patches, 0) << a.reason;
-  ASSERT_EQ(s.candidates.size(), 10u);  // ASO's five, the quadratic norm's two, RHM's three
+  ASSERT_EQ(s.candidates.size(), 11u);  // ASO's five, the quadratic norm's two, RHM's three, bnf-global
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
   EXPECT_TRUE(std::holds_alternative<RhmOptions>(chosen(s).options)) << a.reason;
   const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
@@ -267,7 +267,8 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
     const AutoChoice a = choose_options(in.V, in.F, "aso", sure);
     const Selection& s = a.selection;
     ASSERT_GT(s.patches, 0) << a.reason;
-    ASSERT_EQ(s.candidates.size(), 10u);  // ASO's five, two quadratic, RHM's three
+    ASSERT_EQ(s.candidates.size(), 11u);  // ASO's five, two quadratic, RHM's three, bnf-global
+    ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(s.candidates[10].options));
     const auto msae = [&](const MethodOptions& o) {
       return normal_error(denoise(in, o).V, c.clean.V, c.clean.F).msae;
     };
@@ -289,13 +290,15 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
     } else {
       EXPECT_TRUE(std::holds_alternative<RhmOptions>(a.options)) << a.reason;
     }
-    // SURE's contenders (ASO's winner, the quadratic norm's, RHM's first by the re-noise score)
-    // carry one in a plausible range, the rest none.
+    // SURE's contenders (ASO's winner, the quadratic norm's, RHM's first by the re-noise score,
+    // bnf-global) carry one in a plausible range, the rest none.
     size_t best_rhm = 7;
-    for (size_t i = 8; i < s.candidates.size(); ++i)
+    for (size_t i = 8; i < 10; ++i)
       if (s.candidates[i].method_score < s.candidates[best_rhm].method_score) best_rhm = i;
+    EXPECT_EQ(static_cast<int>(best_rhm), s.rhm_chosen);
     for (size_t i = 0; i < s.candidates.size(); ++i) {
-      const bool contender = (i >= 5 && i < 7) || i == best_rhm || static_cast<int>(i) == s.aso_chosen;
+      const bool contender = (i >= 5 && i < 7) || i == best_rhm || i == 10 ||
+                             static_cast<int>(i) == s.aso_chosen;
       EXPECT_EQ(s.candidates[i].sure_contender, contender) << s.candidates[i].label;
       if (!contender) EXPECT_EQ(s.candidates[i].sure, 0.0);
       if (contender) EXPECT_GT(s.candidates[i].sure, -0.5) << s.candidates[i].label;
@@ -324,7 +327,7 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
   EXPECT_NE(a.reason.find("aso kept"), std::string::npos) << a.reason;
   SelectOptions low;  // the threshold is the only thing that kept RHM out
   low.method_min_noise = 0;
-  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 10u);
+  EXPECT_EQ(choose_options(in.V, in.F, "aso", low).selection.candidates.size(), 11u);
 }
 
 TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter) {
@@ -482,7 +485,7 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
   SelectOptions aso_only;
   aso_only.methods = SelectMethods::Aso;
   const Selection c = select_aso_options(in.V, in.F, e, rule, aso_only);
-  ASSERT_EQ(a.candidates.size(), 10u);
+  ASSERT_EQ(a.candidates.size(), 11u);
   ASSERT_EQ(c.candidates.size(), 5u);
   EXPECT_EQ(a.chosen, b.chosen);
   EXPECT_EQ(a.aso_chosen, c.chosen);  // stage 1 is the ASO-only selection
@@ -500,6 +503,18 @@ TEST(SelectOptions, MethodLevelIsDeterministicAndLeavesTheAsoStageAsItWas) {
                    std::min(1.0, std::max(0.35, 1.75 * e.noise_level)));
   EXPECT_EQ(std::get<RhmOptions>(a.candidates[8].options).sigma_s, 1.0);
   EXPECT_EQ(std::get<RhmOptions>(a.candidates[9].options).radius, 3.0);
+  // bnf-global last, at the smooth regime's rule without its floor of 0.05: c (1 + b q) / level
+  // reaches down to bnf-global's default lambda; sigma-s 1 and ASO's vertex stage.
+  const BnfGlobalOptions& g = std::get<BnfGlobalOptions>(a.candidates[10].options);
+  EXPECT_LT(g.lambda, 0.05);
+  EXPECT_GE(g.lambda, BnfGlobalOptions{}.lambda);
+  EXPECT_EQ(g.sigma_s, 1.0);
+  EXPECT_EQ(g.vertex.scheme, AsoOptions::preset("smooth").vertex.scheme);
+  EXPECT_EQ(g.vertex.iterations, AsoOptions::preset("smooth").vertex.iterations);
+  EXPECT_TRUE(a.candidates[10].sure_contender);
+  SelectOptions no_bnf;  // SelectSmooth::Aso leaves it out
+  no_bnf.smooth_method = SelectSmooth::Aso;
+  EXPECT_EQ(select_aso_options(in.V, in.F, e, rule, no_bnf).candidates.size(), 10u);
 }
 
 TEST(SelectOptions, RhmMarginAddsAStepBelowAndJudgesByTheUpperNeighbour) {

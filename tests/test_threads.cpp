@@ -116,7 +116,7 @@ TEST(Threads, AutoTrialSameScoresAndChoice) {
   });
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
-  EXPECT_EQ(one.second.size(), 40u);  // ten candidates: the method level ran
+  EXPECT_EQ(one.second.size(), 44u);  // eleven candidates: the method level ran (bnf-global its last)
 }
 
 // 81920 faces: the incomplete Cholesky of the N-step (chosen: auto would take Jacobi below 150K

@@ -43,12 +43,13 @@ struct EnumNames<SelectMethods> {
   static constexpr std::array<std::string_view, 2> names{"aso", "aso-and-rhm"};
 };
 
-/// What auto tries below select-method-min-noise besides ASO's five.
+/// Whether auto tries the global bilateral normal filter besides ASO (and RHM).
 enum class SelectSmooth {
-  Aso,        ///< nothing: ASO's winner stays
-  BnfGlobal,  ///< the global bilateral normal filter at kSmoothBnfGlobal's setting, scored in
-              ///< stage 1; it runs where it scores best or where ASO's winner is in the smooth
-              ///< regime (rule-smooth or smooth)
+  Aso,        ///< no: ASO's winner stays (or the method level's)
+  BnfGlobal,  ///< at kSmoothBnfGlobal's setting: below select-method-min-noise scored in stage 1
+              ///< (it runs where it scores best or where ASO's winner is in the smooth regime,
+              ///< rule-smooth or smooth); from it on, under the SURE criterion, one of SURE's
+              ///< contenders
 };
 
 template <>
@@ -105,7 +106,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                  .doc = "score of the method level: renoise (re-noised MSAE against ASO's "
                         "results) or sure (Monte-Carlo SURE of the vertex positions, no stand-in, "
                         "between ASO's winner, ASO with the quadratic norm at alpha 1 and 0.5, "
-                        "and the RHM setting the re-noise score ranks first; no RHM margin)"}),
+                        "the RHM setting the re-noise score ranks first and, with "
+                        "select-smooth-method bnf-global, bnf-global; no RHM margin)"}),
       parameter(&O::method_min_noise,
                 {.name = "select-method-min-noise",
                  .doc = "estimated noise level below which the method level is not tried (ASO "
@@ -116,12 +118,13 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                  .range = closed(0, 10)}),
       parameter(&O::smooth_method,
                 {.name = "select-smooth-method",
-                 .doc = "below select-method-min-noise: aso tries ASO's five only; bnf-global also "
-                        "scores the global bilateral normal filter (its lambda set from the "
-                        "estimated level; kSmoothBnfGlobal in src/select_options.cpp) and runs it "
-                        "where it scores best or where ASO's winner is in the smooth regime "
-                        "(rule-smooth or smooth: preset smooth's sigma); measured in "
-                        "docs/methods/auto.md",
+                 .doc = "aso: ASO's candidates (and the method level's) only; bnf-global also "
+                        "tries the global bilateral normal filter (its lambda set from the "
+                        "estimated level; kSmoothBnfGlobal in src/select_options.cpp): below "
+                        "select-method-min-noise scored beside ASO's five and run where it scores "
+                        "best or where ASO's winner is in the smooth regime (rule-smooth or "
+                        "smooth: preset smooth's sigma), from it on one of SURE's contenders "
+                        "(select-criterion sure); measured in docs/methods/auto.md",
                  .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
@@ -155,8 +158,8 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
 struct SelectCandidate {
   /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
   /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
-  /// probes (a contender's label + "-up"); below the method level's noise floor bnf-global
-  /// (SelectSmooth::BnfGlobal), scored with ASO's five in stage 1
+  /// probes (a contender's label + "-up"); with SelectSmooth::BnfGlobal bnf-global, below the
+  /// method level's noise floor scored with ASO's five in stage 1, from it on (SURE) after RHM's
   std::string label;
   /// What it runs: ASO's for the first five and the quadratic ones, then RHM's (or bnf-global's)
   MethodOptions options;
@@ -227,6 +230,8 @@ struct Selection {
 /// b = +-1 per vertex along the vertex normals of preset smooth's result (the clean normals'
 /// stand-in; the noise lies along the normals), and with s = e.noise_level x e.mean_edge_length,
 /// SURE = |y - f(y)|^2 - #V s^2 + 2 s^2 b . (f(y + eps b) - f(y)) / eps, eps = 0.3 s.
+/// With options.smooth_method BnfGlobal, SURE also judges a bnf-global candidate (lambda from
+/// e.noise_level and e.detail_share, down to bnf-global's default).
 /// Below options.method_min_noise (no method level), with AsoAndRhm and options.smooth_method
 /// BnfGlobal, a bnf-global candidate (lambda from e.noise_level) is scored with ASO's five in
 /// stage 1 (one more run and its re-noised runs per patch) and chosen where it scores best or
@@ -236,8 +241,8 @@ struct Selection {
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1),
 /// or below the floor 1 bnf-global run and its re-noised runs (1 x stand-ins);
 /// with a margin, 5 RHM contenders and 2-3 probes, 6 runs each; with Sure, 2 quadratic and 3 RHM
-/// runs, the re-noise runs of RHM's settings (ASO's winner is not re-noised there), and one
-/// perturbed run of each of the 4 SURE contenders.
+/// runs (and 1 bnf-global run with BnfGlobal), the re-noise runs of RHM's settings (ASO's winner
+/// is not re-noised there), and one perturbed run of each of the 4 (5) SURE contenders.
 /// Nothing is tried (patches 0 in the result; the candidates listed, unscored) for
 /// options.patches 0, an estimate with samples 0 or noise_level 0, or a mesh whose patches stop
 /// short (components under patch_faces / 2 faces).

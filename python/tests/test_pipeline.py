@@ -109,3 +109,21 @@ def test_auto_on_a_mesh_too_small_to_measure_uses_the_defaults():
         assert r.auto["noise_level"] is None and "no noise estimate" in r.auto["reason"]
         plain = md.denoise(V, F, method=method, preset=None)
         assert np.array_equal(r.V, plain.V)
+
+
+def test_auto_takes_the_global_bilateral_filter_on_an_organic_mesh_above_the_floor():
+    # From noise 0.25 up, SURE also judges bnf-global (docs/methods/auto.md, "bnf-global above
+    # the floor"): on the shared bunny at 0.4 it beats the quadratic norm SURE took before
+    # (measured: 23.9e-3 against 34.0e-3 rad^2).
+    from conftest import DATA
+    path = DATA / "clean" / "bunny.obj"
+    if not path.exists():
+        pytest.skip(f"shared mesh {path} is absent")
+    clean = md.read(path)
+    N = md.add_noise(clean.V, clean.F, 0.4, seed=1)
+    r = md.denoise(N, clean.F)
+    assert r.method == "bnf-global", r.auto["reason"]
+    assert "SURE" in r.auto["reason"] and "(method bnf-global instead of aso)" in r.auto["reason"]
+    low_pass = md.denoise(N, clean.F, method="aso", preset="smooth", norm="quadratic", alpha=1,
+                          sigma=1, unfold="both")
+    assert md.msae(r.V, clean.F, clean.V) < 0.8 * md.msae(low_pass.V, clean.F, clean.V)
