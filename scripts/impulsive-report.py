@@ -35,8 +35,8 @@ def msae(r):
     return float(r["msae"]) if r else math.nan
 
 
-def best_of(rows, method):
-    c = [(float(r["msae"]), s) for (m, s), r in rows.items() if m == method]
+def best_of(rows, method):  # over the fixed settings (auto's is a column of its own)
+    c = [(float(r["msae"]), s) for (m, s), r in rows.items() if m == method and s != "auto"]
     return min(c) if c else (math.nan, "")
 
 
@@ -44,7 +44,7 @@ def f3(x):
     return "–" if math.isnan(x) else f"{1e3 * x:.3g}"
 
 
-cols = ["auto at main", "auto", "cad", "smooth", "ASO best", "RHM default", "RHM best", "L0 auto", "bnf-local auto",
+cols = ["auto at main", "auto", "cad", "smooth", "ASO best", "RHM default", "RHM auto", "RHM best", "L0 auto", "bnf-local auto",
         "bnf-global auto", "TV default"]
 out = ["# Impulsive noise: auto and every method", "",
        "Normal-direction Gaussian noise of standard deviation LEVEL x mean edge length on a random "
@@ -60,11 +60,12 @@ out = ["# Impulsive noise: auto and every method", "",
        "same on this code (ASO's trial and its method level; the method and parameters it ran; "
        "the RMS level is used where the estimate's outlier share says impulsive); cad, smooth = ASO's presets; ASO best = the best "
        "of alpha {3, 8, 21} x sigma {0.5, 1.3, 3} and the presets on the ground truth; RHM default "
-       "= RHM's defaults (it has no rule); RHM best = the best of its defaults and sigma-s {0.6, 1} "
+       "= RHM's defaults; RHM auto = `--method rhm` under auto (sigma-s from the level, from 0.25 "
+       "the method level's ranking of its three settings); RHM best = the best of its defaults and sigma-s {0.6, 1} "
        "x radius {2, 3}; L0 / bnf-local / bnf-global auto = that method asked for by name under "
        "auto (its rule on the estimate); TV = its defaults. Best: the smallest of the row.", "",
-       "| input | est. | RMS | input MSAE | " + " | ".join(cols) + " | best | auto / best |",
-       "|" + "---|" * (len(cols) + 6)]
+       "| input | est. | RMS | input MSAE | " + " | ".join(cols) + " | best | auto / best | auto / auto at main |",
+       "|" + "---|" * (len(cols) + 7)]
 ratios = collections.defaultdict(list)
 groups = collections.defaultdict(list)
 groups_main = collections.defaultdict(list)
@@ -80,6 +81,7 @@ for k in sorted(meth_rows):
         "smooth": msae(rows.get(("aso", "preset=smooth"))),
         "ASO best": best_of(rows, "aso")[0],
         "RHM default": msae(rows.get(("rhm", ""))),
+        "RHM auto": msae(rows.get(("rhm", "auto"))),
         "RHM best": best_of(rows, "rhm")[0],
         "L0 auto": msae(rows.get(("l0", "auto"))),
         "bnf-local auto": msae(rows.get(("bnf-local", "auto"))),

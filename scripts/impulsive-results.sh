@@ -30,7 +30,7 @@ for stage in "${stages[@]}"; do
     methods)
       aso=(--setting preset=cad --setting preset=smooth)
       for a in 3 8 21; do for s in 0.5 1.3 3; do aso+=(--setting "alpha=$a sigma=$s"); done; done
-      rhm=(--setting "")
+      rhm=(--setting "" --setting auto)
       for s in 0.6 1.0; do for r in 2 3; do rhm+=(--setting "sigma-s=$s radius=$r"); done; done
       { ev --method aso "${aso[@]}"
         ev --method rhm "${rhm[@]}"
