@@ -110,6 +110,8 @@ Command register_info(CLI::App& parent) {
                   << "  fine detail             " << fmt(100 * est->detail_share, 3)
                   << " % of the fit residual's variance (detail ratio "
                   << fmt(est->detail_ratio, 3) << "; 1 for noise alone)\n"
+                  << "  tangential noise        " << fmt(est->tangential_share, 2)
+                  << " (0: along the normals, 1: random directions)\n"
                   << "  feature score           " << fmt(est->feature_score, 3)
                   << " (share of edges that stay sharp)\n"
                   << "  estimated on            "

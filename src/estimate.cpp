@@ -621,6 +621,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   out.noise_std = detail * s * L;
   out.detail_ratio = ratio;
   out.detail_share = 1 - detail * detail;
+  out.tangential_share = tangential;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;
   // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,

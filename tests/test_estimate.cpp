@@ -71,11 +71,17 @@ TEST(Estimate, KnownNormalNoiseOnGeneratedShapes) {
 }
 
 TEST(Estimate, RandomDirectionNoiseReadsItsNormalComponent) {
-  // Random-direction noise of level k has a normal component of deviation k / sqrt(3).
+  // Random-direction noise of level k has a normal component of deviation k / sqrt(3), and its
+  // tangential part shows; noise along the normals has none.
   for (const TriMesh& m : {icosphere(4), cad_part(40)})
     for (const double level : {0.2, 0.5}) {
       const double truth = level / std::sqrt(3.0);
-      EXPECT_NEAR(level_of(noisy(m, level, NoiseDirection::Random)), truth, 0.2 * truth);
+      const TriMesh r = noisy(m, level, NoiseDirection::Random);
+      const MeshEstimate e = estimate(r.V, r.F);
+      EXPECT_NEAR(e.noise_level, truth, 0.2 * truth);
+      EXPECT_GT(e.tangential_share, 0.5) << level;
+      const TriMesh n = noisy(m, level, NoiseDirection::Normal);
+      EXPECT_LT(estimate(n.V, n.F).tangential_share, 0.05) << level;
     }
 }
 

@@ -75,6 +75,12 @@ struct MeshEstimate {
   /// rather than noise, 1 - (noise_level / the 2-ring residual's level)^2: 0 for noise alone,
   /// 1 where all of it grows like detail (noise_level 0).
   double detail_share = 0;
+  /// How much of the noise is tangential, in [0, 1]: the excess kurtosis of the fits' residuals
+  /// against that of random-direction noise (whose normal component, a Gaussian times a uniform,
+  /// is heavier-tailed than Gaussian noise along the normals), less a margin for features and
+  /// detail: 0 for noise along the normals, about 1 for random-direction noise, whose
+  /// tangential deviation per axis equals noise_std.
+  double tangential_share = 0;
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;
@@ -100,6 +106,7 @@ inline constexpr EstimateField kEstimateFields[] = {
     {"rms_level", &MeshEstimate::rms_level},
     {"detail_ratio", &MeshEstimate::detail_ratio},
     {"detail_share", &MeshEstimate::detail_share},
+    {"tangential_share", &MeshEstimate::tangential_share},
     {"clean_mean_edge_length", &MeshEstimate::mean_edge_length},
     {"estimate_samples", &MeshEstimate::samples},
     {"estimate_faces", &MeshEstimate::faces_measured},

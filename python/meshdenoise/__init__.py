@@ -259,7 +259,8 @@ def info(V, F=None) -> Dict[str, Any]:
     components, non_orientable_components, degenerate_faces, folded_faces (faces turned over
     their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
     mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,
-    feature_score, outlier_share, rms_level, detail_ratio, detail_share, clean_mean_edge_length,
+    feature_score, outlier_share, rms_level, detail_ratio, detail_share, tangential_share,
+    clean_mean_edge_length,
     estimate_samples, estimate_faces: the faces the estimate was made on, fewer than faces on a
     mesh of more than 250,000; None where the mesh is too small to measure; the library's
     kEstimateFields, include/meshdenoise/estimate.h). info(mesh) of a Mesh read from a file adds the reader's
