@@ -554,7 +554,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   // along the normals has none; features, detail and fits that fail where the noise exceeds the
   // local edge length add some (up to 0.8 at level 0.8), hence the margin.
   // The same pass sums every sample's square, outliers kept, for the impulsive-noise fields.
-  double tangential = 0, all2 = 0;
+  double tangential = 0, tails = 0, all2 = 0;
   long long n = 0;  // samples within kTrim deviations
   if (s > 0) {
     double m2 = 0, m4 = 0, expected = 0;
@@ -573,8 +573,8 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
     m2 /= static_cast<double>(n);
     m4 /= static_cast<double>(n);
     expected /= static_cast<double>(n);
-    tangential = std::clamp((m4 / (m2 * m2) - 3 - kKurtosisMargin) / (expected - kKurtosisMargin),
-                            0.0, 1.0);
+    tails = (m4 / (m2 * m2) - 3 - kKurtosisMargin) / (expected - kKurtosisMargin);
+    tangential = std::clamp(tails, 0.0, 1.0);
   }
 
   // Clean mean edge length: every edge projected onto the tangent planes of the frame normals
@@ -622,6 +622,7 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   out.detail_ratio = ratio;
   out.detail_share = 1 - detail * detail;
   out.tangential_share = tangential;
+  out.tail_ratio = tails;
   out.mean_edge_length = clean_edge;
   out.noise_level = out.noise_std / clean_edge;
   // Impulsive noise (a fraction of the vertices moved) reads as the bulk's deviation above,

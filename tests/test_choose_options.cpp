@@ -53,20 +53,27 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   EXPECT_EQ(rule.sigma, param(b.options, "sigma"));
   // The result is the winner's options, field by field (ASO's or, where it switched, RHM's),
   // with the fold repair on (before and after the method); the candidates ran without it.
+  // (This input reads a tangential share of 0.72, a misreading of a 1112-face part: the vertex
+  // stage then runs 100 iterations, and the reason ends with that.)
   const MethodOptions& won = a.selection.candidates.at(static_cast<size_t>(a.selection.chosen)).options;
   ASSERT_EQ(method_name(a.options), method_name(won));
+  const std::string tangential = "; tangential noise";
+  const bool longer = a.reason.find(tangential) != std::string::npos;
   for (const ParameterInfo& p : method_info(method_name(won)).parameters)
-    if (p.name != "unfold")
+    if (p.name != "unfold" && !(longer && p.name == "vertex-iterations"))
       EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
+  if (longer) EXPECT_EQ(param(a.options, "vertex-iterations"), 100.0);
   EXPECT_EQ(get_parameter(won, "unfold"), ParameterValue(std::string("off")));
   EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(std::string("both")));
   EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(std::string("both")));
-  // The rule's line, then the trial, then the repair.
+  // The rule's line, then the trial, then the repair (then the longer vertex stage, if any).
+  const auto base = [&](const std::string& r) { return r.substr(0, r.find(tangential)); };
   const std::string repair = "; unfold both";
-  ASSERT_GT(b.reason.size(), repair.size());
-  EXPECT_EQ(b.reason.substr(b.reason.size() - repair.size()), repair) << b.reason;
-  EXPECT_EQ(a.reason.substr(a.reason.size() - repair.size()), repair) << a.reason;
-  EXPECT_EQ(a.reason.rfind(b.reason.substr(0, b.reason.size() - repair.size()), 0), 0u) << a.reason;
+  const std::string ra = base(a.reason), rb = base(b.reason);
+  ASSERT_GT(rb.size(), repair.size());
+  EXPECT_EQ(rb.substr(rb.size() - repair.size()), repair) << b.reason;
+  EXPECT_EQ(ra.substr(ra.size() - repair.size()), repair) << a.reason;
+  EXPECT_EQ(ra.rfind(rb.substr(0, rb.size() - repair.size()), 0), 0u) << a.reason;
   EXPECT_NE(a.reason.find("noise level"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("alpha"), std::string::npos) << a.reason;
   EXPECT_NE(a.reason.find("tried on"), std::string::npos) << a.reason;
@@ -109,6 +116,43 @@ TEST(ChooseOptions, RhmFollowsTheLevelAndFromTheFloorTakesTheMethodLevelsSetting
   const AutoChoice a = choose_options(m.V, m.F, "aso");
   ASSERT_GE(a.selection.rhm_chosen, 0) << a.reason;
   EXPECT_EQ(a.selection.candidates.at(static_cast<size_t>(a.selection.rhm_chosen)).label, won.label);
+}
+
+TEST(ChooseOptions, TangentialNoiseGetsALongerVertexStage) {
+  // Zhang et al.'s vertex stage (ASO's, and bnf-global's under auto) runs 100 iterations where the
+  // estimate reads random-direction noise; noise along the normals keeps 30, and the methods
+  // with other vertex stages keep theirs.
+  MeshEstimate e = estimate_of(0.2, 0.05);
+  const auto iterations = [](const MethodOptions& o) {
+    return std::get<double>(get_parameter(o, "vertex-iterations"));
+  };
+  EXPECT_EQ(iterations(choose_options(e, "aso").options), 30.0);
+  e.tangential_share = 1;
+  e.tail_ratio = 5;  // impulsive: heavier tails than random directions give
+  EXPECT_EQ(iterations(choose_options(e, "aso").options), 30.0);
+  e.tangential_share = 0.9;
+  e.tail_ratio = 0.9;
+  e.noise_level = 0.05;  // low noise: the longer stage lost there
+  EXPECT_EQ(iterations(choose_options(e, "aso").options), 30.0);
+  e.noise_level = 0.2;
+  const AutoChoice a = choose_options(e, "aso");
+  EXPECT_EQ(iterations(a.options), 100.0);
+  EXPECT_NE(a.reason.find("tangential noise (share 0.9): vertex-iterations 100"), std::string::npos)
+      << a.reason;
+  for (const char* method : {"rhm", "tv", "bnf-local", "bnf-global"})  // Sun's steps, as before
+    EXPECT_EQ(get_parameter(choose_options(e, method).options, "vertex-iterations"),
+              get_parameter(choose_options(estimate_of(0.2, 0.05), method).options,
+                            "vertex-iterations")) << method;
+  // On a mesh: random-direction noise reads a share above the threshold.
+  TriMesh m = cad_part(12);
+  NoiseOptions o;
+  o.level = 0.3;
+  o.direction = NoiseDirection::Random;
+  m.V = add_noise(m.V, m.F, o);
+  const AutoChoice r = choose_options(m.V, m.F, "aso");
+  ASSERT_GT(r.estimate.tangential_share, 0.5);
+  if (std::holds_alternative<AsoOptions>(r.options) || std::holds_alternative<BnfGlobalOptions>(r.options))
+    EXPECT_EQ(iterations(r.options), 100.0) << r.reason;
 }
 
 TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {

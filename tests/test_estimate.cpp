@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -80,6 +81,8 @@ TEST(Estimate, RandomDirectionNoiseReadsItsNormalComponent) {
       const MeshEstimate e = estimate(r.V, r.F);
       EXPECT_NEAR(e.noise_level, truth, 0.2 * truth);
       EXPECT_GT(e.tangential_share, 0.5) << level;
+      EXPECT_LT(e.tail_ratio, 2.0) << level;
+      EXPECT_EQ(e.tangential_share, std::clamp(e.tail_ratio, 0.0, 1.0));
       const TriMesh n = noisy(m, level, NoiseDirection::Normal);
       EXPECT_LT(estimate(n.V, n.F).tangential_share, 0.05) << level;
     }
@@ -204,6 +207,8 @@ TEST(Estimate, ImpulsiveNoiseShowsInTheOutliersAndTheRms) {
       else
         EXPECT_LE(e.rms_level, 1.0) << fraction << " vertices " << m.V.rows();
       EXPECT_GE(e.rms_level, e.noise_level * (1 - 1e-6)) << fraction;
+      // Heavier tails than random-direction noise gives (whose tail ratio is near 1).
+      EXPECT_GT(e.tail_ratio, 2.0) << fraction;
     }
   // Gaussian noise has no outliers to speak of: the share stays under the threshold auto uses,
   // and the RMS is the level.

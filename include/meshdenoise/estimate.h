@@ -81,6 +81,10 @@ struct MeshEstimate {
   /// detail: 0 for noise along the normals, about 1 for random-direction noise, whose
   /// tangential deviation per axis equals noise_std.
   double tangential_share = 0;
+  /// The same ratio before the clamp to [0, 1]: near 1 (0.8-1.3) for random-direction noise, 3-8
+  /// for impulsive noise (a fraction of the vertices moved: heavier tails than tangential noise
+  /// gives), so tangential_share 1 with a tail_ratio far above 1 is impulsive, not tangential.
+  double tail_ratio = 0;
   /// Vertices whose local fit entered the noise estimate (the others have fewer than five
   /// neighbours within two rings, or a degenerate neighbourhood, or no faces).
   int samples = 0;
@@ -107,6 +111,7 @@ inline constexpr EstimateField kEstimateFields[] = {
     {"detail_ratio", &MeshEstimate::detail_ratio},
     {"detail_share", &MeshEstimate::detail_share},
     {"tangential_share", &MeshEstimate::tangential_share},
+    {"tail_ratio", &MeshEstimate::tail_ratio},
     {"clean_mean_edge_length", &MeshEstimate::mean_edge_length},
     {"estimate_samples", &MeshEstimate::samples},
     {"estimate_faces", &MeshEstimate::faces_measured},

@@ -260,6 +260,7 @@ def info(V, F=None) -> Dict[str, Any]:
     their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
     mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,
     feature_score, outlier_share, rms_level, detail_ratio, detail_share, tangential_share,
+    tail_ratio,
     clean_mean_edge_length,
     estimate_samples, estimate_faces: the faces the estimate was made on, fewer than faces on a
     mesh of more than 250,000; None where the mesh is too small to measure; the library's
