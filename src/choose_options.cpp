@@ -163,6 +163,27 @@ AutoChoice rule_choice(const MeshEstimate& estimate, std::string_view method) {
   return c;
 }
 
+// The reason's clause for a trial that found no patch to run on.
+std::string nothing_tried(const SelectOptions& select) {
+  return "; nothing tried (no patch of " + std::to_string(select.patch_faces) +
+         " faces to try on): the rule's values";
+}
+
+// RHM's settings of the trial's method level with their re-noise scores, comma-separated
+// ("rhm (rhm: sigma-s 0.71, radius 2) 1.02, ..."; probes, which only a margin adds, marked).
+std::string rhm_scores(const Selection& s) {
+  std::string out;
+  char buf[256];
+  for (const SelectCandidate& t : s.candidates) {
+    if (!std::holds_alternative<RhmOptions>(t.options)) continue;
+    std::snprintf(buf, sizeof buf, "%s%s%s (%s) %.3g", out.empty() ? "" : ", ",
+                  t.probe ? "probe " : "", t.label.c_str(), describe(t.options).c_str(),
+                  t.method_score);
+    out += buf;
+  }
+  return out;
+}
+
 // `--method rhm`: from the method level's noise floor on, the RHM setting the method level ranks
 // first (the trial of ASO's candidates, whose results are the stand-ins, then RHM's settings
 // scored against them), the one auto puts against ASO's winner; below it the rule's.
@@ -184,8 +205,7 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate
   c.selection = select_aso_options(V, F, e, aso, o);
   const Selection& s = c.selection;
   if (s.rhm_chosen < 0) {
-    c.reason += "; nothing tried (no patch of " + std::to_string(select.patch_faces) +
-                " faces to try on): the rule's values";
+    c.reason += nothing_tried(select);
     return c;
   }
   char buf[256];
@@ -193,15 +213,7 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate
                 "re-noised MSAE against each of ASO's %d candidates' results / the best one's "
                 "(geometric mean) x exp(%g x residual correlation):",
                 s.patches, s.faces, s.first_stage, o.correlation_weight);
-  c.reason += buf;
-  std::string sep = " ";
-  for (const SelectCandidate& t : s.candidates) {
-    if (!std::holds_alternative<RhmOptions>(t.options)) continue;
-    std::snprintf(buf, sizeof buf, "%s%s%s (%s) %.3g", sep.c_str(), t.probe ? "probe " : "",
-                  t.label.c_str(), describe(t.options).c_str(), t.method_score);
-    c.reason += buf;
-    sep = ", ";
-  }
+  c.reason += buf + (" " + rhm_scores(s));
   const SelectCandidate& won = s.candidates[static_cast<size_t>(s.rhm_chosen)];
   c.reason += " -> " + won.label;
   c.options = won.options;
@@ -241,8 +253,7 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
   c.selection = select_aso_options(V, F, e, *rule, select);
   const Selection& s = c.selection;
   if (s.patches == 0) {
-    c.reason += "; nothing tried (no patch of " + std::to_string(select.patch_faces) +
-                " faces to try on): the rule's values";
+    c.reason += nothing_tried(select);
     return c;
   }
   const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
@@ -279,14 +290,9 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   " instead of aso)";
   }
   if (method_level && select.criterion == SelectCriterion::Sure) {
-    std::string rhm, sure;
-    for (size_t i = n_stage1; i < s.candidates.size(); ++i) {
-      const SelectCandidate& t = s.candidates[i];
-      if (!std::holds_alternative<RhmOptions>(t.options)) continue;
-      std::snprintf(buf, sizeof buf, "%s%s (%s) %.3g", rhm.empty() ? "" : ", ", t.label.c_str(),
-                    describe(t.options).c_str(), t.method_score);
-      rhm += buf;
-    }
+    // RHM's settings are stage 2's (after n_stage1); under SURE there are no probes.
+    const std::string rhm = rhm_scores(s);
+    std::string sure;
     std::snprintf(buf, sizeof buf, "%s (%s) %.3g", aso_won.label.c_str(),
                   describe(aso_won.options).c_str(), aso_won.sure);
     sure = buf;
