@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <variant>
 
@@ -54,6 +55,33 @@ constexpr Rule kRules[] = {
     {"bnf-global", "lambda", -10.4320, -0.5201, 0, 0, 0.003, 0.03},
     {"bnf-global", "sigma-s", -0.1345, 0.3992, 0, 0, 0.2, 0.7},
 };
+
+// `--method M` under auto for the methods listed: the trial on patches ranks M's settings on
+// this grid (every pair of the two parameters' values) by the re-noise score against ASO's five
+// results (select_method_settings), as it ranks RHM's for `--method rhm`; kRules then stands
+// only where no trial runs. The grid is that of the method's corpus (scripts/fit-auto-methods.sh),
+// where the best setting depends on the mesh more than the estimates tell: bnf-local's rule came
+// within 1.44x of each corpus input's best on average. On 20 held-out inputs (docs/methods/auto.md,
+// "The other methods") the trial is 1.01x the grid's best there against the rule's 1.23x.
+// bnf-global is not listed: its trial (lambda 0.003-0.1 x sigma-s 0.2-1) gained only 0.98x on
+// the same inputs (7 worse by 5 %, 6 better) for 3 s of trial on bunny-0.2, so its rule stays.
+struct TrialGrid {
+  std::string_view method, a;
+  std::span<const double> a_values;
+  std::string_view b;
+  std::span<const double> b_values;
+};
+constexpr double kBnfLocalSigmaS[] = {0.2, 0.3, 0.45, 0.65, 0.9};
+constexpr double kBnfLocalIterations[] = {5, 10, 20, 40};
+constexpr TrialGrid kTrialGrids[] = {
+    {"bnf-local", "sigma-s", kBnfLocalSigmaS, "iterations", kBnfLocalIterations},
+};
+
+const TrialGrid* trial_grid(std::string_view method) {
+  for (const TrialGrid& g : kTrialGrids)
+    if (g.method == method) return &g;
+  return nullptr;
+}
 
 double evaluate(const Rule& r, const MeshEstimate& e) {
   const double x = std::log(std::max(e.noise_level, kNoiseFloor));
@@ -220,6 +248,53 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate
   return c;
 }
 
+// `--method M` for M with a TrialGrid: the setting of the grid that the trial ranks first; the
+// rule's values where nothing is tried.
+AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                      const SelectOptions& select, const TrialGrid& g, AutoChoice c) {
+  std::vector<SelectCandidate> settings;
+  char buf[256];
+  for (double a : g.a_values)
+    for (double b : g.b_values) {
+      SelectCandidate t;
+      t.options = method_defaults(g.method);
+      set_parameter(t.options, g.a, a);
+      set_parameter(t.options, g.b, b);
+      std::snprintf(buf, sizeof buf, "%s %g, %s %g", std::string(g.a).c_str(), a,
+                    std::string(g.b).c_str(), b);
+      t.label = buf;
+      settings.push_back(std::move(t));
+    }
+  const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
+  c.selection = select_method_settings(V, F, e, aso, settings, select);
+  const Selection& s = c.selection;
+  if (s.patches == 0) {
+    c.reason += nothing_tried(select);
+    return c;
+  }
+  std::snprintf(buf, sizeof buf, "; %zu settings of %s tried on %d patches (%d faces), score = "
+                "re-noised MSAE against each of ASO's %d candidates' results / the best one's "
+                "(geometric mean) x exp(%g x residual correlation), the best three:",
+                settings.size(), std::string(g.method).c_str(), s.patches, s.faces,
+                s.first_stage, select.correlation_weight);
+  c.reason += buf;
+  std::vector<size_t> order;
+  for (size_t i = static_cast<size_t>(s.first_stage); i < s.candidates.size(); ++i)
+    order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) {
+    return s.candidates[i].method_score < s.candidates[j].method_score;
+  });
+  for (size_t j = 0; j < std::min<size_t>(3, order.size()); ++j) {
+    const SelectCandidate& t = s.candidates[order[j]];
+    std::snprintf(buf, sizeof buf, "%s %s %.3g", j ? "," : "", t.label.c_str(), t.method_score);
+    c.reason += buf;
+  }
+  const SelectCandidate& won = s.candidates[static_cast<size_t>(s.chosen)];
+  c.reason += " -> " + won.label;
+  c.options = won.options;
+  return c;
+}
+
 AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string_view method,
                             const SelectOptions& select) {
   method_info(method);  // an unknown method fails before the estimate's cost
@@ -248,6 +323,8 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
     c.reason = buf + c.reason;
   }
   if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, e, select, c);
+  if (const TrialGrid* g = trial_grid(method_info(method).name); g && e.samples > 0)
+    return grid_trial(V, F, e, select, *g, c);
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
   c.selection = select_aso_options(V, F, e, *rule, select);

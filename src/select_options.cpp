@@ -177,8 +177,12 @@ std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
 
 }  // namespace
 
-Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
-                             const AsoOptions& rule, const SelectOptions& o) {
+namespace {
+
+// select_aso_options, and with `settings` select_method_settings (stage 2 ranks those alone).
+Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                 const AsoOptions& rule, const SelectOptions& o,
+                 const std::vector<SelectCandidate>& settings) {
   o.validate();
   rule.validate();
   validate_mesh(TriMeshRef{V, F});
@@ -201,7 +205,8 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   s.first_stage = static_cast<int>(kAsoCandidates);
   const bool sure = o.criterion == SelectCriterion::Sure;
   // Stage 2 from the noise floor on; below it, bnf-global in stage 1.
-  const bool method_level = o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
+  const bool ranking = !settings.empty();  // select_method_settings
+  const bool method_level = !ranking && o.methods == SelectMethods::AsoAndRhm && e.samples > 0 &&
                             e.noise_level >= o.method_min_noise;
   if (method_level) {
     if (sure)
@@ -248,8 +253,8 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     return s.candidates.size() - 1;
   };
   size_t bnf = 0;  // its index when present (never 0)
-  if (o.methods == SelectMethods::AsoAndRhm && o.smooth_method == SelectSmooth::BnfGlobal &&
-      !method_level && e.samples > 0) {
+  if (!ranking && o.methods == SelectMethods::AsoAndRhm &&
+      o.smooth_method == SelectSmooth::BnfGlobal && !method_level && e.samples > 0) {
     bnf = add_bnf_global(kSmoothBnfGlobal.lambda_lo);
     s.first_stage = static_cast<int>(s.candidates.size());
   }
@@ -259,6 +264,10 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   size_t bnf_sure = 0;  // its index when present (never 0)
   if (method_level && sure && o.smooth_method == SelectSmooth::BnfGlobal)
     bnf_sure = add_bnf_global(BnfGlobalOptions{}.lambda);
+  for (const SelectCandidate& c : settings) {
+    validate(c.options);
+    add(c.label.c_str(), c.options);
+  }
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level >= 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
@@ -313,6 +322,38 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     return sum;
   };
   s.patches = static_cast<int>(patches.size());
+  // Stage 2's re-noise score of `contenders`: each one's re-noised MSAEs against all five ASO
+  // results (method_renoise) as ratios to the best, combined, x exp(w x correlation).
+  auto method_scores = [&](const std::vector<size_t>& contenders) {
+    std::vector<std::vector<double>> r2;
+    std::vector<double> c2;
+    std::vector<std::pair<size_t, size_t>> pairs2;
+    for (size_t i : contenders)
+      for (size_t k = 0; k < kAsoCandidates; ++k) pairs2.emplace_back(i, k);
+    compute(pairs2);
+    for (size_t i : contenders) {
+      SelectCandidate& c = s.candidates[i];
+      for (size_t k = 0; k < kAsoCandidates; ++k) c.method_renoise.push_back(renoise(i, k));
+      if (i >= kAsoCandidates) c.renoise_msae = c.method_renoise.front();
+      r2.push_back(c.method_renoise);
+      c2.push_back(c.correlation);
+    }
+    const std::vector<double> score2 = ratio_scores(r2, c2, o.correlation_weight);
+    for (size_t j = 0; j < contenders.size(); ++j)
+      s.candidates[contenders[j]].method_score = score2[j];
+    return score2;
+  };
+  if (ranking) {  // select_method_settings: ASO's five are stand-ins only, not scored
+    std::vector<size_t> contenders;
+    for (size_t i = kAsoCandidates; i < n; ++i) contenders.push_back(i);
+    const std::vector<double> score = method_scores(contenders);
+    size_t best = 0;  // the first smallest
+    for (size_t j = 1; j < score.size(); ++j)
+      if (score[j] < score[best]) best = j;
+    s.chosen = static_cast<int>(contenders[best]);
+    s.seconds = clock.seconds();
+    return s;
+  }
   // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
   // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
   const size_t n1 = static_cast<size_t>(s.first_stage);  // stage 1's candidates come first
@@ -354,20 +395,7 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
     if (!sure) contenders.push_back(static_cast<size_t>(s.chosen));
     for (size_t i = kAsoCandidates; i < n; ++i)
       if (std::holds_alternative<RhmOptions>(s.candidates[i].options)) contenders.push_back(i);
-    std::vector<std::vector<double>> r2;
-    std::vector<double> c2;
-    std::vector<std::pair<size_t, size_t>> pairs2;
-    for (size_t i : contenders)
-      for (size_t k = 0; k < kAsoCandidates; ++k) pairs2.emplace_back(i, k);
-    compute(pairs2);
-    for (size_t i : contenders) {
-      SelectCandidate& c = s.candidates[i];
-      for (size_t k = 0; k < kAsoCandidates; ++k) c.method_renoise.push_back(renoise(i, k));
-      if (i >= kAsoCandidates) c.renoise_msae = c.method_renoise.front();
-      r2.push_back(c.method_renoise);
-      c2.push_back(c.correlation);
-    }
-    const std::vector<double> score2 = ratio_scores(r2, c2, o.correlation_weight);
+    const std::vector<double> score2 = method_scores(contenders);
     // Indices into contenders: each one's neighbour, and which are probes.
     std::vector<int> neighbour(contenders.size(), -1);
     std::vector<char> probe(contenders.size(), 0);
@@ -380,10 +408,8 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
       if (at != contenders.end()) neighbour[j] = static_cast<int>(at - contenders.begin());
     }
     const std::vector<double> margin = detail::margin_scores(score2, neighbour);
-    for (size_t j = 0; j < contenders.size(); ++j) {
-      s.candidates[contenders[j]].method_score = score2[j];
+    for (size_t j = 0; j < contenders.size(); ++j)
       s.candidates[contenders[j]].margin_score = margin[j];
-    }
     // RHM's first: the ratios of the scores among RHM's settings do not depend on whether
     // ASO's winner is scored beside them (each stand-in's best scales all alike), so it is the
     // same under either criterion. Under SURE the pick is RHM's first, one of SURE's
@@ -441,6 +467,22 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
   }
   s.seconds = clock.seconds();
   return s;
+}
+
+}  // namespace
+
+Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                             const AsoOptions& rule, const SelectOptions& o) {
+  return select(V, F, e, rule, o, {});
+}
+
+Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                                 const AsoOptions& rule,
+                                 const std::vector<SelectCandidate>& settings,
+                                 const SelectOptions& o) {
+  if (settings.empty())
+    throw InvalidParameterError("select_method_settings: no settings to rank");
+  return select(V, F, e, rule, o, settings);
 }
 
 }  // namespace meshdenoise

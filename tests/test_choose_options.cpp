@@ -118,6 +118,64 @@ TEST(ChooseOptions, RhmFollowsTheLevelAndFromTheFloorTakesTheMethodLevelsSetting
   EXPECT_EQ(a.selection.candidates.at(static_cast<size_t>(a.selection.rhm_chosen)).label, won.label);
 }
 
+TEST(ChooseOptions, BnfLocalTakesTheSettingTheTrialRanksFirst) {
+  // `--method bnf-local` under auto: the trial ranks its 5 x 4 grid (sigma-s x iterations) by the
+  // re-noise score against ASO's five results, and the result is the first best, option for
+  // option (the fold repair added); the rule alone is what the estimate-only overload gives.
+  const TriMesh m = noisy(cad_part(12), 0.3);
+  const AutoChoice c = choose_options(m.V, m.F, "bnf-local");
+  const Selection& s = c.selection;
+  ASSERT_GT(s.patches, 0) << c.reason;
+  ASSERT_EQ(s.first_stage, 5);
+  ASSERT_EQ(s.candidates.size(), 5u + 20u);
+  ASSERT_GE(s.chosen, s.first_stage);
+  const SelectCandidate& won = s.candidates.at(static_cast<size_t>(s.chosen));
+  for (size_t i = 5; i < s.candidates.size(); ++i) {
+    const SelectCandidate& t = s.candidates[i];
+    ASSERT_EQ(method_name(t.options), "bnf-local");
+    EXPECT_EQ(t.method_renoise.size(), 5u);
+    EXPECT_GT(t.method_score, 0);
+    if (i < static_cast<size_t>(s.chosen)) EXPECT_GT(t.method_score, won.method_score) << t.label;
+    else EXPECT_GE(t.method_score, won.method_score) << t.label;
+  }
+  for (const ParameterInfo& p : method_info("bnf-local").parameters)
+    if (p.name != "unfold")
+      EXPECT_EQ(get_parameter(c.options, p.name), get_parameter(won.options, p.name)) << p.name;
+  EXPECT_NE(c.reason.find("20 settings of bnf-local tried"), std::string::npos) << c.reason;
+  EXPECT_NE(c.reason.find("-> " + won.label + "; unfold both"), std::string::npos) << c.reason;
+  // Deterministic: the same call ranks the same way.
+  const AutoChoice again = choose_options(m.V, m.F, "bnf-local");
+  EXPECT_EQ(again.selection.chosen, s.chosen);
+  EXPECT_EQ(again.reason, c.reason);
+}
+
+TEST(SelectMethodSettings, RanksASettingThatRemovesNoiseAboveOneThatDoesNot) {
+  const TriMesh m = noisy(cad_part(12), 0.4);
+  const MeshEstimate e = estimate(m.V, m.F);
+  SelectCandidate idle, good;
+  BnfLocalOptions b;
+  b.iterations = 1;
+  b.sigma_s = 0.05;  // keeps the noisy normals: nearly no smoothing
+  b.vertex.iterations = 1;
+  idle.label = "idle";
+  idle.options = b;
+  good.label = "good";
+  good.options = BnfLocalOptions{};
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  for (const auto& settings : {std::vector{idle, good}, std::vector{good, idle}}) {
+    const Selection s = select_method_settings(m.V, m.F, e, rule, settings);
+    ASSERT_GT(s.patches, 0);
+    EXPECT_EQ(s.candidates.at(static_cast<size_t>(s.chosen)).label, "good");
+    EXPECT_EQ(s.rhm_chosen, -1);
+  }
+  EXPECT_THROW(select_method_settings(m.V, m.F, e, rule, {}), InvalidParameterError);
+  SelectOptions none;
+  none.patches = 0;  // nothing tried: chosen stays 0, the rule
+  const Selection n = select_method_settings(m.V, m.F, e, rule, {good}, none);
+  EXPECT_EQ(n.patches, 0);
+  EXPECT_EQ(n.chosen, 0);
+}
+
 TEST(ChooseOptions, TangentialNoiseGetsALongerVertexStage) {
   // Zhang et al.'s vertex stage (ASO's, and bnf-global's under auto) runs 100 iterations where the
   // estimate reads random-direction noise; noise along the normals keeps 30, and the methods

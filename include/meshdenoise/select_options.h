@@ -250,4 +250,20 @@ struct Selection {
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                              const AsoOptions& rule, const SelectOptions& options = {});
 
+/// The trial for another method's own settings (`--method bnf-local` and the like under auto):
+/// ASO's five candidates run on the patches as in select_aso_options (stage 1 as there, with
+/// options.methods treated as aso: no RHM, no bnf-global, no SURE), and their five results are
+/// the stand-ins; each of `settings` (label and options; any one method) then runs on the
+/// patches and on each stand-in re-noised, and gets the method level's re-noise score
+/// (method_renoise, method_score: the re-noised MSAEs against the five as ratios to the best
+/// setting's, geometric mean, x exp(w x correlation)). `chosen` is the first setting with the
+/// smallest score (an index from first_stage on); aso_chosen stays ASO's winner. Nothing is
+/// tried as in select_aso_options (patches 0; chosen then 0, the rule). Cost per patch: ASO's
+/// 5 + 5 runs and 6 runs of each setting. Throws InvalidParameterError for bad options or an
+/// empty `settings`, InvalidMeshError for an invalid mesh.
+Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
+                                 const AsoOptions& rule,
+                                 const std::vector<SelectCandidate>& settings,
+                                 const SelectOptions& options = {});
+
 }  // namespace meshdenoise
