@@ -9,6 +9,7 @@
 
 #include "meshdenoise/errors.h"
 #include "rhm_candidates.h"
+#include "tangential_noise.h"
 
 namespace meshdenoise {
 namespace {
@@ -121,34 +122,14 @@ AutoChoice with_fold_repair(AutoChoice c) {
   return c;
 }
 
-// Tangential noise (random directions) is left in place by the 30 iterations of Zhang et al.'s
-// vertex stage, which are far from its fixed point; 100 relax more of it. Measured on 42
-// random-direction inputs (docs/methods/auto.md, "Tangential noise"): 0.907x the MSAE, one input
-// worse by more than 5 % (part at 0.3, 1.11x). Noise along the normals reads a share of 0-0.01
-// and keeps 30: there the fixed point is 3-19 % worse (docs/methods/vertex-update.md).
-// Impulsive noise reads a tangential share of 1 too, from tails heavier than random directions
-// give (tail_ratio 3.6-7.7 at 10-30 % of the vertices against 0.8-1.3), and loses 3-11 % with
-// the longer stage: above kImpulsiveTails the share is not read as tangential.
-// Below kTangentialMinNoise (random directions at 0.1 read 0.056-0.07) the longer stage lost:
-// 21 inputs 1.03x, 5 worse by more than 5 %; from random 0.3 (0.155-0.2) on it gained.
-constexpr double kTangentialShare = 0.5;
-constexpr double kImpulsiveTails = 2.0;
-constexpr double kTangentialMinNoise = 0.1;
-constexpr int kTangentialVertexIterations = 100;
-
+// Tangential noise (reads_tangential_noise): a longer vertex stage (tangential_noise.h).
 AutoChoice with_tangential_vertex_stage(AutoChoice c) {
-  const MeshEstimate& e = c.estimate;
-  if (e.samples == 0 || !(e.tangential_share > kTangentialShare) ||
-      !(e.tail_ratio < kImpulsiveTails) || !(e.noise_level >= kTangentialMinNoise))
-    return c;
-  VertexUpdateOptions* v = nullptr;
-  if (auto* a = std::get_if<AsoOptions>(&c.options)) v = &a->vertex;
-  else if (auto* g = std::get_if<BnfGlobalOptions>(&c.options)) v = &g->vertex;
-  if (!v || v->scheme != VertexUpdateScheme::Zhang2018) return c;
-  v->iterations = std::max(v->iterations, kTangentialVertexIterations);
+  if (!reads_tangential_noise(c.estimate)) return c;
+  const int iterations = detail::lengthen_vertex_stage(c.options);
+  if (iterations == 0) return c;
   char buf[128];
   std::snprintf(buf, sizeof buf, "; tangential noise (share %.2g): vertex-iterations %d",
-                c.estimate.tangential_share, v->iterations);
+                c.estimate.tangential_share, iterations);
   c.reason += buf;
   return c;
 }

@@ -652,4 +652,10 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOpt
   return out;
 }
 
+bool reads_tangential_noise(const MeshEstimate& e) {
+  constexpr double kShare = 0.5, kImpulsiveTails = 2.0, kMinNoise = 0.1;
+  return e.samples > 0 && e.tangential_share > kShare && e.tail_ratio < kImpulsiveTails &&
+         e.noise_level >= kMinNoise;
+}
+
 }  // namespace meshdenoise

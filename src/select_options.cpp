@@ -15,6 +15,7 @@
 #include "meshdenoise/topology.h"
 #include "rhm_candidates.h"
 #include "select_margin.h"
+#include "tangential_noise.h"
 #include "timer.h"
 
 namespace meshdenoise {
@@ -125,13 +126,15 @@ constexpr QuadraticCandidate kQuadraticCandidates[] = {
 // and gargoyle-0.4, docs/methods/auto.md).
 constexpr double kSureStep = 0.3;
 
-// Monte-Carlo SURE per vertex in units of s^2: D0 = f(y) for y = P.V, D1 = f(y + eps B).
+// Monte-Carlo SURE per vertex in units of s^2: D0 = f(y) for y = P.V, D1 = f(y + eps B); noise
+// of standard deviation s along `dims` axes per vertex (1: the normal, B = +-normals; 3: every
+// axis, B = +-1 per coordinate).
 double sure_risk(const TriMesh& P, const Vertices& D0, const Vertices& D1, const Vertices& B,
-                 double s, double eps) {
+                 double s, double eps, int dims) {
   const double nv = static_cast<double>(P.V.rows());
   const double fit = (P.V - D0).squaredNorm();
   const double divergence = (B.array() * (D1 - D0).array()).sum() / eps;
-  return (fit - nv * s * s + 2 * s * s * divergence) / (nv * s * s);
+  return (fit - dims * nv * s * s + 2 * s * s * divergence) / (nv * s * s);
 }
 
 // Every N-step solved to 1e-6 (cg_tolerance 0) in the trial; other methods as they are.
@@ -268,6 +271,12 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
     validate(c.options);
     add(c.label.c_str(), c.options);
   }
+  // Random-direction noise: SURE along every axis, at the estimated level per axis (estimate.h,
+  // tangential_share); the re-noising stays along the normals (docs/methods/auto.md).
+  const bool tangential =
+      o.noise_model == SelectNoiseModel::Estimate && reads_tangential_noise(e);
+  if (tangential)  // the candidates as auto would run them: the longer vertex stage
+    for (SelectCandidate& c : s.candidates) detail::lengthen_vertex_stage(c.options);
   const std::vector<TriMesh> patches = patches_of(V, F, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level >= 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
@@ -440,11 +449,16 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
     std::vector<Vertices> B(np);
     std::vector<TriMesh> Y(np);
     for (size_t p = 0; p < np; ++p) {
-      const Vectors normals = vertex_normals(D[p][kSmooth], patches[p].F);
       std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed) + p);
-      B[p] = normals;
-      for (Eigen::Index v = 0; v < B[p].rows(); ++v)
-        if (rng() >> 63) B[p].row(v) *= -1.0;
+      if (tangential) {
+        B[p].resize(patches[p].V.rows(), 3);
+        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
+          for (int c = 0; c < 3; ++c) B[p](v, c) = (rng() >> 63) ? -1.0 : 1.0;
+      } else {
+        B[p] = vertex_normals(D[p][kSmooth], patches[p].F);
+        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
+          if (rng() >> 63) B[p].row(v) *= -1.0;
+      }
       Y[p] = {patches[p].V + eps * B[p], patches[p].F};
     }
     const size_t nc = contenders.size();
@@ -452,7 +466,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
     run_jobs(np * nc, [&](size_t j) {
       const size_t p = j / nc, q = j % nc, i = contenders[q];
       const Vertices D1 = denoise(Y[p], exact(s.candidates[i].options)).V;
-      risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps);
+      risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps, tangential ? 3 : 1);
     });
     for (size_t q = 0; q < nc; ++q) {
       double sum = 0;

@@ -588,3 +588,55 @@ TEST(SelectMargin, TheWorseOfAContenderAndItsUpperNeighbourDecides) {
   // Ties: the first (ASO's winner before RHM's candidates).
   EXPECT_EQ(detail::pick_with_margin({0.7, 0.7}, {-1, -1}, {0, 0}), 0u);
 }
+
+TEST(SelectOptions, TangentialNoiseIsJudgedInEveryDirection) {
+  // Random-direction noise (the estimate reads a tangential share near 1): with the default
+  // noise model SURE counts the error along every axis and the candidates carry the longer
+  // vertex stage that auto then runs; with noise_model normal SURE judges it as noise along the
+  // normals. Noise along the normals gives
+  // the same selection either way, bit for bit.
+  const TriMesh clean = cube(12);  // 1728 faces: the whole mesh is the one patch
+  NoiseOptions n;
+  n.level = 0.6;
+  n.seed = 1;
+  n.direction = NoiseDirection::Random;
+  const TriMesh in{add_noise(clean.V, clean.F, n), clean.F};
+  const MeshEstimate e = estimate(in.V, in.F);
+  ASSERT_TRUE(reads_tangential_noise(e)) << e.tangential_share << " " << e.tail_ratio;
+  ASSERT_GE(e.noise_level, 0.25);  // the method level runs
+  SelectOptions normal;
+  normal.noise_model = SelectNoiseModel::Normal;
+  const AsoOptions rule = std::get<AsoOptions>(choose_options(e, "aso").options);
+  const Selection t = select_aso_options(in.V, in.F, e, rule);
+  const Selection u = select_aso_options(in.V, in.F, e, rule, normal);
+  ASSERT_EQ(t.faces, in.F.rows());
+  EXPECT_EQ(std::get<AsoOptions>(t.candidates[3].options).vertex.iterations, 100);  // cad
+  EXPECT_EQ(std::get<AsoOptions>(u.candidates[3].options).vertex.iterations, 30);
+  // SURE in every direction estimates the chosen result's true squared position error per vertex
+  // (units of the per-axis noise variance; 3 for the input itself).
+  const double sd = e.noise_level * e.mean_edge_length;
+  MethodOptions trial = chosen(t).options;
+  if (auto* a = std::get_if<AsoOptions>(&trial)) a->cg_tolerance = 0;
+  const Vertices f = denoise(in, trial).V;
+  const double truth = (f - clean.V).squaredNorm() / (static_cast<double>(f.rows()) * sd * sd);
+  EXPECT_NEAR(chosen(t).sure, truth, 0.35) << truth;
+  // On this CAD shape the model that matches the noise picks the better result.
+  const auto msae = [&](const MethodOptions& o) {
+    return normal_error(denoise(in, o).V, clean.V, clean.F).msae;
+  };
+  EXPECT_LT(msae(chosen(t).options), msae(chosen(u).options))
+      << chosen(t).label << " " << chosen(u).label;
+  // Along the normals the estimate does not read tangential: the same selection bit for bit.
+  const TriMesh along = noisy(clean, 0.4, 1);
+  const MeshEstimate ea = estimate(along.V, along.F);
+  ASSERT_FALSE(reads_tangential_noise(ea)) << ea.tangential_share;
+  const Selection a = select_aso_options(along.V, along.F, ea, rule);
+  const Selection b = select_aso_options(along.V, along.F, ea, rule, normal);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  EXPECT_EQ(a.chosen, b.chosen);
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    EXPECT_EQ(a.candidates[i].score, b.candidates[i].score);
+    EXPECT_EQ(a.candidates[i].method_score, b.candidates[i].method_score);
+    EXPECT_EQ(a.candidates[i].sure, b.candidates[i].sure);
+  }
+}

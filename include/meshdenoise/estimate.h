@@ -124,4 +124,11 @@ inline constexpr EstimateField kEstimateFields[] = {
 /// neighbourhood to fit (fewer than five usable neighbours everywhere: a mesh too small to tell).
 MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options = {});
 
+/// Whether `e` reads random-direction (tangential) noise: tangential_share above 0.5 with
+/// tail_ratio below 2 (impulsive noise reads a share of 1 too, from heavier tails: 3.6-7.7 at
+/// 10-30 % of the vertices against 0.8-1.3) and noise_level from 0.1 (random directions at 0.1
+/// read 0.056-0.07, where the share is least reliable). Auto's vertex stage and its trial's noise
+/// model follow it (docs/methods/auto.md, "Tangential noise").
+bool reads_tangential_noise(const MeshEstimate& e);
+
 }  // namespace meshdenoise

@@ -71,6 +71,19 @@ struct EnumNames<SelectCriterion> {
   static constexpr std::array<std::string_view, 2> names{"renoise", "sure"};
 };
 
+/// The noise SURE assumes, and the vertex stage the candidates run with.
+enum class SelectNoiseModel {
+  Normal,    ///< along the normals, at the estimated level
+  Estimate,  ///< as the estimate reads it: where it reads tangential noise
+             ///< (reads_tangential_noise) in every direction at the estimated level per axis,
+             ///< with the longer vertex stage auto then runs; else along the normals
+};
+
+template <>
+struct EnumNames<SelectNoiseModel> {
+  static constexpr std::array<std::string_view, 2> names{"normal", "estimate"};
+};
+
 struct SelectOptions {
   SelectStandIn stand_in = SelectStandIn::Rule;
   SelectCriterion criterion = SelectCriterion::Sure;
@@ -82,6 +95,7 @@ struct SelectOptions {
   int patch_faces = 2000;
   int seed = 1;
   double correlation_weight = 0.5;
+  SelectNoiseModel noise_model = SelectNoiseModel::Estimate;
 
   static const std::vector<Parameter<SelectOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
@@ -151,6 +165,13 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                  .doc = "w of the score MSAE x exp(w x correlation): how much structure in the "
                         "removed displacement counts against a candidate",
                  .range = closed(0, 100)}),
+      parameter(&O::noise_model,
+                {.name = "select-noise-model",
+                 .doc = "noise SURE assumes: normal (along the normals at the estimated level) or "
+                        "estimate (where the estimate reads tangential noise: every direction at "
+                        "the estimated level per axis, and the candidates run the longer vertex "
+                        "stage auto gives such inputs; else along the normals). The re-noising "
+                        "stays along the normals either way"}),
   };
   return table;
 }
@@ -236,6 +257,12 @@ struct Selection {
 /// BnfGlobal, a bnf-global candidate (lambda from e.noise_level) is scored with ASO's five in
 /// stage 1 (one more run and its re-noised runs per patch) and chosen where it scores best or
 /// where ASO's winner is rule-smooth or smooth.
+/// With options.noise_model Estimate (the default) and an estimate that reads tangential noise
+/// (reads_tangential_noise: random directions), SURE's b is +-1 per coordinate and counts the
+/// error along all three axes (3 per vertex for the input itself), and every candidate runs the
+/// longer vertex stage auto gives such inputs (100 Zhang et al. iterations); the re-noising stays
+/// along the normals (in random directions it took the smooth regime on CAD parts below the
+/// method level: docs/methods/auto.md, "Tangential noise in the trial").
 /// Deterministic (fixed seeds, patches from face indices). Cost, per patch of patch_faces
 /// faces, whatever the mesh size: 5 + 5 x (stand-ins) ASO runs (10 with the default stand-in),
 /// and with AsoAndRhm 3 RHM runs and 19 more re-noised runs (4 x 5, one shared with stage 1),
