@@ -11,6 +11,7 @@
 // each on top of the method's defaults.
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -41,7 +42,9 @@ using Setting = std::vector<std::pair<std::string, std::string>>;
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: auto_corpus DATA_DIR --meshes a,b [options]\n");
     return 2;
@@ -144,4 +147,16 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+// A bad setting or input ends the run with its message, not std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "auto_corpus: error: %s\n", e.what());
+    return 1;
+  }
 }

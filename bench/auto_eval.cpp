@@ -9,6 +9,7 @@
 // setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice); "name?*=f" does so
 // only if the method run has the parameter.
 #include <cstdio>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,7 +26,9 @@
 using namespace meshdenoise;
 using bench_support::split;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: auto_eval DATA_DIR --inputs SPEC,... --setting TEXT...\n");
     return 2;
@@ -121,4 +124,16 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+// A bad setting or input ends the run with its message, not std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "auto_eval: error: %s\n", e.what());
+    return 1;
+  }
 }
