@@ -63,7 +63,9 @@ constexpr Rule kRules[] = {
 // only where no trial runs. The grid is that of the method's corpus (scripts/fit-auto-methods.sh),
 // where the best setting depends on the mesh more than the estimates tell: bnf-local's rule came
 // within 1.44x of each corpus input's best on average. On 20 held-out inputs (docs/methods/auto.md,
-// "The other methods") the trial is 1.01x the grid's best there against the rule's 1.23x.
+// "The other methods") the trial is 1.01x the grid's best there against the rule's 1.23x. TV
+// has no rule (its defaults, alpha 4): the trial ranks alpha 1-16, 0.60x the MSAE of TV auto
+// before on the same inputs (docs/methods/auto.md).
 // bnf-global is not listed: its trial (lambda 0.003-0.1 x sigma-s 0.2-1) gained only 0.98x on
 // the same inputs (7 worse by 5 %, 6 better) for 3 s of trial on bunny-0.2, so its rule stays.
 struct TrialGrid {
@@ -74,8 +76,11 @@ struct TrialGrid {
 };
 constexpr double kBnfLocalSigmaS[] = {0.2, 0.3, 0.45, 0.65, 0.9};
 constexpr double kBnfLocalIterations[] = {5, 10, 20, 40};
+constexpr double kTvAlpha[] = {1, 2, 4, 8, 16};
+constexpr double kTvIterations[] = {70};  // TV's default: alpha alone is ranked
 constexpr TrialGrid kTrialGrids[] = {
     {"bnf-local", "sigma-s", kBnfLocalSigmaS, "iterations", kBnfLocalIterations},
+    {"tv", "alpha", kTvAlpha, "iterations", kTvIterations},
 };
 
 const TrialGrid* trial_grid(std::string_view method) {

@@ -149,6 +149,21 @@ TEST(ChooseOptions, BnfLocalTakesTheSettingTheTrialRanksFirst) {
   EXPECT_EQ(again.reason, c.reason);
 }
 
+TEST(ChooseOptions, TvTakesTheAlphaTheTrialRanksFirst) {
+  // `--method tv`: alpha 1-16 at TV's 70 iterations, ranked the same way.
+  const TriMesh m = noisy(cad_part(12), 0.4);
+  const AutoChoice c = choose_options(m.V, m.F, "tv");
+  ASSERT_GT(c.selection.patches, 0) << c.reason;
+  ASSERT_EQ(c.selection.candidates.size(), 5u + 5u);
+  ASSERT_GE(c.selection.chosen, 5);
+  const double alpha = param(c.options, "alpha");
+  EXPECT_TRUE(alpha == 1 || alpha == 2 || alpha == 4 || alpha == 8 || alpha == 16) << alpha;
+  EXPECT_EQ(param(c.options, "iterations"), 70.0);
+  EXPECT_EQ(alpha, param(c.selection.candidates.at(static_cast<size_t>(c.selection.chosen)).options,
+                         "alpha"));
+  EXPECT_NE(c.reason.find("5 settings of tv tried"), std::string::npos) << c.reason;
+}
+
 TEST(SelectMethodSettings, RanksASettingThatRemovesNoiseAboveOneThatDoesNot) {
   const TriMesh m = noisy(cad_part(12), 0.4);
   const MeshEstimate e = estimate(m.V, m.F);

@@ -36,8 +36,9 @@ struct AutoChoice {
 /// `rhm` setting), and from select.method_min_noise up the RHM setting the method level ranks
 /// first (select_aso_options with select.methods aso-and-rhm whatever it is given, the re-noise
 /// criterion; Selection::rhm_chosen): the same RHM that auto runs where it switches to RHM.
-/// For "bnf-local": the setting of its 5 x 4 grid of sigma-s and iterations that
-/// select_method_settings ranks first (the rule's values where nothing is tried).
+/// For "bnf-local" and "tv": the setting of a grid (bnf-local: 5 sigma-s x 4 iterations; tv:
+/// alpha 1-16) that select_method_settings ranks first (the rule's values, or TV's defaults,
+/// where nothing is tried).
 /// Where the estimate reads tangential (random-direction) noise from level 0.1 up (tangential_share
 /// above 0.5 with tail_ratio below 2), a Zhang et al. vertex stage (ASO's, auto's bnf-global's)
 /// runs 100 iterations instead of 30, and `reason` ends by saying so.
