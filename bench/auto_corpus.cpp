@@ -11,7 +11,6 @@
 // each on top of the method's defaults.
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -151,12 +150,6 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-// A bad setting or input ends the run with its message, not std::terminate.
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "auto_corpus: error: %s\n", e.what());
-    return 1;
-  }
+  return meshdenoise::bench_support::guarded_main("auto_corpus", run, argc, argv);
 }

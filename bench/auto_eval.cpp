@@ -9,7 +9,6 @@
 // setting so far (e.g. "auto alpha*=1.25": a neighbour of the auto choice); "name?*=f" does so
 // only if the method run has the parameter.
 #include <cstdio>
-#include <exception>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -128,12 +127,6 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-// A bad setting or input ends the run with its message, not std::terminate.
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "auto_eval: error: %s\n", e.what());
-    return 1;
-  }
+  return meshdenoise::bench_support::guarded_main("auto_eval", run, argc, argv);
 }

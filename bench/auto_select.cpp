@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <exception>
 #include <string>
 #include <vector>
 
@@ -88,12 +87,6 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-// A bad setting or input ends the run with its message, not std::terminate.
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "auto_select: error: %s\n", e.what());
-    return 1;
-  }
+  return meshdenoise::bench_support::guarded_main("auto_select", run, argc, argv);
 }

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -130,6 +132,17 @@ inline Input load_input(const std::string& data, const std::string& spec) {
   o.seed = static_cast<std::uint64_t>(in.seed);
   in.noisy = TriMesh{add_noise(in.clean.V, in.clean.F, o), in.clean.F};
   return in;
+}
+
+// main() of a bench tool: runs `run`, and a bad setting or input ends the run with
+// "TOOL: error: message" and exit code 1, not std::terminate.
+inline int guarded_main(const char* tool, int (*run)(int, char**), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return 1;
+  }
 }
 
 }  // namespace meshdenoise::bench_support
