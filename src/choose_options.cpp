@@ -369,8 +369,14 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
     std::snprintf(buf, sizeof buf, "; RHM's settings by re-noised MSAE against each of the %zu ASO "
                   "results / the best one's (geometric mean) x exp(%g x residual correlation): ",
                   n_stage1, select.correlation_weight);
+    // The trial's noise model (SelectOptions::noise_model): tangential noise is judged on every axis.
+    const bool every_axis =
+        select.noise_model == SelectNoiseModel::Estimate && reads_tangential_noise(e);
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
-                "vertex, in units of the noise variance): " + sure + " -> " + won.label +
+                "vertex, in units of the noise variance" +
+                (every_axis ? std::string(" per axis; tangential noise: the error along every axis")
+                            : std::string()) +
+                "): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)
                      ? (std::get<AsoOptions>(won.options).norm == RegularizerNorm::L1
                             ? std::string(" (aso kept)")
