@@ -235,7 +235,7 @@ TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
   t.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
   t.F.resize(4, 3);
   t.F << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
-  for (const char* method : {"aso", "l0", "bnf-local"}) {
+  for (const char* method : {"aso", "l0", "bnf-local", "tv"}) {
     const AutoChoice c = choose_options(t.V, t.F, method);
     EXPECT_EQ(c.estimate.samples, 0);
     const MethodOptions d = method_defaults(method);
