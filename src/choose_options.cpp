@@ -374,7 +374,7 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
         select.noise_model == SelectNoiseModel::Estimate && reads_tangential_noise(e);
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
                 "vertex, in units of the noise variance" +
-                (every_axis ? std::string(" per axis; tangential noise: the error along every axis")
+                (every_axis ? std::string(" per axis, the error counted along every axis for tangential noise")
                             : std::string()) +
                 "): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)

@@ -627,7 +627,7 @@ TEST(SelectOptions, TangentialNoiseIsJudgedInEveryDirection) {
   EXPECT_LT(msae(chosen(t).options), msae(chosen(u).options))
       << chosen(t).label << " " << chosen(u).label;
   const AutoChoice c = choose_options(in.V, in.F);  // auto says how it judged
-  EXPECT_NE(c.reason.find("tangential noise: the error along every axis"), std::string::npos)
+  EXPECT_NE(c.reason.find("the error counted along every axis for tangential noise"), std::string::npos)
       << c.reason;
   // Along the normals the estimate does not read tangential: the same selection bit for bit.
   const TriMesh along = noisy(clean, 0.4, 1);
