@@ -369,12 +369,9 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
     std::snprintf(buf, sizeof buf, "; RHM's settings by re-noised MSAE against each of the %zu ASO "
                   "results / the best one's (geometric mean) x exp(%g x residual correlation): ",
                   n_stage1, select.correlation_weight);
-    // The trial's noise model (SelectOptions::noise_model): tangential noise is judged on every axis.
-    const bool every_axis =
-        select.noise_model == SelectNoiseModel::Estimate && reads_tangential_noise(e);
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
                 "vertex, in units of the noise variance" +
-                (every_axis ? std::string(" per axis, the error counted along every axis for tangential noise")
+                (s.every_axis ? std::string(" per axis, the error counted along every axis for tangential noise")
                             : std::string()) +
                 "): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)

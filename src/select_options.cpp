@@ -178,10 +178,6 @@ std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // select_aso_options, and with `settings` select_method_settings (stage 2 ranks those alone).
 Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                  const AsoOptions& rule, const SelectOptions& o,
@@ -275,6 +271,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
   // tangential_share); the re-noising stays along the normals (docs/methods/auto.md).
   const bool tangential =
       o.noise_model == SelectNoiseModel::Estimate && reads_tangential_noise(e);
+  s.every_axis = tangential;
   if (tangential)  // the candidates as auto would run them: the longer vertex stage
     for (SelectCandidate& c : s.candidates) detail::lengthen_vertex_stage(c.options);
   const std::vector<TriMesh> patches = patches_of(V, F, o);

@@ -610,6 +610,8 @@ TEST(SelectOptions, TangentialNoiseIsJudgedInEveryDirection) {
   const Selection t = select_aso_options(in.V, in.F, e, rule);
   const Selection u = select_aso_options(in.V, in.F, e, rule, normal);
   ASSERT_EQ(t.faces, in.F.rows());
+  EXPECT_TRUE(t.every_axis);
+  EXPECT_FALSE(u.every_axis);
   EXPECT_EQ(std::get<AsoOptions>(t.candidates[3].options).vertex.iterations, 100);  // cad
   EXPECT_EQ(std::get<AsoOptions>(u.candidates[3].options).vertex.iterations, 30);
   // SURE in every direction estimates the chosen result's true squared position error per vertex
@@ -636,6 +638,7 @@ TEST(SelectOptions, TangentialNoiseIsJudgedInEveryDirection) {
   const Selection a = select_aso_options(along.V, along.F, ea, rule);
   const Selection b = select_aso_options(along.V, along.F, ea, rule, normal);
   ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  EXPECT_FALSE(a.every_axis);
   EXPECT_EQ(a.chosen, b.chosen);
   for (size_t i = 0; i < a.candidates.size(); ++i) {
     EXPECT_EQ(a.candidates[i].score, b.candidates[i].score);

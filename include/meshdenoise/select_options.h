@@ -222,6 +222,9 @@ struct Selection {
   /// one it puts against ASO's winner (or, under SURE, SURE's RHM contender); -1 without stage 2
   int rhm_chosen = -1;
   std::vector<int> stand_ins;  ///< candidates whose results stood for the clean patch
+  /// The estimate read tangential noise under noise_model Estimate: SURE counted the error along
+  /// every axis and the candidates ran the longer vertex stage
+  bool every_axis = false;
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
   double seconds = 0;  ///< wall time of the selection
