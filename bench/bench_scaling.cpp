@@ -8,7 +8,7 @@
 // `peak MiB` is VmHWM from the start of denoise() (input mesh included) to its end.
 // Prints one markdown table: per-stage seconds from DenoiseResult::profile, total, ALM
 // iterations, user CPU seconds, peak memory.
-//   bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] [--preset smooth|cad]
+//   bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] [--preset smooth|cad|auto]
 //                 [--set NAME=VALUE]... [--repeat R] [--phases]
 // --max-faces caps the largest size (default 1.2e6: 70K, 280K, 1.1M; 5e6 adds 4.4M);
 // --set changes one ASO parameter (e.g. cg-preconditioner=jacobi); --repeat runs each case R
@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/methods.h"
@@ -57,6 +58,7 @@ double cpu_user_seconds() {
 struct CaseResult {
   long faces = 0, vertices = 0;
   int iterations = 0;
+  std::string method = "aso";
   double seconds = 0, user = 0, peak_mib = 0, msae = 0;
   unsigned long long v_hash = 0;  // of the result's bytes: two builds agree bit for bit
   std::vector<std::pair<std::string, double>> phases;
@@ -66,7 +68,8 @@ std::string serialise(const CaseResult& r) {
   std::ostringstream s;
   s.precision(17);
   s << r.faces << ' ' << r.vertices << ' ' << r.iterations << ' ' << r.seconds << ' ' << r.user
-    << ' ' << r.peak_mib << ' ' << r.msae << ' ' << r.v_hash << ' ' << r.phases.size();
+    << ' ' << r.peak_mib << ' ' << r.msae << ' ' << r.v_hash << ' ' << r.method << ' '
+    << r.phases.size();
   for (auto [name, sec] : r.phases) {
     for (char& c : name) c = c == ' ' ? '_' : c;  // the format is space-separated
     s << ' ' << name << ' ' << sec;
@@ -79,7 +82,7 @@ CaseResult parse(const std::string& text) {
   CaseResult r;
   size_t n = 0;
   s >> r.faces >> r.vertices >> r.iterations >> r.seconds >> r.user >> r.peak_mib >> r.msae >>
-      r.v_hash >> n;
+      r.v_hash >> r.method >> n;
   for (size_t i = 0; i < n; ++i) {
     std::string name;
     double sec = 0;
@@ -89,11 +92,23 @@ CaseResult parse(const std::string& text) {
   return r;
 }
 
-CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const AsoOptions& o) {
+// With `automatic`, the default path of `meshdenoise denoise` (no flags): choose_options, then
+// denoise() with what it chose (any method); its seconds are a phase "auto", outside `seconds`.
+CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const MethodOptions& o,
+                    bool automatic) {
   reset_hwm();
   const double user0 = cpu_user_seconds();
-  const DenoiseResult d = denoise(mesh, o);
+  MethodOptions chosen = o;
+  double seconds_auto = 0;
+  if (automatic) {
+    const auto t0 = std::chrono::steady_clock::now();
+    chosen = choose_options(mesh.V, mesh.F).options;
+    seconds_auto = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const DenoiseResult d = denoise(mesh, chosen);
   CaseResult r;
+  r.method = std::string(method_name(chosen));
+  if (automatic) r.phases.emplace_back("auto", seconds_auto);
   r.user = cpu_user_seconds() - user0;
   r.peak_mib = static_cast<double>(bench_support::status_kib("VmHWM:")) / 1024.0;
   r.faces = static_cast<long>(mesh.F.rows());
@@ -107,20 +122,22 @@ CaseResult run_case(const TriMesh& mesh, const Vertices& clean, const AsoOptions
   for (const auto& [name, n] : d.profile.counts)
     r.phases.emplace_back("count:" + name, static_cast<double>(n));
 #else
-  r.phases = {{"normals", d.seconds_normals}, {"vertices", d.seconds_vertices}};
+  r.phases.emplace_back("normals", d.seconds_normals);
+  r.phases.emplace_back("vertices", d.seconds_vertices);
 #endif
   return r;
 }
 
 // Runs f() in a forked child and returns what it printed; the child's memory is its own.
-CaseResult in_child(const TriMesh& mesh, const Vertices& clean, const AsoOptions& o, int threads) {
+CaseResult in_child(const TriMesh& mesh, const Vertices& clean, const MethodOptions& o,
+                    bool automatic, int threads) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
     omp_set_num_threads(threads);
-    const std::string text = serialise(run_case(mesh, clean, o)) + "\n";
+    const std::string text = serialise(run_case(mesh, clean, o, automatic)) + "\n";
     const ssize_t written = write(fd[1], text.data(), text.size());
     _exit(written == static_cast<ssize_t>(text.size()) ? 0 : 1);
   }
@@ -174,7 +191,7 @@ int main(int argc, char** argv) {
       for (std::string t; std::getline(s, t, ',');) threads.push_back(std::stoi(t));
     } else {
       std::cerr << "usage: bench_scaling [--data DIR] [--max-faces N] [--threads 1,2] "
-                   "[--preset smooth|cad] [--set NAME=VALUE]... [--repeat R] [--phases]\n";
+                   "[--preset smooth|cad|auto] [--set NAME=VALUE]... [--repeat R] [--phases]\n";
       return 2;
     }
   }
@@ -188,7 +205,12 @@ int main(int argc, char** argv) {
     base = cad_part(96);
     source = "cad_part(96) (no data folder at " + data + ")";
   }
-  MethodOptions options = method_defaults("aso", preset);
+  const bool automatic = preset == "auto";
+  if (automatic && !settings.empty()) {
+    std::cerr << "bench_scaling: --set does not combine with --preset auto\n";
+    return 2;
+  }
+  MethodOptions options = method_defaults("aso", automatic ? "smooth" : preset);
   std::string set_text;
   for (const std::string& kv : settings) {
     const size_t eq = kv.find('=');
@@ -200,14 +222,17 @@ int main(int argc, char** argv) {
     set_text += " " + kv;
   }
   validate(options);
-  const AsoOptions o = std::get<AsoOptions>(options);
   std::cout << "# bench_scaling: " << source << ", s midpoint subdivisions, add_noise level 0.3 "
-            << "normal seed 1, ASO preset " << preset << set_text << "\n";
-  std::cout << "| faces | threads | iters | topology | operator | assembly | solve | shrinkage "
+            << "normal seed 1, "
+            << (automatic ? "preset auto (choose_options, then the chosen method; the auto "
+                            "column is choose_options' seconds, outside total s)"
+                          : "ASO preset " + preset)
+            << set_text << "\n";
+  std::cout << "| faces | threads | method | iters | auto | topology | operator | assembly | solve | shrinkage "
                "| weights | normals | vertex factor | vertex iterations | vertices | total s | "
                "user s | peak MiB | us/face | MSAE |\n"
-            << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-               "---:|---:|\n";
+            << "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+               "---:|---:|---:|---:|\n";
   TriMesh m = base;
   for (int s = 0; static_cast<double>(m.F.rows()) <= max_faces; ++s) {
     NoiseOptions n;
@@ -217,15 +242,15 @@ int main(int argc, char** argv) {
     for (int t : threads) {
       CaseResult best;
       for (int k = 0; k < repeat; ++k) {
-        const CaseResult r = in_child(noisy, m.V, o, t);
+        const CaseResult r = in_child(noisy, m.V, options, automatic, t);
         if (k == 0 || r.seconds < best.seconds) best = r;
       }
       const CaseResult& r = best;
       char line[1024];
       std::snprintf(line, sizeof line,
-                    "| %ld | %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+                    "| %ld | %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
                     "%.3f | %.3f | %.3f | %.2f | %.0f | %.2f | %.6g |",
-                    r.faces, t, r.iterations, phase(r, "topology") + phase(r, "reorder"),
+                    r.faces, t, r.method.c_str(), r.iterations, phase(r, "auto"), phase(r, "topology") + phase(r, "reorder"),
                     phase(r, "normals/operator"), phase(r, "normals/assembly"),
                     phase(r, "normals/solve"), phase(r, "normals/shrinkage"),
                     phase(r, "normals/weights"), phase(r, "normals"),

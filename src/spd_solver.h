@@ -48,6 +48,8 @@ struct SpdSolverOptions {
   /// Incomplete Cholesky (refactorised on every solve) needs A as Eigen::SparseMatrix<double,
   /// RowMajor, int>; Automatic chooses it from kIncompleteCholeskyRows rows on.
   CgPreconditioner preconditioner = CgPreconditioner::Jacobi;
+  /// The matrix is the same on every solve: the incomplete Cholesky factor is computed once.
+  bool fixed_matrix = false;
 };
 
 struct SpdSolveReport {
@@ -124,7 +126,8 @@ class SpdSolver {
     if (ichol) {
       if constexpr (ichol_type) {
         if (!ichol_.analysed()) ichol_.analyse(A);
-        ichol_.factorise(A);
+        if (!options_.fixed_matrix || !ichol_factorised_) ichol_.factorise(A);
+        ichol_factorised_ = true;
       } else {
         throw std::logic_error("SpdSolver: incomplete Cholesky needs a row-major int matrix");
       }
@@ -417,6 +420,7 @@ class SpdSolver {
   std::vector<Group> groups_;  // CG work arrays, kept across solves
   Eigen::VectorXd inv_diag_;
   IncompleteCholesky ichol_;
+  bool ichol_factorised_ = false;
   Eigen::SparseMatrix<double> colmajor_;
   CholmodFactor factor_;
 };

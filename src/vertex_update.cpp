@@ -147,16 +147,31 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   const Eigen::Index nv = V0.rows(), nf = F.rows();
   const double w = std::max(o.fidelity, 1e-9) * static_cast<double>(nf) /
                    static_cast<double>(std::max<Eigen::Index>(1, nv));
-  // Fixed for all iterations: one factorisation.
-  detail::SpdSolver solver({LinearSolver::Cholesky, 0, 0, "vertex update"});
-  solver.factorize(vertex_system(F, topo, nv, w));
+  // The matrix is fixed for all iterations: one factorisation, or one incomplete Cholesky
+  // factor for the CG steps.
+  const bool cg = o.solver == VertexSolver::ConjugateGradient ||
+                  (o.solver == VertexSolver::Automatic && nv >= kIterativeVertexRows);
+  detail::SpdSolverOptions so{LinearSolver::Cholesky, 0, 0, "vertex update"};
+  if (cg) {
+    so.method = LinearSolver::ConjugateGradient;
+    so.cg_tolerance = kVertexStepReduction;
+    so.cg_max_iterations = 2000;  // then CHOLMOD (SpdSolver's fallback)
+    so.preconditioner = CgPreconditioner::IncompleteCholesky;
+    so.fixed_matrix = true;
+  }
+  detail::SpdSolver solver(so);
+  detail::IncompleteCholesky::Matrix M;  // CG: row-major rows for the residual and the CG
+  if (cg) M = vertex_system(F, topo, nv, w);
+  else solver.factorize(vertex_system(F, topo, nv, w));
   profile.add_seconds("factor", clock.lap());
 
   const std::vector<int> corners = listed_corners(F, topo);
   RowVertices X = V0;  // row-major: a face's corners are three cache lines, not nine
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> B(nf, 9);
   detail::advise_huge_pages(B.data(), static_cast<size_t>(B.size()) * sizeof(double));
-  Eigen::MatrixXd rhs(nv, 3);
+  Eigen::MatrixXd rhs(cg ? 0 : nv, 3);
+  RowVertices residual(cg ? nv : 0, 3), step(cg ? nv : 0, 3);  // CG: M step = rhs - M X
+  long cg_iterations = 0;
   for (int it = 0; it < o.iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index f = 0; f < nf; ++f) {
@@ -183,16 +198,31 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
       Eigen::RowVector3d s = w * V0.row(v);
       for (int i = topo.vertex_face_offsets[v]; i < topo.vertex_face_offsets[v + 1]; ++i)
         s += Eigen::Map<const Eigen::RowVector3d>(B.data() + 3 * Eigen::Index{corners[i]});
-      rhs.row(v) = s;
+      if (cg) {  // the residual of X: the step's right-hand side, in the same pass
+        for (int k = M.outerIndexPtr()[v]; k < M.outerIndexPtr()[v + 1]; ++k)
+          s -= M.valuePtr()[k] * X.row(M.innerIndexPtr()[k]);
+        residual.row(v) = s;
+      } else {
+        rhs.row(v) = s;
+      }
     }
     profile.add_seconds("iterations/rhs", clock.lap());
-    solver.solve_factored(rhs, X);
+    if (cg) {
+      // The step from zero, so the tolerance is relative to the step's own initial residual
+      // (not to |rhs|, which grows with the distance of the mesh from the origin).
+      step.setZero();
+      cg_iterations += solver.solve(M, residual, step).cg_iterations;
+      X += step;
+    } else {
+      solver.solve_factored(rhs, X);
+    }
     profile.add_seconds("iterations/solve", clock.lap());
     if (progress) progress({"vertices", it + 1, o.iterations, normal_deviation_rows(X, F, targets)});
     threads.step();
     profile.add_seconds("iterations/progress", clock.lap());
   }
   profile.add_count("thread drops", threads.drops());
+  if (cg) profile.add_count("cg iterations", cg_iterations);
   return X;
 }
 

@@ -153,3 +153,16 @@ TEST(Threads, VertexUpdateSameBits) {
   EXPECT_TRUE(one == two);
   EXPECT_FALSE(one == k.mesh.V);
 }
+
+// The CG steps of the vertex update (incomplete Cholesky over parts, blocked sums) give the
+// same bits on one and two threads.
+TEST(Threads, VertexUpdateCgSameBits) {
+  const test::VertexUpdateCase k = test::subtree_solve_case();
+  VertexUpdateOptions o;
+  o.iterations = 3;
+  o.solver = VertexSolver::ConjugateGradient;
+  const auto [one, two] = on_one_and_two(
+      [&] { return update_vertices(k.mesh.V, k.mesh.F, k.topo, k.targets, o).V; });
+  EXPECT_TRUE(one == two);
+  EXPECT_FALSE(one == k.mesh.V);
+}

@@ -29,10 +29,35 @@ struct EnumNames<VertexUpdateScheme> {
   static constexpr std::array<std::string_view, 2> names{"zhang", "sun"};
 };
 
+/// Linear solver of the Zhang et al. 2018 update (its matrix is the same in every iteration).
+enum class VertexSolver {
+  /// ConjugateGradient from kIterativeVertexRows vertices on, Cholesky below.
+  Automatic,
+  /// One CHOLMOD factorisation, then exact solves.
+  Cholesky,
+  /// Each iteration's step from the current positions by CG with an incomplete Cholesky
+  /// preconditioner (computed once), to kVertexStepReduction x its initial residual: no
+  /// factorisation, the matrix's memory only.
+  ConjugateGradient,
+};
+
+template <>
+struct EnumNames<VertexSolver> {
+  static constexpr std::array<std::string_view, 3> names{"auto", "cholesky", "cg"};
+};
+
+/// VertexSolver::Automatic's bound: the factorisation (METIS ordering, numeric factor) costs
+/// more than 30 inexact CG steps from here on (docs/methods/vertex-update.md, "Solver").
+inline constexpr long kIterativeVertexRows = 100000;
+/// VertexSolver::ConjugateGradient stops each step's CG when its residual is this fraction of
+/// the step's initial residual.
+inline constexpr double kVertexStepReduction = 0.1;
+
 struct VertexUpdateOptions {
   VertexUpdateScheme scheme = VertexUpdateScheme::Zhang2018;
   int iterations = 30;
   double fidelity = 0.001;
+  VertexSolver solver = VertexSolver::Automatic;
 
   static const std::vector<Parameter<VertexUpdateOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
@@ -54,8 +79,16 @@ inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::p
                           "free (regularised internally)",
                    .range = closed_open(0, std::numeric_limits<double>::infinity()),
                    .applies_when = "vertex-update zhang"}),
+        parameter(&O::solver,
+                  {.name = "vertex-solver",
+                   .doc = "linear solver of the zhang update: cholesky (one factorisation, exact "
+                          "solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial "
+                          "residual: no factorisation, about 3x faster at 1M faces, MSAE within "
+                          "0.1%), or auto: cg from 100000 vertices, cholesky below",
+                   .applies_when = "vertex-update zhang"}),
     };
-    t.back().applies = [](const O& o) { return o.scheme == VertexUpdateScheme::Zhang2018; };
+    for (size_t i = t.size() - 2; i < t.size(); ++i)
+      t[i].applies = [](const O& o) { return o.scheme == VertexUpdateScheme::Zhang2018; };
     return t;
   }();
   return table;

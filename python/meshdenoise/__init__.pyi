@@ -126,6 +126,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
@@ -192,6 +193,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -210,6 +213,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
@@ -249,6 +253,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -267,6 +273,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
@@ -306,6 +313,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -327,6 +336,7 @@ def denoise(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> Result:
     """
@@ -372,6 +382,8 @@ def denoise(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -529,6 +541,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
@@ -579,6 +592,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -597,6 +612,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
@@ -620,6 +636,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -638,6 +656,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
@@ -661,6 +680,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -682,6 +703,7 @@ def filter_normals(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
     unfold: Optional[Literal['off', 'output', 'both']] = None,
 ) -> NormalsResult:
     """
@@ -711,6 +733,8 @@ def filter_normals(
           (N) vertex update iterations.
       vertex_fidelity : float, default 0.001, range [0, inf)
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+      vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+          linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
       unfold : str, default 'off', one of 'off', 'output', 'both'
           repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
     """
@@ -724,6 +748,7 @@ def update_vertices(
     vertex_update: Optional[Literal['zhang', 'sun']] = None,
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
+    vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
 ) -> VerticesResult:
     """
     Move the vertices of (V, F) so that the face normals approach `normals` ((m, 3), unit).
@@ -740,6 +765,8 @@ def update_vertices(
             (N) vertex update iterations.
         vertex_fidelity : float, default 0.001, range [0, inf)
             weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
+        vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
+            linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
     """
     ...
 

@@ -92,10 +92,13 @@ def test_update_vertices_keywords_and_defaults(noisy):
     V, F = noisy
     n = md.filter_normals(V, F).normals
     r = md.update_vertices(V, F, n, vertex_update="sun", vertex_iterations=3)
-    assert r.parameters == {"vertex_update": "sun", "vertex_iterations": 3, "vertex_fidelity": None}
+    assert r.parameters == {"vertex_update": "sun", "vertex_iterations": 3, "vertex_fidelity": None,
+                            "vertex_solver": None}
     assert r.iterations == 3
     with pytest.raises(md.InvalidParameterError, match="vertex_fidelity applies only with"):
         md.update_vertices(V, F, n, vertex_update="sun", vertex_fidelity=0.1)
+    with pytest.raises(md.InvalidParameterError, match="vertex_solver applies only with"):
+        md.update_vertices(V, F, n, vertex_update="sun", vertex_solver="cg")
     with pytest.raises(md.InvalidParameterError, match="vertex-iterations"):
         md.update_vertices(V, F, n, vertex_iterations=0)
 
