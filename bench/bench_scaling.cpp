@@ -15,6 +15,9 @@
 // times and keeps the fastest; --phases prints every profile entry, the MSAE to 17 digits and
 // an FNV-1a hash of the result's bytes (equal hashes: the same bits, for practical purposes).
 // MSAE (rad^2) is that of the result against the subdivided clean mesh.
+// --preset auto measures the default path of `meshdenoise denoise` instead: choose_options
+// (estimate, rule, trial on patches; its seconds in the "auto" column, outside "total s", as
+// the CLI's seconds_auto is outside its seconds), then denoise() with the method it chose.
 #include <omp.h>
 #include <sys/resource.h>
 #include <sys/wait.h>

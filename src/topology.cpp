@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <string>
-#include <tuple>
 #include <numeric>
 
 #include "meshdenoise/errors.h"
@@ -32,27 +32,49 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   t.num_vertices = num_vertices;
   t.num_faces = nf;
 
-  std::vector<HalfEdge> he;
-  he.reserve(static_cast<size_t>(nf) * 3);
-  detail::advise_huge_pages(he.data(), he.capacity() * sizeof(he[0]));
+  // The half-edges in (lo, hi, face, corner) order, as a comparison sort would give them, in
+  // linear time: a counting sort by lo over the half-edges taken in (face, corner) order keeps
+  // that order within each lo, and an insertion sort by hi within each lo (a vertex's few edges),
+  // stable, then gives (hi, face, corner).
+  std::vector<int> start(static_cast<size_t>(num_vertices) + 1, 0);
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
       if (a < 0 || a >= num_vertices || b < 0 || b >= num_vertices)
         throw InvalidMeshError("face " + std::to_string(f) + " has a vertex index out of range");
-      he.push_back({std::min(a, b), std::max(a, b), f, k});
+      ++start[static_cast<size_t>(std::min(a, b)) + 1];
     }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return std::tie(x.lo, x.hi, x.face, x.corner) < std::tie(y.lo, y.hi, y.face, y.corner);
-  });
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  const size_t nh = static_cast<size_t>(nf) * 3;
+  const std::unique_ptr<HalfEdge[]> he(new HalfEdge[nh]);  // every entry written below: no zero fill
+  detail::advise_huge_pages(he.get(), nh * sizeof(HalfEdge));
+  {
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3), lo = std::min(a, b);
+        he[static_cast<size_t>(next[static_cast<size_t>(lo)]++)] = {lo, std::max(a, b), f, k};
+      }
+  }
+  for (int v = 0; v < num_vertices; ++v)
+    for (int i = start[static_cast<size_t>(v)] + 1; i < start[static_cast<size_t>(v) + 1]; ++i) {
+      const HalfEdge x = he[static_cast<size_t>(i)];
+      int j = i;
+      for (; j > start[static_cast<size_t>(v)] && he[static_cast<size_t>(j) - 1].hi > x.hi; --j)
+        he[static_cast<size_t>(j)] = he[static_cast<size_t>(j) - 1];
+      he[static_cast<size_t>(j)] = x;
+    }
 
   t.face_edges.resize(nf, 3);
   t.face_neighbors.setConstant(nf, 3, -1);
   std::vector<std::array<int, 2>> edges;
+  edges.reserve(nh / 2 + 16);  // a closed manifold mesh has nh / 2 edges; more only grow
+  t.edge_faces.reserve(nh);    // exactly: every half-edge lists its face once
+  t.edge_face_offsets.reserve(nh / 2 + 17);
   t.edge_face_offsets.push_back(0);
-  for (size_t i = 0; i < he.size();) {
+  for (size_t i = 0; i < nh;) {
     size_t j = i;
-    while (j < he.size() && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
+    while (j < nh && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
     const int e = static_cast<int>(edges.size());
     edges.push_back({he[i].lo, he[i].hi});
     for (size_t k = i; k < j; ++k) {

@@ -2,6 +2,11 @@
 
 #include "meshdenoise/topology.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
 using namespace meshdenoise;
 
 namespace {
@@ -66,4 +71,41 @@ TEST(Topology, ComponentsAndUnreferencedVertices) {
   EXPECT_EQ(t.num_components, 2);
   EXPECT_EQ(t.num_unreferenced_vertices, 1);
   EXPECT_EQ(t.num_boundary_edges, 6);
+}
+
+// The edges are numbered in (lo, hi) order and each edge lists its faces in (face, corner)
+// order, as a comparison sort of the half-edges by (lo, hi, face, corner) gives them; the
+// counting sort that builds them must agree with that sort exactly, also with repeated
+// half-edges (non-manifold edges, faces repeating a vertex) and unreferenced vertices.
+TEST(Topology, EdgeOrderIsTheSortedHalfEdgeOrder) {
+  const int nv = 60, nf = 400;
+  Faces F(nf, 3);
+  std::uint32_t state = 12345;
+  auto next = [&] { return static_cast<int>((state = state * 1664525u + 1013904223u) >> 8); };
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) F(f, k) = next() % (nv - 5);  // the last 5 unreferenced
+  struct H { int lo, hi, face, corner; };
+  std::vector<H> he;
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+      he.push_back({std::min(a, b), std::max(a, b), f, k});
+    }
+  std::sort(he.begin(), he.end(), [](const H& x, const H& y) {
+    return std::tie(x.lo, x.hi, x.face, x.corner) < std::tie(y.lo, y.hi, y.face, y.corner);
+  });
+  const Topology t = build_topology(F, nv);
+  EXPECT_EQ(t.num_unreferenced_vertices, 5);
+  size_t i = 0;
+  for (int e = 0; e < t.num_edges(); ++e) {
+    for (int k = t.edge_face_offsets[e]; k < t.edge_face_offsets[e + 1]; ++k, ++i) {
+      ASSERT_LT(i, he.size());
+      EXPECT_EQ(t.edges(e, 0), he[i].lo);
+      EXPECT_EQ(t.edges(e, 1), he[i].hi);
+      EXPECT_EQ(t.edge_faces[static_cast<size_t>(k)], he[i].face);
+      EXPECT_EQ(t.face_edges(he[i].face, he[i].corner), e);
+    }
+  }
+  EXPECT_EQ(i, he.size());
+  EXPECT_GT(t.num_nonmanifold_edges, 0);
 }
