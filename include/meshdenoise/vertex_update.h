@@ -3,6 +3,7 @@
 
 #include <array>
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -67,6 +68,13 @@ struct VertexUpdateOptions {
 inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::parameters() {
   using O = VertexUpdateOptions;
   static const std::vector<Parameter<O>> table = [] {
+    // Built from the constants, so the numbers are written once.
+    static const std::string solver_doc =
+        "linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each "
+        "step by incomplete-Cholesky CG to " + format_number(kVertexStepReduction) +
+        " x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within "
+        "0.1%), or auto: cg from " + format_number(kIterativeVertexRows) +
+        " vertices, cholesky below";
     std::vector<Parameter<O>> t{
         parameter(&O::scheme, {.name = "vertex-update",
                                .doc = "vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. "
@@ -81,10 +89,7 @@ inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::p
                    .applies_when = "vertex-update zhang"}),
         parameter(&O::solver,
                   {.name = "vertex-solver",
-                   .doc = "linear solver of the zhang update: cholesky (one factorisation, exact "
-                          "solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial "
-                          "residual: no factorisation, about 3x faster at 1M faces, MSAE within "
-                          "0.1%), or auto: cg from 100000 vertices, cholesky below",
+                   .doc = solver_doc,
                    .applies_when = "vertex-update zhang"}),
     };
     for (size_t i = t.size() - 2; i < t.size(); ++i)
