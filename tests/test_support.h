@@ -43,21 +43,23 @@ class ScopedThreads {
   int before_;
 };
 
-/// The vertex update's subtree-solve case: a noisy icosphere(6) (40,962 vertices, above
-/// CholmodFactor::kParallelSolveRows), its topology, and the clean face normals as targets.
+/// A vertex update case: a noisy icosphere(subdivisions), its topology, and the clean face
+/// normals as targets.
 struct VertexUpdateCase {
   TriMesh clean, mesh;
   Topology topo;
   Vectors targets;
 };
-inline VertexUpdateCase subtree_solve_case() {
+inline VertexUpdateCase vertex_update_case(int subdivisions) {
   VertexUpdateCase c;
-  c.clean = icosphere(6);
+  c.clean = icosphere(subdivisions);
   c.mesh = with_noise(c.clean, 5, 0.3);
   c.topo = build_topology(c.mesh.F, static_cast<int>(c.mesh.V.rows()));
   c.targets = face_normals(c.clean.V, c.mesh.F);
   return c;
 }
+/// The subtree-solve case: icosphere(6), 40,962 vertices, above CholmodFactor::kParallelSolveRows.
+inline VertexUpdateCase subtree_solve_case() { return vertex_update_case(6); }
 
 /// ../shared/data/pairs/NAME (tests skip themselves when it does not exist).
 inline std::filesystem::path pair_dir(const std::string& name) {

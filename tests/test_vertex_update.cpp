@@ -25,15 +25,8 @@ Vertices update_with_own_normals(const TriMesh& m, VertexSolver solver = VertexS
   return update_vertices(m.V, m.F, t, face_normals(m.V, m.F), o).V;
 }
 
-// A noisy icosphere(5) (10,242 vertices) with the clean normals as targets.
-VertexUpdateCase sphere_case() {
-  VertexUpdateCase c;
-  c.clean = icosphere(5);
-  c.mesh = with_noise(c.clean, 5, 0.3);
-  c.topo = build_topology(c.mesh.F, static_cast<int>(c.mesh.V.rows()));
-  c.targets = face_normals(c.clean.V, c.mesh.F);
-  return c;
-}
+// A noisy icosphere(5): 10,242 vertices, the clean normals as targets.
+VertexUpdateCase sphere_case() { return vertex_update_case(5); }
 
 PositionResult update_with(const VertexUpdateCase& k, VertexSolver solver, const Vertices& V) {
   VertexUpdateOptions o;
