@@ -15,7 +15,7 @@
 // taken over fixed blocks of rows in order, so results depend neither on the number of threads
 // nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
-// values, is redone by Cholesky.
+// values, is redone by Cholesky (for a fixed matrix, that factorisation then serves every later solve).
 // Cholesky: CholmodFactor (supernodal factor where it pays, simplicial solves); the symbolic
 // analysis is done once per solver object, since callers keep the pattern fixed.
 #pragma once
@@ -48,7 +48,8 @@ struct SpdSolverOptions {
   /// Incomplete Cholesky (refactorised on every solve) needs A as Eigen::SparseMatrix<double,
   /// RowMajor, int>; Automatic chooses it from kIncompleteCholeskyRows rows on.
   CgPreconditioner preconditioner = CgPreconditioner::Jacobi;
-  /// The matrix is the same on every solve: the incomplete Cholesky factor is computed once.
+  /// The matrix is the same on every solve: the incomplete Cholesky factor is computed once, and
+  /// after a CG that falls back to Cholesky every later solve uses that one factorisation.
   bool fixed_matrix = false;
 };
 
@@ -74,12 +75,14 @@ class SpdSolver {
   template <class Mat, class Rhs, class Sol>
   SpdSolveReport solve(const Mat& A, const Rhs& B, Sol& X) {
     SpdSolveReport report;
-    if (options_.method == LinearSolver::ConjugateGradient && B.cols() <= 3) {
+    // A fixed matrix whose CG fell back once keeps that factorisation for every later solve.
+    if (options_.method == LinearSolver::ConjugateGradient && B.cols() <= 3 && !fixed_factor_) {
       bool converged = true;
       report.cg_iterations = solve_cg(A, B, X, converged);
       if (converged && X.allFinite()) return report;
     }
-    factorize(A);
+    if (!fixed_factor_) factorize(A);
+    fixed_factor_ = options_.fixed_matrix;
     X = factor_.solve(Eigen::MatrixXd(B));
     report.factorised = true;
     return report;
@@ -421,6 +424,7 @@ class SpdSolver {
   Eigen::VectorXd inv_diag_;
   IncompleteCholesky ichol_;
   bool ichol_factorised_ = false;
+  bool fixed_factor_ = false;  // fixed_matrix: factorised by a fallback, CG no longer tried
   Eigen::SparseMatrix<double> colmajor_;
   CholmodFactor factor_;
 };

@@ -159,6 +159,29 @@ TEST(IncompleteCholesky, ConjugateGradientsAgreeWithCholeskyAndAcrossThreads) {
   }
 }
 
+// A fixed matrix (the vertex update's) whose CG misses its tolerance within the cap falls back
+// to one factorisation, which then solves every later call without trying CG again; a matrix
+// that is not fixed tries CG on every call.
+TEST(SpdSolver, FixedMatrixKeepsItsFallbackFactorisation) {
+  const Matrix A = grid_matrix(60);
+  const Block3 B = rhs(A.rows());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> exact(A);
+  const Eigen::MatrixXd reference = exact.solve(Eigen::MatrixXd(B));
+  for (const bool fixed : {true, false}) {
+    SpdSolverOptions o = ichol_options(1e-12);
+    o.cg_max_iterations = 1;  // never enough: every CG falls back
+    o.fixed_matrix = fixed;
+    SpdSolver solver(o);
+    for (int call = 0; call < 3; ++call) {
+      Block3 X = Block3::Zero(A.rows(), 3);
+      const SpdSolveReport report = solver.solve(A, B, X);
+      EXPECT_TRUE(report.factorised);
+      EXPECT_EQ(report.cg_iterations > 0, !fixed || call == 0) << fixed << " call " << call;
+      EXPECT_LT((X - reference).norm(), 1e-10 * reference.norm());
+    }
+  }
+}
+
 // The factor behind SpdSolver's Cholesky path: exact on a small SPD matrix, refactorised with new
 // values on the same pattern, and a matrix that is not positive definite is an error naming
 // the system.
