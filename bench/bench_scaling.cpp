@@ -231,9 +231,9 @@ int main(int argc, char** argv) {
                             "column is choose_options' seconds, outside total s)"
                           : "ASO preset " + preset)
             << set_text << "\n";
-  std::cout << "| faces | threads | method | iters | auto | topology | operator | assembly | solve | shrinkage "
-               "| weights | normals | vertex factor | vertex iterations | vertices | total s | "
-               "user s | peak MiB | us/face | MSAE |\n"
+  std::cout << "| faces | threads | method | iters | auto | topology | operator | assembly | solve "
+               "| shrinkage | weights | normals | vertex factor | vertex iterations | vertices "
+               "| total s | user s | peak MiB | us/face | MSAE |\n"
             << "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
                "---:|---:|---:|---:|\n";
   TriMesh m = base;
@@ -251,9 +251,10 @@ int main(int argc, char** argv) {
       const CaseResult& r = best;
       char line[1024];
       std::snprintf(line, sizeof line,
-                    "| %ld | %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
-                    "%.3f | %.3f | %.3f | %.2f | %.0f | %.2f | %.6g |",
-                    r.faces, t, r.method.c_str(), r.iterations, phase(r, "auto"), phase(r, "topology") + phase(r, "reorder"),
+                    "| %ld | %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+                    "%.3f | %.3f | %.3f | %.3f | %.3f | %.2f | %.0f | %.2f | %.6g |",
+                    r.faces, t, r.method.c_str(), r.iterations, phase(r, "auto"),
+                    phase(r, "topology") + phase(r, "reorder"),
                     phase(r, "normals/operator"), phase(r, "normals/assembly"),
                     phase(r, "normals/solve"), phase(r, "normals/shrinkage"),
                     phase(r, "normals/weights"), phase(r, "normals"),

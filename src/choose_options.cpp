@@ -371,8 +371,9 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   n_stage1, select.correlation_weight);
     c.reason += buf + rhm + "; method level by SURE of the vertex positions (Monte-Carlo, per "
                 "vertex, in units of the noise variance" +
-                (s.every_axis ? std::string(" per axis, the error counted along every axis for tangential noise")
-                            : std::string()) +
+                (s.every_axis ? std::string(" per axis, the error counted along every axis for "
+                                            "tangential noise")
+                              : std::string()) +
                 "): " + sure + " -> " + won.label +
                 (std::holds_alternative<AsoOptions>(won.options)
                      ? (std::get<AsoOptions>(won.options).norm == RegularizerNorm::L1

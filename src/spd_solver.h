@@ -15,7 +15,8 @@
 // taken over fixed blocks of rows in order, so results depend neither on the number of threads
 // nor on the path.
 // Fallback policy: a CG solve that misses its tolerance within its cap, or returns non-finite
-// values, is redone by Cholesky (for a fixed matrix, that factorisation then serves every later solve).
+// values, is redone by Cholesky (for a fixed matrix, that factorisation then serves every later
+// solve).
 // Cholesky: CholmodFactor (supernodal factor where it pays, simplicial solves); the symbolic
 // analysis is done once per solver object, since callers keep the pattern fixed.
 #pragma once

@@ -46,7 +46,8 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
     }
   std::partial_sum(start.begin(), start.end(), start.begin());
   const size_t nh = static_cast<size_t>(nf) * 3;
-  const std::unique_ptr<HalfEdge[]> he(new HalfEdge[nh]);  // every entry written below: no zero fill
+  // Every entry is written below: no zero fill.
+  const std::unique_ptr<HalfEdge[]> he(new HalfEdge[nh]);
   detail::advise_huge_pages(he.get(), nh * sizeof(HalfEdge));
   {
     std::vector<int> next(start.begin(), start.end() - 1);

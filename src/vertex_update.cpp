@@ -151,11 +151,11 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   // factor for the CG steps.
   const bool cg = o.solver == VertexSolver::ConjugateGradient ||
                   (o.solver == VertexSolver::Automatic && nv >= kIterativeVertexRows);
-  detail::SpdSolverOptions so{LinearSolver::Cholesky, 0, 0, "vertex update"};
+  detail::SpdSolverOptions so;  // CG: SpdSolver's iteration cap, then its CHOLMOD fallback
+  so.who = "vertex update";
+  so.method = cg ? LinearSolver::ConjugateGradient : LinearSolver::Cholesky;
   if (cg) {
-    so.method = LinearSolver::ConjugateGradient;
     so.cg_tolerance = kVertexStepReduction;
-    so.cg_max_iterations = 2000;  // then CHOLMOD (SpdSolver's fallback)
     so.preconditioner = CgPreconditioner::IncompleteCholesky;
     so.fixed_matrix = true;
   }
