@@ -118,12 +118,15 @@ std::string describe(const MethodOptions& options) {
   return buf;
 }
 
-// Auto repairs the input's folds before its method and the result's after it
-// (docs/methods/unfold.md, where `both` is measured against `output`). The trial on patches runs
-// the candidates without it, so the choice is that of the methods as published.
+// Auto repairs folds (docs/methods/unfold.md, "Auto's mode"): where the noise reads tangential,
+// the input's before the method and the result's after it (`both`); elsewhere only those the
+// method made (`new`), since folds of an input with noise along the normals are mostly the
+// surface's own (thin features, a decimator's fold-overs). The trial on patches runs the
+// candidates without it, so the choice is that of the methods as published.
 AutoChoice with_fold_repair(AutoChoice c) {
-  unfold_options(c.options).mode = UnfoldMode::Both;
-  c.reason += "; unfold both";
+  const UnfoldMode mode = reads_tangential_noise(c.estimate) ? UnfoldMode::Both : UnfoldMode::New;
+  unfold_options(c.options).mode = mode;
+  c.reason += "; unfold " + std::string(enum_name(mode));
   return c;
 }
 

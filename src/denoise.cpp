@@ -94,6 +94,8 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
     result.profile.add_seconds("unfold", clock.lap());
   }
 
+  std::vector<char> input_folds;  // UnfoldMode::New keeps them
+  if (unfold_mode == UnfoldMode::New) input_folds = folded_faces(V, F, topo);
   std::visit(
       [&](const auto& o) {
         const detail::Timer stage;
@@ -119,7 +121,7 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
 
   clock.lap();
   if (unfold_mode != UnfoldMode::Off) {
-    result.unfold_output = unfold(result.V, F, topo);
+    result.unfold_output = unfold(result.V, F, topo, input_folds);
     result.profile.add_seconds("unfold", clock.lap());
   }
   result.V = detail::vertices_to_input_order(result.V, order);

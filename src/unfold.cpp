@@ -29,8 +29,10 @@ Row canonical_sum(std::vector<Row>& terms) {
 class Folds {
  public:
   // V is viewed, not copied: unfold() moves its rows between the updates.
-  Folds(const VerticesRef& V, const FacesRef& F, const Topology& topo)
-      : V_(V), F_(F), topo_(topo), c_(F.rows(), 3), m_(V.rows(), 3), folded_(F.rows(), 0) {
+  Folds(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+        const std::vector<char>* keep = nullptr)
+      : V_(V), F_(F), topo_(topo), keep_(keep), c_(F.rows(), 3), m_(V.rows(), 3),
+        folded_(F.rows(), 0) {
     const Eigen::Index nf = F.rows(), nv = V.rows();
 #pragma omp parallel for schedule(static)
     for (Eigen::Index f = 0; f < nf; ++f) c_.row(f) = cross(f);
@@ -79,6 +81,7 @@ class Folds {
     return canonical_sum(terms);
   }
   char is_folded(Eigen::Index f) const {
+    if (keep_ && (*keep_)[static_cast<size_t>(f)]) return 0;
     for (int k = 0; k < 3; ++k)
       if (!(c_.row(f).dot(m_.row(F_(f, k))) < 0)) return 0;
     return 1;
@@ -99,6 +102,7 @@ class Folds {
   VerticesRef V_;
   FacesRef F_;
   const Topology& topo_;
+  const std::vector<char>* keep_;
   Vectors c_, m_;
   std::vector<char> folded_;
   int count_ = 0;
@@ -127,11 +131,19 @@ int count_folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& 
 }
 
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo) {
+  return unfold(V, F, topo, std::vector<char>());
+}
+
+UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo,
+                    const std::vector<char>& keep) {
   check_topology(topo, V, F, "unfold");
+  if (!keep.empty() && keep.size() != static_cast<size_t>(F.rows()))
+    throw InvalidParameterError("unfold: keep has " + std::to_string(keep.size()) +
+                                " flags for " + std::to_string(F.rows()) + " faces");
   // The sort of canonical_sum needs ordered values (a method's NaN would make it undefined).
   if (!V.allFinite()) throw InvalidMeshError("unfold: V has non-finite coordinates");
   UnfoldReport report;
-  Folds folds(V, F, topo);
+  Folds folds(V, F, topo, keep.empty() ? nullptr : &keep);
   report.folded_before = report.folded_after = folds.count();
   if (folds.count() == 0) return report;
   const std::vector<char> pinned = pinned_vertices(topo);

@@ -38,6 +38,11 @@ MeshEstimate estimate_of(double noise_level, double feature_score) {
   return e;
 }
 
+// Auto's fold repair: `both` where the noise reads tangential, else `new` (choose_options.cpp).
+std::string auto_unfold(const AutoChoice& c) {
+  return reads_tangential_noise(c.estimate) ? "both" : "new";
+}
+
 }  // namespace
 
 TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
@@ -64,11 +69,11 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
       EXPECT_EQ(get_parameter(a.options, p.name), get_parameter(won, p.name)) << p.name;
   if (longer) EXPECT_EQ(param(a.options, "vertex-iterations"), 100.0);
   EXPECT_EQ(get_parameter(won, "unfold"), ParameterValue(std::string("off")));
-  EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(std::string("both")));
-  EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(std::string("both")));
+  EXPECT_EQ(get_parameter(a.options, "unfold"), ParameterValue(auto_unfold(a)));
+  EXPECT_EQ(get_parameter(b.options, "unfold"), ParameterValue(auto_unfold(b)));
   // The rule's line, then the trial, then the repair (then the longer vertex stage, if any).
   const auto base = [&](const std::string& r) { return r.substr(0, r.find(tangential)); };
-  const std::string repair = "; unfold both";
+  const std::string repair = "; unfold " + auto_unfold(a);
   const std::string ra = base(a.reason), rb = base(b.reason);
   ASSERT_GT(rb.size(), repair.size());
   EXPECT_EQ(rb.substr(rb.size() - repair.size()), repair) << b.reason;
@@ -112,7 +117,8 @@ TEST(ChooseOptions, RhmFollowsTheLevelAndFromTheFloorTakesTheMethodLevelsSetting
   for (const ParameterInfo& p : method_info("rhm").parameters)
     if (p.name != "unfold")
       EXPECT_EQ(get_parameter(r.options, p.name), get_parameter(won.options, p.name)) << p.name;
-  EXPECT_NE(r.reason.find("-> " + won.label + "; unfold both"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("-> " + won.label + "; unfold " + auto_unfold(r)), std::string::npos)
+      << r.reason;
   const AutoChoice a = choose_options(m.V, m.F, "aso");
   ASSERT_GE(a.selection.rhm_chosen, 0) << a.reason;
   EXPECT_EQ(a.selection.candidates.at(static_cast<size_t>(a.selection.rhm_chosen)).label, won.label);
@@ -142,7 +148,8 @@ TEST(ChooseOptions, BnfLocalTakesTheSettingTheTrialRanksFirst) {
     if (p.name != "unfold")
       EXPECT_EQ(get_parameter(c.options, p.name), get_parameter(won.options, p.name)) << p.name;
   EXPECT_NE(c.reason.find("20 settings of bnf-local tried"), std::string::npos) << c.reason;
-  EXPECT_NE(c.reason.find("-> " + won.label + "; unfold both"), std::string::npos) << c.reason;
+  EXPECT_NE(c.reason.find("-> " + won.label + "; unfold " + auto_unfold(c)), std::string::npos)
+      << c.reason;
   // Deterministic: the same call ranks the same way.
   const AutoChoice again = choose_options(m.V, m.F, "bnf-local");
   EXPECT_EQ(again.selection.chosen, s.chosen);
@@ -228,6 +235,25 @@ TEST(ChooseOptions, TangentialNoiseGetsALongerVertexStage) {
     EXPECT_EQ(iterations(r.options), 100.0) << r.reason;
 }
 
+TEST(ChooseOptions, FoldRepairOfTheInputOnlyUnderTangentialNoise) {
+  // Folds of an input with noise along the normals are mostly the surface's own: auto repairs
+  // only those its method made (`new`); under random-direction noise the input's too (`both`).
+  MeshEstimate e = estimate_of(0.2, 0.05);
+  for (const char* method : {"aso", "rhm", "l0", "bnf-global"}) {
+    const AutoChoice c = choose_options(e, method);
+    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("new"))) << method;
+    EXPECT_NE(c.reason.find("; unfold new"), std::string::npos) << c.reason;
+  }
+  e.tangential_share = 0.9;
+  e.tail_ratio = 0.9;
+  const AutoChoice t = choose_options(e, "aso");
+  EXPECT_EQ(get_parameter(t.options, "unfold"), ParameterValue(std::string("both")));
+  EXPECT_NE(t.reason.find("; unfold both"), std::string::npos) << t.reason;
+  e.tail_ratio = 5;  // impulsive noise reads a share of 1 too: not tangential
+  EXPECT_EQ(get_parameter(choose_options(e, "aso").options, "unfold"),
+            ParameterValue(std::string("new")));
+}
+
 TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
   // A tetrahedron: no vertex has five neighbours, so there is no estimate.
   TriMesh t;
@@ -242,7 +268,7 @@ TEST(ChooseOptions, AMeshTooSmallToMeasureGetsTheDefaults) {
     for (const ParameterInfo& p : method_info(method).parameters)
       if (p.name != "unfold")
         EXPECT_TRUE(get_parameter(c.options, p.name) == get_parameter(d, p.name)) << method << " " << p.name;
-    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("both")));
+    EXPECT_EQ(get_parameter(c.options, "unfold"), ParameterValue(std::string("new")));
     EXPECT_NE(c.reason.find("no noise estimate"), std::string::npos) << c.reason;
     EXPECT_EQ(c.selection.patches, 0);  // nothing tried either
     EXPECT_NO_THROW(denoise(t, c.options));

@@ -178,3 +178,46 @@ TEST(Unfold, NonFiniteCoordinatesAreAnError) {
   EXPECT_THROW(unfold(m.V, m.F, t), InvalidMeshError);
   EXPECT_THROW(folded_faces(m.V, m.F, t), InvalidMeshError);
 }
+
+TEST(Unfold, KeptFoldsStayAndAreNotCounted) {
+  TriMesh m = folded_grid();
+  const Vertices before = m.V;
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  const std::vector<char> folded = folded_faces(m.V, m.F, t);
+  const UnfoldReport r = unfold(m.V, m.F, t, folded);
+  EXPECT_EQ(r.folded_before, 0);
+  EXPECT_EQ(r.moved_vertices, 0);
+  EXPECT_TRUE((m.V.array() == before.array()).all());
+  // An empty mask keeps nothing: the plain repair, bit for bit.
+  TriMesh a = folded_grid(), b = folded_grid();
+  const UnfoldReport ra = unfold(a.V, a.F, t), rb = unfold(b.V, b.F, t, std::vector<char>());
+  EXPECT_GT(ra.moved_vertices, 0);
+  EXPECT_EQ(ra.moved_vertices, rb.moved_vertices);
+  EXPECT_TRUE((a.V.array() == b.V.array()).all());
+  EXPECT_THROW(unfold(m.V, m.F, t, std::vector<char>(3, 0)), InvalidParameterError);
+}
+
+TEST(Unfold, NewRepairsTheMethodsFoldsAndKeepsTheInputsOwn) {
+  // Random-direction noise folds faces of the input; ASO keeps them (the vertex stage cannot
+  // turn them back) and folds some others. `new` repairs only the others.
+  const TriMesh noisy = random_noisy_sphere(4, 0.4);
+  const Topology t = build_topology(noisy.F, static_cast<int>(noisy.V.rows()));
+  const std::vector<char> own = folded_faces(noisy.V, noisy.F, t);
+  AsoOptions off = AsoOptions::preset("cad"), fresh = off;
+  fresh.unfold.mode = UnfoldMode::New;
+  const DenoiseResult a = denoise(noisy, off), b = denoise(noisy, fresh);
+  const std::vector<char> after_off = folded_faces(a.V, noisy.F, t);
+  const std::vector<char> after_new = folded_faces(b.V, noisy.F, t);
+  int made = 0, kept = 0;
+  for (int f = 0; f < noisy.F.rows(); ++f) {
+    made += after_off[f] && !own[f];
+    kept += after_off[f] && own[f];
+  }
+  ASSERT_GT(made, 0) << "the method must fold faces of its own for this test";
+  ASSERT_GT(kept, 0) << "the method must keep some of the input's folds for this test";
+  EXPECT_EQ(b.unfold_input.folded_before, 0);  // the input is not repaired
+  EXPECT_EQ(b.unfold_output.folded_before, made);
+  EXPECT_EQ(b.unfold_output.folded_after, 0);
+  for (int f = 0; f < noisy.F.rows(); ++f)
+    if (after_new[f]) EXPECT_TRUE(own[f]) << f;  // what is left folded was folded in the input
+}

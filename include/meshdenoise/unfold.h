@@ -20,11 +20,12 @@ enum class UnfoldMode {
   Off,     ///< the methods as published
   Output,  ///< repair the folds of the method's result
   Both,    ///< repair the input's folds before the method, then the result's
+  New,     ///< repair the folds of the result that the input did not have
 };
 
 template <>
 struct EnumNames<UnfoldMode> {
-  static constexpr std::array<std::string_view, 3> names{"off", "output", "both"};
+  static constexpr std::array<std::string_view, 4> names{"off", "output", "both", "new"};
 };
 
 /// Applied by denoise() around the method; the stage functions (aso_filter_normals, ...,
@@ -78,5 +79,9 @@ int count_folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& 
 /// and F that keeps each face's corners in order): unfold() on the caller's mesh gives what
 /// denoise() gets on its renumbered copy.
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo);
+/// The same, leaving the faces flagged in `keep` (#F) as they are: they neither count as
+/// folded nor have their corners moved for their own sake.
+UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo,
+                    const std::vector<char>& keep);
 
 }  // namespace meshdenoise
