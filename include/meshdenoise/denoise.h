@@ -22,7 +22,7 @@ struct DenoiseResult {
   int reoriented_faces = 0;  ///< faces processed with reversed winding for consistency
   int non_orientable_components = 0;
   UnfoldReport unfold_input;   ///< the fold repair of the input (unfold both), else all zero
-  UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both)
+  UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both, new)
   /// Phases of the run (for benchmarks): "topology", "orient", "reorder", "unfold", then the
   /// stages' own entries under "normals/" and "vertices/" (StageProfile, meshdenoise/stage.h).
   StageProfile profile;

@@ -47,7 +47,8 @@ inline const std::vector<Parameter<UnfoldOptions>>& UnfoldOptions::parameters() 
                 {.name = "unfold",
                  .doc = "repair of faces folded over their neighbours (normal against the vertex "
                         "normals at all three corners): off; output: after the method; both: "
-                        "also on the input before it (an extension, docs/methods/unfold.md)"}),
+                        "also on the input before it; new: after the method, only the folds the "
+                        "input did not have (an extension, docs/methods/unfold.md)"}),
   };
   return table;
 }

@@ -127,7 +127,7 @@ def denoise(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -195,8 +195,8 @@ def denoise(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -214,7 +214,7 @@ def denoise(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -255,8 +255,8 @@ def denoise(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -274,7 +274,7 @@ def denoise(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -315,8 +315,8 @@ def denoise(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -337,7 +337,7 @@ def denoise(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -384,8 +384,8 @@ def denoise(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -406,7 +406,7 @@ def denoise(
     cg_tolerance: Optional[float] = None,
     cg_max_iterations: Optional[int] = None,
     cg_preconditioner: Optional[Literal['auto', 'ichol', 'jacobi']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -453,8 +453,8 @@ def denoise(
           CG iterations per coordinate and round before falling back to Cholesky; only with solver='cg'.
       cg_preconditioner : str, default 'ichol', one of 'auto', 'ichol', 'jacobi'
           preconditioner of the position system's CG: ichol (incomplete Cholesky, refreshed every round), jacobi (the diagonal, as earlier versions), or auto: ichol from 150000 vertices on, jacobi below; only with solver='cg'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -471,7 +471,7 @@ def denoise(
     fairing: Optional[float] = None,
     fairing_decay: Optional[float] = None,
     vertex_iterations: Optional[int] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> Result:
     """
     Denoise the mesh (V, F) with `method`; returns a Result.
@@ -510,8 +510,8 @@ def denoise(
           multiplier of the fairing factor per outer iteration.
       vertex_iterations : int, default 1, range [1, 1000]
           Sun et al. 2007 vertex steps per outer iteration.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -542,7 +542,7 @@ def filter_normals(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -594,8 +594,8 @@ def filter_normals(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -613,7 +613,7 @@ def filter_normals(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -638,8 +638,8 @@ def filter_normals(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -657,7 +657,7 @@ def filter_normals(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -682,8 +682,8 @@ def filter_normals(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 @overload
@@ -704,7 +704,7 @@ def filter_normals(
     vertex_iterations: Optional[int] = None,
     vertex_fidelity: Optional[float] = None,
     vertex_solver: Optional[Literal['auto', 'cholesky', 'cg']] = None,
-    unfold: Optional[Literal['off', 'output', 'both']] = None,
+    unfold: Optional[Literal['off', 'output', 'both', 'new']] = None,
 ) -> NormalsResult:
     """
     Filter the face normals of (V, F) with a normal-filtering method (no vertex update).
@@ -735,8 +735,8 @@ def filter_normals(
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
-      unfold : str, default 'off', one of 'off', 'output', 'both'
-          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it (an extension, docs/methods/unfold.md).
+      unfold : str, default 'off', one of 'off', 'output', 'both', 'new'
+          repair of faces folded over their neighbours (normal against the vertex normals at all three corners): off; output: after the method; both: also on the input before it; new: after the method, only the folds the input did not have (an extension, docs/methods/unfold.md).
     """
     ...
 def update_vertices(

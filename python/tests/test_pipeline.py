@@ -128,5 +128,5 @@ def test_auto_takes_the_global_bilateral_filter_on_an_organic_mesh_above_the_flo
     assert r.method == "bnf-global", r.auto["reason"]
     assert "SURE" in r.auto["reason"] and "(method bnf-global instead of aso)" in r.auto["reason"]
     low_pass = md.denoise(N, clean.F, method="aso", preset="smooth", norm="quadratic", alpha=1,
-                          sigma=1, unfold="both")
+                          sigma=1, unfold=r.parameters["unfold"])
     assert md.msae(r.V, clean.F, clean.V) < 0.8 * md.msae(low_pass.V, clean.F, clean.V)
