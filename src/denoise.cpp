@@ -95,7 +95,10 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   }
 
   std::vector<char> input_folds;  // UnfoldMode::New keeps them
-  if (unfold_mode == UnfoldMode::New) input_folds = folded_faces(V, F, topo);
+  if (unfold_mode == UnfoldMode::New) {
+    input_folds = folded_faces(V, F, topo);
+    result.profile.add_seconds("unfold", clock.lap());
+  }
   std::visit(
       [&](const auto& o) {
         const detail::Timer stage;

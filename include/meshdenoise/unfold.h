@@ -80,8 +80,10 @@ int count_folded_faces(const VerticesRef& V, const FacesRef& F, const Topology& 
 /// and F that keeps each face's corners in order): unfold() on the caller's mesh gives what
 /// denoise() gets on its renumbered copy.
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo);
-/// The same, leaving the faces flagged in `keep` (#F) as they are: they neither count as
-/// folded nor have their corners moved for their own sake.
+/// The same, leaving the faces flagged in `keep` (#F flags, or empty: none kept) as they are:
+/// they neither count as folded nor have their corners moved for their own sake (a corner shared
+/// with a fold that is not kept still moves). denoise()'s `unfold new` keeps the input's folds.
+/// Throws InvalidParameterError when keep is neither empty nor #F long.
 UnfoldReport unfold(Vertices& V, const FacesRef& F, const Topology& topo,
                     const std::vector<char>& keep);
 
