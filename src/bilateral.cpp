@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "huge_pages.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/neighborhoods.h"
 #include "reorder.h"
@@ -38,7 +39,8 @@ std::vector<double> spatial_weights(const VerticesRef& V, const FacesRef& F, con
   const double sc = sigma_c * mean_centroid_distance(V, F, topo);
   const double inv = 1.0 / (2.0 * sc * sc);
   const int nf = static_cast<int>(F.rows());
-  std::vector<double> w(rings.faces.size());
+  std::vector<double> w;
+  detail::resize_with_huge_pages(w, rings.faces.size());
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i)
     for (int p = rings.offsets[i]; p < rings.offsets[i + 1]; ++p) {
@@ -209,7 +211,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
       for (int p = rings.offsets[i]; p < rings.offsets[i + 1]; ++p) sys.w[p] /= sum;
   }
   // Transposed values on the same (symmetric) pattern: entry (j,i) holds W(i,j).
-  sys.wt.resize(sys.w.size());
+  detail::resize_with_huge_pages(sys.wt, sys.w.size());
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < nf; ++j)
     for (int p = rings.offsets[j]; p < rings.offsets[j + 1]; ++p) {
@@ -224,13 +226,18 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   const double mean_area = A.mean() > 0 ? A.mean() : 1.0;
   sys.d.resize(nf);
   for (int i = 0; i < nf; ++i) sys.d[i] = std::max(A(i) / mean_area, 1e-8);
-  sys.tmp.resize(nf);
+  detail::resize_with_huge_pages(sys.tmp, static_cast<size_t>(nf));
 
   // One CG on the three columns at once (I3 ⊗ M): shared step sizes keep the iterates
   // equivariant under rotations of the mesh. Jacobi preconditioner, warm start from N0.
   const std::vector<double> diag = sys.diagonal();
   profile.add_seconds("weights", clock.lap());
-  std::vector<Vec3> b(nf), x = N0, r(nf), z(nf), p(nf, Vec3::Zero()), p_next(nf), q(nf);
+  // Fresh arrays of #F rows each, hinted for huge pages before their first write (huge_pages.h).
+  std::vector<Vec3> b, x, r, z, p, p_next, q;
+  for (std::vector<Vec3>* v : {&b, &x, &r, &z, &p, &p_next, &q})
+    detail::resize_with_huge_pages(*v, static_cast<size_t>(nf));
+  std::copy(N0.begin(), N0.end(), x.begin());
+  std::fill(p.begin(), p.end(), Vec3::Zero());
   for (int i = 0; i < nf; ++i) b[i] = (o.lambda * sys.d[i]) * N0[i];
   sys.direction_product(x, p, 0.0, p_next, q);  // q = M x
   for (int i = 0; i < nf; ++i) {

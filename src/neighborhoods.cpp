@@ -1,5 +1,6 @@
 #include "meshdenoise/neighborhoods.h"
 
+#include "huge_pages.h"
 #include "neighborhoods_detail.h"
 
 #include <algorithm>
@@ -38,7 +39,11 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
   // Split the faces around every vertex into fans: groups connected across manifold edges that
   // contain the vertex. fan[s] labels incidence slot s of vertex_faces; slot[3f+k] is the slot of
   // face f at its corner k.
-  std::vector<int> fan(vf.size(), -1), slot(static_cast<size_t>(nf) * 3, -1);
+  std::vector<int> fan, slot;
+  detail::resize_with_huge_pages(fan, vf.size());
+  detail::resize_with_huge_pages(slot, static_cast<size_t>(nf) * 3);
+  std::fill(fan.begin(), fan.end(), -1);
+  std::fill(slot.begin(), slot.end(), -1);
 #pragma omp parallel
   {
     std::vector<int> queue;
@@ -114,7 +119,7 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
     }
   }
   for (int f = 0; f < nf; ++f) rings.offsets[f + 1] += rings.offsets[f];
-  rings.faces.resize(static_cast<size_t>(rings.offsets[nf]));
+  detail::resize_with_huge_pages(rings.faces, static_cast<size_t>(rings.offsets[nf]));
   for (size_t t = 0; t < parts.size(); ++t)
     if (begin_of[t] < nf)
       std::copy(parts[t].begin(), parts[t].end(), rings.faces.begin() + rings.offsets[begin_of[t]]);
