@@ -40,11 +40,11 @@ for name in MESHES:
         V0, F = decimate(m.V, m.F, ratio)
         E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
         L = np.linalg.norm(V0[E[:, 0]] - V0[E[:, 1]], axis=1)
+        folded = md.unfold(V0, F).folded_faces  # the decimation's own fold-overs, as info counts them
         for level in LEVELS:
             N = md.add_noise(V0, F, level=level, seed=1)
             e_in = md.evaluate(N, F, V0, F)
-            row = [name, ratio, len(F), L.std() / L.mean(), md.info(V0, F)["folded_faces"], level,
-                   e_in["msae"], e_in["flipped"]]
+            row = [name, ratio, len(F), L.std() / L.mean(), folded, level, e_in["msae"], e_in["flipped"]]
             for label, kw in RUNS:
                 r = md.denoise(N, F, **kw)
                 e = md.evaluate(r.V, F, V0, F)

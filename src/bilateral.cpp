@@ -234,10 +234,10 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   profile.add_seconds("weights", clock.lap());
   // Fresh arrays of #F rows each, hinted for huge pages before their first write (huge_pages.h).
   std::vector<Vec3> b, x, r, z, p, p_next, q;
-  for (std::vector<Vec3>* v : {&b, &x, &r, &z, &p, &p_next, &q})
+  for (std::vector<Vec3>* v : {&b, &x, &r, &z, &p_next, &q})
     detail::resize_with_huge_pages(*v, static_cast<size_t>(nf));
+  detail::resize_with_huge_pages(p, static_cast<size_t>(nf), Vec3(Vec3::Zero()));
   std::copy(N0.begin(), N0.end(), x.begin());
-  std::fill(p.begin(), p.end(), Vec3::Zero());
   for (int i = 0; i < nf; ++i) b[i] = (o.lambda * sys.d[i]) * N0[i];
   sys.direction_product(x, p, 0.0, p_next, q);  // q = M x
   for (int i = 0; i < nf; ++i) {

@@ -29,4 +29,15 @@ void resize_with_huge_pages(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
+/// The same with every element set to `value` (one pass: no default fill first).
+template <class T>
+void resize_with_huge_pages(std::vector<T>& v, std::size_t n, const T& value) {
+  if (n > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
+  v.assign(n, value);
+}
+
 }  // namespace meshdenoise::detail

@@ -40,10 +40,8 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
   // contain the vertex. fan[s] labels incidence slot s of vertex_faces; slot[3f+k] is the slot of
   // face f at its corner k.
   std::vector<int> fan, slot;
-  detail::resize_with_huge_pages(fan, vf.size());
-  detail::resize_with_huge_pages(slot, static_cast<size_t>(nf) * 3);
-  std::fill(fan.begin(), fan.end(), -1);
-  std::fill(slot.begin(), slot.end(), -1);
+  detail::resize_with_huge_pages(fan, vf.size(), -1);
+  detail::resize_with_huge_pages(slot, static_cast<size_t>(nf) * 3, -1);
 #pragma omp parallel
   {
     std::vector<int> queue;
