@@ -177,7 +177,10 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   // (docs/methods/aso.md, "Solver accuracy"); c = 0 is the fixed floor.
   // Incomplete Cholesky refactorised every step: the factor costs about one application, and a stale
   // one moves the ALM's stopping point (docs/results/performance.md).
-  detail::SpdSolver solver({o.solver, AsoOptions::kCgFloor, 2000, "ASO N-step", o.cg_preconditioner});
+  std::optional<detail::SpdSolver> solver_storage;
+  solver_storage.emplace(
+      detail::SpdSolverOptions{o.solver, AsoOptions::kCgFloor, 2000, "ASO N-step", o.cg_preconditioner});
+  detail::SpdSolver& solver = *solver_storage;
 
   // N-step: (alpha A + r D^T L D) N = alpha A Nin + D^T L (r P + lambda), then normalise.
   // Tiny diagonal shift keeps M definite for zero-area faces without neighbours.
@@ -262,6 +265,11 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
     if (stalled(changes, o.stall_window)) break;
   }
   profile.add_count("thread drops", threads.drops());
+  // The system, its factor and the work arrays go before the copy into the result (a column-major
+  // #F x 3 array), which would otherwise raise the stage's peak memory.
+  solver_storage.reset();
+  system_storage.reset();
+  for (Block3* b : {&X, &rhs, &lambda, &Y, &Nin, &ring_sum, &guide}) b->resize(0, 3);
   result.normals = N;
   return result;
 }

@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace meshdenoise::detail {
@@ -45,7 +46,10 @@ class IncompleteCholesky {
   void forward(const double* r, double* z, int begin, int end) const;
   template <int NC>
   void backward(const double* r, double* z, int begin, int end, double* rz) const;
+  template <bool Narrow>
   bool factorise_rows(const Matrix& A, double shift, int begin, int end);
+  void analyse_columns(const Matrix& A);
+  void analyse_pairs();
 
   int n_ = 0;
   bool analysed_ = false;
@@ -59,8 +63,17 @@ class IncompleteCholesky {
   std::vector<float> value_;     // L's off-diagonal values (single precision: a preconditioner
                                  // needs no more, and the sweeps read 4 bytes less per entry)
   std::vector<double> inv_diag_; // 1 / L(k, k), per position
-  std::vector<int> pair_start_;  // per off-diagonal entry (k, j): its pairs in pairs_
-  std::vector<int> pairs_;       // (entry (k, m), entry (j, m)) for each m of both rows, m < j
+  // L by columns, for the backward sweep's gather: per position k (column_start_), the entries
+  // (k', k) with k' > k in descending k', as the row perm_[k'] and the entry's index in col_.
+  // Gathering z(k) from them subtracts the terms in the order the row form scatters them.
+  std::vector<int> column_start_, column_row_, column_entry_;
+  // Per off-diagonal entry (k, j) (pair_start_), the pairs (entry (k, m), entry (j, m)) for each
+  // m of both rows with m < j: as offsets into rows k and j (1 byte each) when every row of L has
+  // at most 256 entries (pairs_narrow_, as on mesh operators), else as entry indices (pairs_).
+  std::vector<int> pair_start_;
+  bool narrow_pairs_ = false;
+  std::vector<std::uint8_t> pairs_narrow_;
+  std::vector<int> pairs_;
 };
 
 template <int NC>
@@ -79,23 +92,27 @@ void IncompleteCholesky::forward(const double* r, double* z, int begin, int end)
   }
 }
 
-// L^T solve in place, column form: row k's final value is scattered into the earlier rows it
-// couples to. Adds r . z of the rows begin..end (in descending order) to rz.
+// L^T solve in place: z(k) = (y(k) - sum over k' > k of L(k', k) z(k')) / L(k, k), gathered
+// over L's columns, the terms in descending k' (the order in which a sweep over L's rows would
+// scatter them, so both forms give the same bits). Adds r . z of the rows begin..end (in
+// descending order) to rz.
 template <int NC>
 void IncompleteCholesky::backward(const double* r, double* z, int begin, int end, double* rz) const {
   for (int k = end - 1; k >= begin; --k) {
     const int i = perm_[static_cast<size_t>(k)];
-    const double d = inv_diag_[static_cast<size_t>(k)];
-    double zi[NC];
-    for (int c = 0; c < NC; ++c) {
-      zi[c] = z[NC * i + c] * d;
-      z[NC * i + c] = zi[c];
-      rz[c] += r[NC * i + c] * zi[c];
+    double s[NC];
+    for (int c = 0; c < NC; ++c) s[c] = z[NC * i + c];
+    for (int t = column_start_[static_cast<size_t>(k)]; t < column_start_[static_cast<size_t>(k) + 1];
+         ++t) {
+      const double v = static_cast<double>(value_[static_cast<size_t>(column_entry_[static_cast<size_t>(t)])]);
+      const double* zj = z + NC * column_row_[static_cast<size_t>(t)];
+      for (int c = 0; c < NC; ++c) s[c] -= v * zj[c];
     }
-    for (int e = outer_[static_cast<size_t>(k)]; e < outer_[static_cast<size_t>(k) + 1]; ++e) {
-      const double v = static_cast<double>(value_[static_cast<size_t>(e)]);
-      double* zj = z + NC * col_[static_cast<size_t>(e)];
-      for (int c = 0; c < NC; ++c) zj[c] -= v * zi[c];
+    const double d = inv_diag_[static_cast<size_t>(k)];
+    for (int c = 0; c < NC; ++c) {
+      const double zi = s[c] * d;
+      z[NC * i + c] = zi;
+      rz[c] += r[NC * i + c] * zi;
     }
   }
 }
@@ -108,7 +125,7 @@ std::array<double, NC> IncompleteCholesky::solve(const double* r, double* z, boo
   for (int p = 0; p < parts; ++p)
     forward<NC>(r, z, part_start_[static_cast<size_t>(p)], part_start_[static_cast<size_t>(p) + 1]);
   forward<NC>(r, z, part_start_[static_cast<size_t>(parts)], n_);
-  // Backward: the interface first (it scatters into every part), then the interiors.
+  // Backward: the interface first (every part's rows read it), then the interiors.
   std::vector<double> rz(static_cast<size_t>(parts + 1) * NC, 0.0);
   backward<NC>(r, z, part_start_[static_cast<size_t>(parts)], n_, rz.data() + NC * parts);
 #pragma omp parallel for schedule(static) if (parallel)

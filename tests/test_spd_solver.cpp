@@ -102,6 +102,39 @@ TEST(IncompleteCholesky, ExactOnATridiagonalMatrix) {
   EXPECT_NEAR(rz, b.dot(z), 1e-12 * std::abs(rz));
 }
 
+// Two dense rows and columns last (an arrow with a two-row head, 300 rows, one part): IC(0) has
+// no fill to drop, so L L^T = A but for L's single precision. L's last row has 299 entries, past
+// the one-byte pair offsets, so this takes the factorisation's wide path.
+TEST(IncompleteCholesky, ExactOnAnArrowMatrixWithLongRows) {
+  const int n = 300;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n - 2; ++i) {
+    t.emplace_back(i, i, 4.0 + 0.01 * i);
+    for (int head = n - 2; head < n; ++head) {
+      const double w = -0.05 - 0.001 * ((i + head) % 7);
+      t.emplace_back(i, head, w);
+      t.emplace_back(head, i, w);
+    }
+  }
+  t.emplace_back(n - 2, n - 2, 30.0);
+  t.emplace_back(n - 1, n - 1, 31.0);
+  t.emplace_back(n - 2, n - 1, -1.0);
+  t.emplace_back(n - 1, n - 2, -1.0);
+  Matrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  IncompleteCholesky ic;
+  ic.analyse(A);
+  EXPECT_EQ(ic.factorise(A), 0.0);
+  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> b(n, 2), z(n, 2);
+  for (int i = 0; i < n; ++i) b.row(i) << std::sin(0.1 * i), 1.0 + std::cos(0.07 * i);
+  const std::array<double, 2> rz = ic.solve<2>(b.data(), z.data(), false);
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_LT((A * z.col(c) - b.col(c)).norm(), 1e-6 * b.col(c).norm());
+    EXPECT_NEAR(rz[static_cast<size_t>(c)], b.col(c).dot(z.col(c)), 1e-12 * std::abs(rz[static_cast<size_t>(c)]));
+  }
+}
+
 // An SPD matrix on which IC(0) breaks down (last pivot -5): the factorisation shifts the diagonal,
 // and CG with that preconditioner still reaches its tolerance.
 TEST(IncompleteCholesky, ShiftsWhenAPivotIsNotPositive) {
