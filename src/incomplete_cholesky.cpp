@@ -42,11 +42,14 @@ void IncompleteCholesky::analyse(const Matrix& A) {
     if (interface[static_cast<size_t>(i)]) perm_.push_back(i);
   part_start_[static_cast<size_t>(parts) + 1] = n_;
   pos_.assign(static_cast<size_t>(n_), 0);
+#pragma omp parallel for schedule(static)
   for (int k = 0; k < n_; ++k) pos_[static_cast<size_t>(perm_[static_cast<size_t>(k)])] = k;
 
   // L's rows: the entries of A's row that come earlier in the order, sorted by position.
   outer_.assign(static_cast<size_t>(n_) + 1, 0);
   diag_from_.assign(static_cast<size_t>(n_), -1);
+  int no_diagonal = 0;
+#pragma omp parallel for schedule(static) reduction(+ : no_diagonal)
   for (int k = 0; k < n_; ++k) {
     const int i = perm_[static_cast<size_t>(k)];
     int count = 0;
@@ -54,10 +57,12 @@ void IncompleteCholesky::analyse(const Matrix& A) {
       if (inner[e] == i) diag_from_[static_cast<size_t>(k)] = e;
       if (pos_[static_cast<size_t>(inner[e])] < k) ++count;
     }
-    if (diag_from_[static_cast<size_t>(k)] < 0)
-      throw std::logic_error("IncompleteCholesky: the pattern needs every diagonal entry");
-    outer_[static_cast<size_t>(k) + 1] = outer_[static_cast<size_t>(k)] + count;
+    no_diagonal += diag_from_[static_cast<size_t>(k)] < 0 ? 1 : 0;
+    outer_[static_cast<size_t>(k) + 1] = count;
   }
+  if (no_diagonal > 0)
+    throw std::logic_error("IncompleteCholesky: the pattern needs every diagonal entry");
+  for (int k = 0; k < n_; ++k) outer_[static_cast<size_t>(k) + 1] += outer_[static_cast<size_t>(k)];
   resize_with_huge_pages(col_, static_cast<size_t>(outer_.back()));
   resize_with_huge_pages(from_, col_.size());
   resize_with_huge_pages(value_, col_.size());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "huge_pages.h"
@@ -53,21 +54,22 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
   };
 
   // Rows, in FaceOperator's order, with their measures; sides listed in increasing order.
-  std::vector<double> measure;
+  std::vector<double> measure;  // gradient rows (their count is known at the end)
   row_start_.resize(static_cast<size_t>(nf) + 1);
   switch (kind) {
     case RegularizerOperator::SecondOrder:
       sides_per_row_ = 2;
       second_order_ = true;
       row_sides_.resize(static_cast<size_t>(nf) * 3);
-      measure.resize(static_cast<size_t>(nf) * 3);
+      measure_.resize(static_cast<Eigen::Index>(nf) * 3);
+#pragma omp parallel for schedule(static)
       for (int t = 0; t < nf; ++t) {
         row_start_[static_cast<size_t>(t)] = 3 * t;
         for (int k = 0; k < 3; ++k) {
           const unsigned a = static_cast<unsigned>(std::min((k + 1) % 3, (k + 2) % 3));
           const unsigned b = static_cast<unsigned>(std::max((k + 1) % 3, (k + 2) % 3));
           row_sides_[static_cast<size_t>(3 * t + k)] = static_cast<std::uint8_t>(a | b << 2);
-          measure[static_cast<size_t>(3 * t + k)] = 0.5 * edge_length(topo.face_edges(t, k));
+          measure_(3 * static_cast<Eigen::Index>(t) + k) = 0.5 * edge_length(topo.face_edges(t, k));
         }
       }
       row_start_[static_cast<size_t>(nf)] = 3 * nf;
@@ -83,17 +85,16 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
         }
       }
       row_start_[static_cast<size_t>(nf)] = static_cast<int>(row_sides_.size());
+      measure_ = Eigen::Map<const Eigen::VectorXd>(measure.data(), static_cast<Eigen::Index>(measure.size()));
       break;
     case RegularizerOperator::Laplace: {
       sides_per_row_ = 3;
-      const Eigen::VectorXd area = face_areas(V, F);
-      measure.assign(area.data(), area.data() + nf);
+      measure_ = face_areas(V, F);
       row_sides_.assign(static_cast<size_t>(nf), static_cast<std::uint8_t>(0u | 1u << 2 | 2u << 4));
       for (int t = 0; t <= nf; ++t) row_start_[static_cast<size_t>(t)] = t;
       break;
     }
   }
-  measure_ = Eigen::Map<const Eigen::VectorXd>(measure.data(), static_cast<Eigen::Index>(measure.size()));
 
   // The side of each neighbour that faces the face (matched by edge, so two faces sharing two
   // edges are told apart).
@@ -158,15 +159,21 @@ NormalSystem::NormalSystem(RegularizerOperator kind, const VerticesRef& V, const
   diag_.resize(static_cast<size_t>(nf));
   distinct_.resize(static_cast<size_t>(nf));
   int* inner = M_.innerIndexPtr();
-  std::fill(M_.valuePtr(), M_.valuePtr() + nnz, 0.0);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
+    // The row's values zeroed here, by the thread that assembles it (first touch in parallel).
+    std::fill(M_.valuePtr() + outer[static_cast<size_t>(i)],
+              M_.valuePtr() + outer[static_cast<size_t>(i) + 1], 0.0);
     Cols cols;
     const int n = row_pattern(i, cols);
     std::copy(cols.begin(), cols.begin() + n, inner + outer[static_cast<size_t>(i)]);
+    // Branch-free (a scan that stops at the match mispredicts): the position of col in the
+    // sorted row is the count of smaller columns, over the row padded to a multiple of 8.
+    const int padded = (n + 7) & ~7;
+    for (int k = n; k < padded; ++k) cols[static_cast<size_t>(k)] = std::numeric_limits<int>::max();
     auto local = [&](int col) {
       int k = 0;
-      while (cols[static_cast<size_t>(k)] != col) ++k;
+      for (int q = 0; q < padded; ++q) k += cols[static_cast<size_t>(q)] < col ? 1 : 0;
       return static_cast<std::uint8_t>(k);
     };
     diag_[static_cast<size_t>(i)] = local(i);
