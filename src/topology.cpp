@@ -33,17 +33,25 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   t.num_faces = nf;
 
   // The half-edges in (lo, hi, face, corner) order, as a comparison sort would give them, in
-  // linear time: a counting sort by lo over the half-edges taken in (face, corner) order keeps
-  // that order within each lo, and an insertion sort by hi within each lo (a vertex's few edges),
-  // stable, then gives (hi, face, corner).
+  // linear time and in parallel: a counting sort by lo (positions within a bucket claimed
+  // atomically, in any order), then each bucket (a vertex's few edges) sorted by the whole key.
   std::vector<int> start(static_cast<size_t>(num_vertices) + 1, 0);
+  int first_bad = nf;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
-      int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
-      if (a < 0 || a >= num_vertices || b < 0 || b >= num_vertices)
-        throw InvalidMeshError("face " + std::to_string(f) + " has a vertex index out of range");
+      const int a = F(f, k);
+      if (a < 0 || a >= num_vertices) {
+        first_bad = std::min(first_bad, f);
+        continue;
+      }
+      const int b = F(f, (k + 1) % 3);
+      if (b < 0 || b >= num_vertices) continue;  // found at its own corner
+#pragma omp atomic
       ++start[static_cast<size_t>(std::min(a, b)) + 1];
     }
+  if (first_bad < nf)
+    throw InvalidMeshError("face " + std::to_string(first_bad) + " has a vertex index out of range");
   std::partial_sum(start.begin(), start.end(), start.begin());
   const size_t nh = static_cast<size_t>(nf) * 3;
   // Every entry is written below: no zero fill.
@@ -51,68 +59,121 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   detail::advise_huge_pages(he.get(), nh * sizeof(HalfEdge));
   {
     std::vector<int> next(start.begin(), start.end() - 1);
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3), lo = std::min(a, b);
-        he[static_cast<size_t>(next[static_cast<size_t>(lo)]++)] = {lo, std::max(a, b), f, k};
+        int slot;
+#pragma omp atomic capture
+        slot = next[static_cast<size_t>(lo)]++;
+        he[static_cast<size_t>(slot)] = {lo, std::max(a, b), f, k};
       }
   }
+  auto before = [](const HalfEdge& x, const HalfEdge& y) {
+    return x.hi != y.hi ? x.hi < y.hi : x.face != y.face ? x.face < y.face : x.corner < y.corner;
+  };
+#pragma omp parallel for schedule(static)
   for (int v = 0; v < num_vertices; ++v)
     for (int i = start[static_cast<size_t>(v)] + 1; i < start[static_cast<size_t>(v) + 1]; ++i) {
       const HalfEdge x = he[static_cast<size_t>(i)];
       int j = i;
-      for (; j > start[static_cast<size_t>(v)] && he[static_cast<size_t>(j) - 1].hi > x.hi; --j)
+      for (; j > start[static_cast<size_t>(v)] && before(x, he[static_cast<size_t>(j) - 1]); --j)
         he[static_cast<size_t>(j)] = he[static_cast<size_t>(j) - 1];
       he[static_cast<size_t>(j)] = x;
     }
 
+  // Edges: each run of equal (lo, hi) is one, numbered in order. In parallel over chunks of the
+  // half-edges cut at run starts: the runs starting in each chunk are counted first, so every
+  // chunk knows its first edge number. A half-edge's entry in edge_faces is its own position.
+  auto run_start = [&](size_t i) {
+    return i == 0 || he[i].lo != he[i - 1].lo || he[i].hi != he[i - 1].hi;
+  };
+  const int chunks = nh >= 65536 ? 64 : 1;
+  std::vector<size_t> chunk_begin(static_cast<size_t>(chunks) + 1, nh);
+  for (int c = 0; c < chunks; ++c) {
+    size_t i = nh * static_cast<size_t>(c) / static_cast<size_t>(chunks);
+    while (i < nh && !run_start(i)) ++i;
+    chunk_begin[static_cast<size_t>(c)] = i;
+  }
+  std::vector<int> chunk_edges(static_cast<size_t>(chunks) + 1, 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int c = 0; c < chunks; ++c) {
+    int count = 0;
+    for (size_t i = chunk_begin[static_cast<size_t>(c)]; i < chunk_begin[static_cast<size_t>(c) + 1]; ++i)
+      count += run_start(i) ? 1 : 0;
+    chunk_edges[static_cast<size_t>(c) + 1] = count;
+  }
+  std::partial_sum(chunk_edges.begin(), chunk_edges.end(), chunk_edges.begin());
+  const int ne = chunk_edges.back();
   t.face_edges.resize(nf, 3);
   t.face_neighbors.setConstant(nf, 3, -1);
-  std::vector<std::array<int, 2>> edges;
-  edges.reserve(nh / 2 + 16);  // a closed manifold mesh has nh / 2 edges; more only grow
-  t.edge_faces.reserve(nh);    // exactly: every half-edge lists its face once
-  t.edge_face_offsets.reserve(nh / 2 + 17);
-  t.edge_face_offsets.push_back(0);
-  for (size_t i = 0; i < nh;) {
-    size_t j = i;
-    while (j < nh && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
-    const int e = static_cast<int>(edges.size());
-    edges.push_back({he[i].lo, he[i].hi});
-    for (size_t k = i; k < j; ++k) {
-      t.face_edges(he[k].face, he[k].corner) = e;
-      t.edge_faces.push_back(he[k].face);
+  t.edges.resize(ne, 2);
+  t.edge_faces.resize(nh);
+  t.edge_face_offsets.resize(static_cast<size_t>(ne) + 1);
+  t.edge_face_offsets[static_cast<size_t>(ne)] = static_cast<int>(nh);
+  int boundary = 0, nonmanifold = 0, inconsistent = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : boundary, nonmanifold, inconsistent)
+  for (int c = 0; c < chunks; ++c) {
+    int e = chunk_edges[static_cast<size_t>(c)];
+    const size_t end = chunk_begin[static_cast<size_t>(c) + 1];
+    for (size_t i = chunk_begin[static_cast<size_t>(c)]; i < end; ++e) {
+      size_t j = i;
+      while (j < end && he[j].lo == he[i].lo && he[j].hi == he[i].hi) ++j;
+      t.edges(e, 0) = he[i].lo;
+      t.edges(e, 1) = he[i].hi;
+      t.edge_face_offsets[static_cast<size_t>(e)] = static_cast<int>(i);
+      for (size_t k = i; k < j; ++k) {
+        t.face_edges(he[k].face, he[k].corner) = e;
+        t.edge_faces[k] = he[k].face;
+      }
+      const size_t valence = j - i;
+      if (valence == 1) ++boundary;
+      if (valence > 2) ++nonmanifold;
+      if (valence == 2 && he[i].face != he[i + 1].face) {
+        const HalfEdge &x = he[i], &y = he[i + 1];
+        t.face_neighbors(x.face, x.corner) = y.face;
+        t.face_neighbors(y.face, y.corner) = x.face;
+        if (edge_from(F, x.face, x.corner) == edge_from(F, y.face, y.corner)) ++inconsistent;
+      }
+      i = j;
     }
-    t.edge_face_offsets.push_back(static_cast<int>(t.edge_faces.size()));
-    const size_t valence = j - i;
-    if (valence == 1) ++t.num_boundary_edges;
-    if (valence > 2) ++t.num_nonmanifold_edges;
-    if (valence == 2 && he[i].face != he[i + 1].face) {
-      const HalfEdge &x = he[i], &y = he[i + 1];
-      t.face_neighbors(x.face, x.corner) = y.face;
-      t.face_neighbors(y.face, y.corner) = x.face;
-      if (edge_from(F, x.face, x.corner) == edge_from(F, y.face, y.corner))
-        ++t.num_inconsistent_edges;
-    }
-    i = j;
   }
-  t.edges.resize(static_cast<Eigen::Index>(edges.size()), 2);
-  for (size_t e = 0; e < edges.size(); ++e) {
-    t.edges(static_cast<Eigen::Index>(e), 0) = edges[e][0];
-    t.edges(static_cast<Eigen::Index>(e), 1) = edges[e][1];
-  }
+  t.num_boundary_edges = boundary;
+  t.num_nonmanifold_edges = nonmanifold;
+  t.num_inconsistent_edges = inconsistent;
 
-  // Vertex -> faces (CSR).
+  // Vertex -> faces (CSR), each vertex's faces in increasing order (a face twice if it has the
+  // vertex at two corners): positions claimed atomically, then each list sorted.
   t.vertex_face_offsets.assign(static_cast<size_t>(num_vertices) + 1, 0);
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) ++t.vertex_face_offsets[F(f, k) + 1];
+    for (int k = 0; k < 3; ++k) {
+#pragma omp atomic
+      ++t.vertex_face_offsets[static_cast<size_t>(F(f, k)) + 1];
+    }
   std::partial_sum(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end(),
                    t.vertex_face_offsets.begin());
   detail::resize_with_huge_pages(t.vertex_faces, static_cast<size_t>(nf) * 3);
-  std::vector<int> fill(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end() - 1);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) t.vertex_faces[fill[F(f, k)]++] = f;
-  for (int v = 0; v < num_vertices; ++v)
-    if (t.vertex_face_offsets[v] == t.vertex_face_offsets[v + 1]) ++t.num_unreferenced_vertices;
+  {
+    std::vector<int> fill(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end() - 1);
+#pragma omp parallel for schedule(static)
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        int slot;
+#pragma omp atomic capture
+        slot = fill[static_cast<size_t>(F(f, k))]++;
+        t.vertex_faces[static_cast<size_t>(slot)] = f;
+      }
+  }
+  int unreferenced = 0;
+#pragma omp parallel for schedule(static) reduction(+ : unreferenced)
+  for (int v = 0; v < num_vertices; ++v) {
+    const auto b = t.vertex_faces.begin() + t.vertex_face_offsets[static_cast<size_t>(v)];
+    const auto e = t.vertex_faces.begin() + t.vertex_face_offsets[static_cast<size_t>(v) + 1];
+    std::sort(b, e);
+    unreferenced += b == e ? 1 : 0;
+  }
+  t.num_unreferenced_vertices = unreferenced;
 
   // Components through any shared edge.
   std::vector<int> parent(nf);

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "meshdenoise/topology.h"
+#include "meshdenoise/errors.h"
+
+#include "test_support.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -77,13 +80,15 @@ TEST(Topology, ComponentsAndUnreferencedVertices) {
 // order, as a comparison sort of the half-edges by (lo, hi, face, corner) gives them; the
 // counting sort that builds them must agree with that sort exactly, also with repeated
 // half-edges (non-manifold edges, faces repeating a vertex) and unreferenced vertices.
-TEST(Topology, EdgeOrderIsTheSortedHalfEdgeOrder) {
-  const int nv = 60, nf = 400;
+namespace {
+// Random faces over nv - 5 vertices (the last 5 unreferenced; many non-manifold edges and
+// repeated corners), against a comparison sort of the half-edges and plain loops.
+void expect_sorted_half_edge_order(int nv, int nf) {
   Faces F(nf, 3);
   std::uint32_t state = 12345;
   auto next = [&] { return static_cast<int>((state = state * 1664525u + 1013904223u) >> 8); };
   for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) F(f, k) = next() % (nv - 5);  // the last 5 unreferenced
+    for (int k = 0; k < 3; ++k) F(f, k) = next() % (nv - 5);
   struct H { int lo, hi, face, corner; };
   std::vector<H> he;
   for (int f = 0; f < nf; ++f)
@@ -97,7 +102,18 @@ TEST(Topology, EdgeOrderIsTheSortedHalfEdgeOrder) {
   const Topology t = build_topology(F, nv);
   EXPECT_EQ(t.num_unreferenced_vertices, 5);
   size_t i = 0;
+  int boundary = 0, nonmanifold = 0;
   for (int e = 0; e < t.num_edges(); ++e) {
+    boundary += t.edge_valence(e) == 1 ? 1 : 0;
+    nonmanifold += t.edge_valence(e) > 2 ? 1 : 0;
+    if (t.edge_valence(e) == 2) {
+      const H& x = he[i];
+      const H& y = he[i + 1];
+      if (x.face != y.face) {
+        EXPECT_EQ(t.face_neighbors(x.face, x.corner), y.face);
+        EXPECT_EQ(t.face_neighbors(y.face, y.corner), x.face);
+      }
+    }
     for (int k = t.edge_face_offsets[e]; k < t.edge_face_offsets[e + 1]; ++k, ++i) {
       ASSERT_LT(i, he.size());
       EXPECT_EQ(t.edges(e, 0), he[i].lo);
@@ -107,5 +123,40 @@ TEST(Topology, EdgeOrderIsTheSortedHalfEdgeOrder) {
     }
   }
   EXPECT_EQ(i, he.size());
+  EXPECT_EQ(t.num_boundary_edges, boundary);
+  EXPECT_EQ(t.num_nonmanifold_edges, nonmanifold);
   EXPECT_GT(t.num_nonmanifold_edges, 0);
+  std::vector<int> offsets(static_cast<size_t>(nv) + 1, 0), faces;
+  for (int v = 0; v < nv; ++v) {
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k)
+        if (F(f, k) == v) faces.push_back(f);
+    offsets[static_cast<size_t>(v) + 1] = static_cast<int>(faces.size());
+  }
+  EXPECT_EQ(t.vertex_face_offsets, offsets);
+  EXPECT_EQ(t.vertex_faces, faces);
+}
+}  // namespace
+
+// One chunk of half-edges (400 faces) and the parallel build's 64 (30000 faces), on one and two
+// threads.
+TEST(Topology, EdgeOrderIsTheSortedHalfEdgeOrder) {
+  for (const int threads : {1, 2}) {
+    test::ScopedThreads scoped(threads);
+    expect_sorted_half_edge_order(60, 400);
+    expect_sorted_half_edge_order(3000, 30000);
+  }
+}
+
+TEST(Topology, AnIndexOutOfRangeNamesTheFirstFaceWithOne) {
+  Faces F(40000, 3);
+  for (int f = 0; f < F.rows(); ++f) F.row(f) << f % 7, (f + 1) % 7, (f + 3) % 7;
+  F(30001, 2) = 7;
+  F(25000, 1) = -1;
+  try {
+    build_topology(F, 7);
+    FAIL() << "no error";
+  } catch (const InvalidMeshError& e) {
+    EXPECT_STREQ(e.what(), "face 25000 has a vertex index out of range");
+  }
 }
