@@ -4,6 +4,10 @@
 #include <array>
 #include <cstdint>
 
+#include <omp.h>
+
+// The reorderings and their inverses are permutations: each output row is written once, so
+// they run in parallel.
 namespace meshdenoise::detail {
 namespace {
 
@@ -18,28 +22,47 @@ std::uint64_t spread3(std::uint64_t x) {
   return x;
 }
 
-// Stable LSD radix sort of (key, index) pairs by the 63-bit key, 16 bits a pass.
+// Stable LSD radix sort of (key, index) pairs by the 63-bit key, 16 bits a pass. Each thread
+// counts and scatters a contiguous chunk, the chunks' slots of a digit in chunk order: the
+// order of a serial stable sort, on any number of threads.
 void radix_sort(std::vector<std::uint64_t>& key, std::vector<int>& index) {
   const size_t n = key.size();
+  constexpr size_t kDigits = size_t{1} << 16;
+  const int chunks = static_cast<int>(std::clamp<size_t>(n / (size_t{1} << 18), 1,
+                                                         static_cast<size_t>(omp_get_max_threads())));
+  auto chunk_begin = [&](int c) { return n * static_cast<size_t>(c) / static_cast<size_t>(chunks); };
   std::vector<std::uint64_t> key2(n);
   std::vector<int> index2(n);
-  std::vector<size_t> count(1 << 16);
+  std::vector<size_t> count(kDigits * static_cast<size_t>(chunks));
   for (int shift = 0; shift < 64; shift += 16) {
-    std::fill(count.begin(), count.end(), 0);
-    for (size_t i = 0; i < n; ++i) ++count[key[i] >> shift & 0xffff];
-    bool trivial = false;
-    for (size_t c : count) trivial = trivial || c == n;
-    if (trivial) continue;  // every key has this digit
-    size_t sum = 0;
-    for (size_t& c : count) {
-      const size_t k = c;
-      c = sum;
-      sum += k;
+#pragma omp parallel for schedule(static, 1)
+    for (int c = 0; c < chunks; ++c) {
+      size_t* cc = count.data() + kDigits * static_cast<size_t>(c);
+      std::fill(cc, cc + kDigits, 0);
+      for (size_t i = chunk_begin(c); i < chunk_begin(c + 1); ++i) ++cc[key[i] >> shift & 0xffff];
     }
-    for (size_t i = 0; i < n; ++i) {
-      const size_t d = count[key[i] >> shift & 0xffff]++;
-      key2[d] = key[i];
-      index2[d] = index[i];
+    bool trivial = false;
+    size_t sum = 0;
+    for (size_t d = 0; d < kDigits; ++d) {
+      size_t total = 0;
+      for (int c = 0; c < chunks; ++c) {
+        size_t& slot = count[kDigits * static_cast<size_t>(c) + d];
+        const size_t k = slot;
+        slot = sum + total;
+        total += k;
+      }
+      trivial = trivial || total == n;
+      sum += total;
+    }
+    if (trivial) continue;  // every key has this digit
+#pragma omp parallel for schedule(static, 1)
+    for (int c = 0; c < chunks; ++c) {
+      size_t* cc = count.data() + kDigits * static_cast<size_t>(c);
+      for (size_t i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
+        const size_t d = cc[key[i] >> shift & 0xffff]++;
+        key2[d] = key[i];
+        index2[d] = index[i];
+      }
     }
     key.swap(key2);
     index.swap(index2);
@@ -154,12 +177,14 @@ MeshOrder locality_order(const VerticesRef& V, const FacesRef& F) {
 
 Vertices reorder_vertices(const VerticesRef& V, const MeshOrder& order) {
   Vertices out(V.rows(), 3);
+#pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(i) = V.row(order.vertex_order[static_cast<size_t>(i)]);
   return out;
 }
 
 Faces reorder_faces(const FacesRef& F, const MeshOrder& order) {
   Faces out(F.rows(), 3);
+#pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < F.rows(); ++i)
     for (int k = 0; k < 3; ++k)
       out(i, k) = order.vertex_rank[static_cast<size_t>(F(order.face_order[static_cast<size_t>(i)], k))];
@@ -168,18 +193,21 @@ Faces reorder_faces(const FacesRef& F, const MeshOrder& order) {
 
 Vertices vertices_to_input_order(const Vertices& V, const MeshOrder& order) {
   Vertices out(V.rows(), 3);
+#pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order.vertex_order[static_cast<size_t>(i)]) = V.row(i);
   return out;
 }
 
 Vectors faces_to_input_order(const Vectors& N, const MeshOrder& order) {
   Vectors out(N.rows(), 3);
+#pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(order.face_order[static_cast<size_t>(i)]) = N.row(i);
   return out;
 }
 
 Vectors faces_from_input_order(const Vectors& N, const MeshOrder& order) {
   Vectors out(N.rows(), 3);
+#pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(i) = N.row(order.face_order[static_cast<size_t>(i)]);
   return out;
 }
