@@ -204,8 +204,8 @@ std::string rhm_scores(const Selection& s) {
 // `--method rhm`: from the method level's noise floor on, the RHM setting the method level ranks
 // first (the trial of ASO's candidates, whose results are the stand-ins, then RHM's settings
 // scored against them), the one auto puts against ASO's winner; below it the rule's.
-AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
-                     const SelectOptions& select, AutoChoice c) {
+AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                     const MeshEstimate& e, const SelectOptions& select, AutoChoice c) {
   if (e.samples == 0 || !(e.noise_level >= select.method_min_noise)) {
     if (e.samples > 0) {
       char buf[96];
@@ -219,7 +219,7 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate
   o.methods = SelectMethods::AsoAndRhm;  // RHM's settings are ranked in the method level
   o.criterion = SelectCriterion::Renoise;  // SURE's runs would not change RHM's ranking
   const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
-  c.selection = select_aso_options(V, F, e, aso, o);
+  c.selection = select_aso_options(V, F, topo, e, aso, o);
   const Selection& s = c.selection;
   if (s.rhm_chosen < 0) {
     c.reason += nothing_tried(select);
@@ -239,8 +239,9 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate
 
 // `--method M` for M with a TrialGrid: the setting of the grid that the trial ranks first; the
 // rule's values where nothing is tried.
-AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
-                      const SelectOptions& select, const TrialGrid& g, AutoChoice c) {
+AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                      const MeshEstimate& e, const SelectOptions& select, const TrialGrid& g,
+                      AutoChoice c) {
   std::vector<SelectCandidate> settings;
   char buf[256];
   for (double a : g.a_values)
@@ -255,7 +256,7 @@ AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const MeshEstimat
       settings.push_back(std::move(t));
     }
   const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
-  c.selection = select_method_settings(V, F, e, aso, settings, select);
+  c.selection = select_method_settings(V, F, topo, e, aso, settings, select);
   const Selection& s = c.selection;
   if (s.patches == 0) {
     c.reason += nothing_tried(select);
@@ -289,9 +290,11 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
   method_info(method);  // an unknown method fails before the estimate's cost
   select.validate();
   validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, not as a missing estimate
+  // One topology for the estimate and the trial's patches.
+  const Topology topo = build_topology(F, static_cast<int>(V.rows()));
   MeshEstimate e;       // samples 0: no estimate, the method's defaults
   try {
-    e = estimate(V, F);
+    e = estimate(V, F, topo);
   } catch (const InvalidMeshError&) {
     // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
   }
@@ -311,12 +314,12 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   "RMS level %.3g used as the noise level; ", 100 * e.outlier_share, e.rms_level);
     c.reason = buf + c.reason;
   }
-  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, e, select, c);
+  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, topo, e, select, c);
   if (const TrialGrid* g = trial_grid(method_info(method).name); g && e.samples > 0)
-    return grid_trial(V, F, e, select, *g, c);
+    return grid_trial(V, F, topo, e, select, *g, c);
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
-  c.selection = select_aso_options(V, F, e, *rule, select);
+  c.selection = select_aso_options(V, F, topo, e, *rule, select);
   const Selection& s = c.selection;
   if (s.patches == 0) {
     c.reason += nothing_tried(select);

@@ -426,10 +426,17 @@ TriMesh estimate_patches(const VerticesRef& V, const FacesRef& F, const Topology
 MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options) {
   options.validate();
   validate_mesh(TriMeshRef{V, F});
+  return estimate(V, F, build_topology(F, static_cast<int>(V.rows())), options);
+}
+
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                      const EstimateOptions& options) {
+  options.validate();
+  validate_mesh(TriMeshRef{V, F});
+  check_topology(topo, V, F, "estimate");
   const double L = mean_edge_length(V, F);
   if (!(L > 0)) throw InvalidMeshError("estimate: the mesh's mean edge length is zero");
   const int nv = static_cast<int>(V.rows());
-  const Topology topo = build_topology(F, nv);
   if (options.max_faces > 0 && F.rows() > options.max_faces) {
     const TriMesh sample = estimate_patches(V, F, topo, options.max_faces);
     if (sample.F.rows() > 0) {

@@ -32,12 +32,16 @@ void SelectOptions::validate() const {
 
 namespace {
 
-std::vector<TriMesh> patches_of(const VerticesRef& V, const FacesRef& F, const SelectOptions& o) {
+// topo: (V, F)'s topology, or null to build it here if the patches need it.
+std::vector<TriMesh> patches_of(const VerticesRef& V, const FacesRef& F, const Topology* given,
+                                const SelectOptions& o) {
   const int nf = static_cast<int>(F.rows());
   if (o.patches == 0) return {};
   if (static_cast<long long>(o.patches) * o.patch_faces >= nf)
     return {TriMesh{Vertices(V), Faces(F)}};
-  const Topology topo = build_topology(F, static_cast<int>(V.rows()));
+  std::optional<Topology> built;
+  if (!given) built.emplace(build_topology(F, static_cast<int>(V.rows())));
+  const Topology& topo = given ? *given : *built;
   std::vector<TriMesh> out;
   for (int p = 0; p < o.patches; ++p) {
     // Evenly spaced seed faces; a patch that stops short (a small component) is dropped.
@@ -179,8 +183,8 @@ std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
 }
 
 // select_aso_options, and with `settings` select_method_settings (stage 2 ranks those alone).
-Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
-                 const AsoOptions& rule, const SelectOptions& o,
+Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
+                 const MeshEstimate& e, const AsoOptions& rule, const SelectOptions& o,
                  const std::vector<SelectCandidate>& settings) {
   o.validate();
   rule.validate();
@@ -274,7 +278,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
   s.every_axis = tangential;
   if (tangential)  // the candidates as auto would run them: the longer vertex stage
     for (SelectCandidate& c : s.candidates) detail::lengthen_vertex_stage(c.options);
-  const std::vector<TriMesh> patches = patches_of(V, F, o);
+  const std::vector<TriMesh> patches = patches_of(V, F, topo, o);
   if (patches.empty() || e.samples == 0 || !(e.noise_level >= 0)) return s;
   const double scale = 1.0 / static_cast<double>(patches.size());
   const size_t n = s.candidates.size();
@@ -484,7 +488,14 @@ Selection select(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
 
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                              const AsoOptions& rule, const SelectOptions& o) {
-  return select(V, F, e, rule, o, {});
+  return select(V, F, nullptr, e, rule, o, {});
+}
+
+Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                             const MeshEstimate& e, const AsoOptions& rule,
+                             const SelectOptions& o) {
+  check_topology(topo, V, F, "select_aso_options");
+  return select(V, F, &topo, e, rule, o, {});
 }
 
 Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
@@ -493,7 +504,17 @@ Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const 
                                  const SelectOptions& o) {
   if (settings.empty())
     throw InvalidParameterError("select_method_settings: no settings to rank");
-  return select(V, F, e, rule, o, settings);
+  return select(V, F, nullptr, e, rule, o, settings);
+}
+
+Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                                 const MeshEstimate& e, const AsoOptions& rule,
+                                 const std::vector<SelectCandidate>& settings,
+                                 const SelectOptions& o) {
+  if (settings.empty())
+    throw InvalidParameterError("select_method_settings: no settings to rank");
+  check_topology(topo, V, F, "select_method_settings");
+  return select(V, F, &topo, e, rule, o, settings);
 }
 
 }  // namespace meshdenoise

@@ -11,6 +11,7 @@
 
 #include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
+#include "meshdenoise/topology.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
@@ -112,6 +113,18 @@ TEST(SelectOptions, DeterministicAndBoundedByThePatches) {
   EXPECT_EQ(aso(a, 1).sigma, AsoOptions::preset("cad").sigma);
   EXPECT_EQ(aso(a, 2).sigma, AsoOptions::preset("smooth").sigma);
   EXPECT_EQ(aso(a, 4).penalty, AsoOptions::preset("smooth").penalty);
+  // With the topology at hand (auto's one build for the estimate and the patches): the same.
+  const Topology topo = build_topology(in.F, static_cast<int>(in.V.rows()));
+  EXPECT_EQ(estimate(in.V, in.F, topo).noise_level, e.noise_level);  // bitwise
+  const Selection t = select_aso_options(in.V, in.F, topo, e, rule, o);
+  ASSERT_EQ(t.candidates.size(), a.candidates.size());
+  EXPECT_EQ(t.chosen, a.chosen);
+  EXPECT_EQ(t.faces, a.faces);
+  for (size_t i = 0; i < a.candidates.size(); ++i)
+    EXPECT_EQ(t.candidates[i].score, a.candidates[i].score);  // bitwise
+  const Topology other = build_topology(cad_part(10).F, static_cast<int>(cad_part(10).V.rows()));
+  EXPECT_THROW(select_aso_options(in.V, in.F, other, e, rule, o), InvalidParameterError);
+  EXPECT_THROW(estimate(in.V, in.F, other), InvalidParameterError);
   // Another seed re-noises differently (the scores move), the same mesh gives the same patches.
   o.seed = 7;
   const Selection c = select_aso_options(in.V, in.F, e, rule, o);

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/topology.h"
 
 namespace meshdenoise {
 
@@ -123,6 +124,11 @@ inline constexpr EstimateField kEstimateFields[] = {
 /// an invalid mesh (validate_mesh), a zero mean edge length, or when no vertex has a
 /// neighbourhood to fit (fewer than five usable neighbours everywhere: a mesh too small to tell).
 MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options = {});
+/// The same with (V, F)'s topology at hand (build_topology(F, #V)), which it would otherwise
+/// build: auto's choice builds it once for the estimate and the trial's patches. Also throws
+/// InvalidParameterError when topo was built for another mesh size.
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                      const EstimateOptions& options = {});
 
 /// Whether `e` reads random-direction (tangential) noise: tangential_share above 0.5 with
 /// tail_ratio below 2 (impulsive noise reads a share of 1 too, from heavier tails: 3.6-7.7 at

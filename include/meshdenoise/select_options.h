@@ -279,6 +279,11 @@ struct Selection {
 /// Throws InvalidParameterError for bad options, InvalidMeshError for an invalid mesh.
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                              const AsoOptions& rule, const SelectOptions& options = {});
+/// The same with (V, F)'s topology at hand (build_topology(F, #V)), from which the patches are
+/// cut; the overloads without it build it where the patches need it.
+Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                             const MeshEstimate& e, const AsoOptions& rule,
+                             const SelectOptions& options = {});
 
 /// The trial for another method's own settings (`--method bnf-local` and the like under auto):
 /// ASO's five candidates run on the patches as in select_aso_options (stage 1 as there, with
@@ -293,6 +298,10 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
 /// empty `settings`, InvalidMeshError for an invalid mesh.
 Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                                  const AsoOptions& rule,
+                                 const std::vector<SelectCandidate>& settings,
+                                 const SelectOptions& options = {});
+Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                                 const MeshEstimate& e, const AsoOptions& rule,
                                  const std::vector<SelectCandidate>& settings,
                                  const SelectOptions& options = {});
 
