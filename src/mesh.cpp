@@ -3,13 +3,21 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "meshdenoise/errors.h"
+#include "huge_pages.h"
 
 namespace meshdenoise {
+namespace {
+// Per-face passes run in parallel from this size (each face's value is computed alone, so the
+// bits do not depend on it); below it a parallel region costs more than the pass (the auto
+// trial's patches).
+constexpr Eigen::Index kParallelFaces = 20000;
+}  // namespace
 
 void validate_mesh(const TriMeshRef& mesh) {
   if (mesh.F.rows() == 0) throw InvalidMeshError("mesh has no faces");
@@ -25,6 +33,7 @@ void validate_mesh(const TriMeshRef& mesh) {
 
 Vectors face_normals(const VerticesRef& V, const FacesRef& F) {
   Vectors N(F.rows(), 3);
+#pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     Eigen::RowVector3d n = (b - a).cross(c - a);
@@ -36,6 +45,7 @@ Vectors face_normals(const VerticesRef& V, const FacesRef& F) {
 
 Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F) {
   Eigen::VectorXd A(F.rows());
+#pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     A(f) = 0.5 * (b - a).cross(c - a).norm();
@@ -45,6 +55,7 @@ Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F) {
 
 Vectors face_centroids(const VerticesRef& V, const FacesRef& F) {
   Vectors C(F.rows(), 3);
+#pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
   return C;
@@ -79,40 +90,70 @@ double mean_edge_length(const VerticesRef& V, const FacesRef& F) {
     j = F(f, (k + 1) % 3);
     if (i > j) std::swap(i, j);
   };
+  const bool parallel = nf >= kParallelFaces;
+  // Slots within a group are claimed in any order: the sort below orders each group anyway.
   std::vector<int> offsets(static_cast<size_t>(nv) + 1, 0);
+#pragma omp parallel for schedule(static) if (parallel)
   for (size_t o = 0; o < n; ++o) {
     int i, j;
     ends(o, i, j);
-    if (i != j) ++offsets[static_cast<size_t>(i) + 1];
+    if (i != j) {
+#pragma omp atomic
+      ++offsets[static_cast<size_t>(i) + 1];
+    }
   }
   for (int v = 0; v < nv; ++v) offsets[static_cast<size_t>(v) + 1] += offsets[static_cast<size_t>(v)];
-  std::vector<std::pair<int, int>> group(static_cast<size_t>(offsets.back()));  // (j, occurrence)
+  // (j, occurrence) per edge occurrence, grouped by i; left uninitialised (every slot is
+  // written below), so its pages are first touched by the parallel scatter.
+  struct Occurrence {
+    int j, o;
+    bool operator<(const Occurrence& b) const { return j != b.j ? j < b.j : o < b.o; }
+  };
+  const size_t occurrences = static_cast<size_t>(offsets.back());
+  const std::unique_ptr<Occurrence[]> group(new Occurrence[occurrences]);
+  detail::advise_huge_pages(group.get(), occurrences * sizeof(Occurrence));
   {
     std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+#pragma omp parallel for schedule(static) if (parallel)
     for (size_t o = 0; o < n; ++o) {
       int i, j;
       ends(o, i, j);
-      if (i != j) group[static_cast<size_t>(fill[static_cast<size_t>(i)]++)] = {j, static_cast<int>(o)};
+      if (i == j) continue;
+      int slot;
+#pragma omp atomic capture
+      slot = fill[static_cast<size_t>(i)]++;
+      group[static_cast<size_t>(slot)] = {j, static_cast<int>(o)};
     }
   }
   std::vector<char> first(n, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel)
   for (int v = 0; v < nv; ++v) {
-    const auto b = group.begin() + offsets[static_cast<size_t>(v)];
-    const auto e = group.begin() + offsets[static_cast<size_t>(v) + 1];
+    Occurrence* const b = group.get() + offsets[static_cast<size_t>(v)];
+    Occurrence* const e = group.get() + offsets[static_cast<size_t>(v) + 1];
     std::sort(b, e);  // by (j, occurrence): the first of each j is that edge's first occurrence
-    for (auto it = b; it != e; ++it)
-      if (it == b || it->first != (it - 1)->first) first[static_cast<size_t>(it->second)] = 1;
+    for (Occurrence* it = b; it != e; ++it)
+      if (it == b || it->j != (it - 1)->j) first[static_cast<size_t>(it->o)] = 1;
   }
+  // The lengths in parallel, a block at a time; their sum in occurrence order, on one thread.
+  constexpr size_t kBlock = size_t{1} << 16;
+  std::vector<double> length(std::min(n, kBlock));
   double sum = 0;
   long long count = 0;
-  for (size_t o = 0; o < n; ++o)
-    if (first[o]) {
+  for (size_t b = 0; b < n; b += kBlock) {
+    const size_t e = std::min(n, b + kBlock);
+#pragma omp parallel for schedule(static) if (parallel)
+    for (size_t o = b; o < e; ++o) {
+      if (!first[o]) continue;
       int i, j;
       ends(o, i, j);
-      sum += (V.row(i) - V.row(j)).norm();
-      ++count;
+      length[o - b] = (V.row(i) - V.row(j)).norm();
     }
+    for (size_t o = b; o < e; ++o)
+      if (first[o]) {
+        sum += length[o - b];
+        ++count;
+      }
+  }
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 

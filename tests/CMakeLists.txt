@@ -11,6 +11,7 @@ set(MESHDENOISE_TEST_LIBS_test_bench_peers meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_threads OpenMP::OpenMP_CXX)  # omp_set_num_threads
 set(MESHDENOISE_TEST_LIBS_test_thread_budget OpenMP::OpenMP_CXX)  # a parallel region
 set(MESHDENOISE_TEST_LIBS_test_reorder OpenMP::OpenMP_CXX)  # omp_set_num_threads
+set(MESHDENOISE_TEST_LIBS_test_metrics OpenMP::OpenMP_CXX)  # omp_set_num_threads
 set(MESHDENOISE_TEST_LIBS_test_spd_solver OpenMP::OpenMP_CXX ${CHOLMOD_LIBRARY})  # private SpdSolver
 
 # One executable per test file: test_foo.cpp -> test_foo.

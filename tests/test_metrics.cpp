@@ -12,6 +12,7 @@
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
+#include "test_support.h"
 
 using namespace meshdenoise;
 
@@ -140,17 +141,25 @@ TEST(Metrics, MeanEdgeLengthCountsEachEdgeOnceInFaceOrder) {
   Faces F(4, 3);
   F << 0, 1, 2, 0, 2, 3, 2, 1, 0, 1, 1, 0;  // the third repeats the first reversed; the fourth is degenerate
   EXPECT_DOUBLE_EQ(mean_edge_length(V, F), (4 + std::sqrt(2.0)) / 5);
-  const TriMesh m = icosphere(3);
-  NoiseOptions o;
-  o.level = 0.3;
-  const Vertices W = add_noise(m.V, m.F, o);
-  std::set<std::pair<int, int>> seen;
-  double sum = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      int i = m.F(f, k), j = m.F(f, (k + 1) % 3);
-      if (i > j) std::swap(i, j);
-      if (i != j && seen.insert({i, j}).second) sum += (W.row(i) - W.row(j)).norm();
+  // icosphere(3) runs serially, icosphere(6) (81,920 faces) in parallel: both on one and two
+  // threads, and with every face's corners rotated (other first occurrences, another sum).
+  for (const int subdivisions : {3, 6}) {
+    TriMesh m = icosphere(subdivisions);
+    NoiseOptions o;
+    o.level = 0.3;
+    const Vertices W = add_noise(m.V, m.F, o);
+    for (Eigen::Index f = 0; f < m.F.rows(); f += 3) m.F.row(f) << m.F(f, 1), m.F(f, 2), m.F(f, 0);
+    std::set<std::pair<int, int>> seen;
+    double sum = 0;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        int i = m.F(f, k), j = m.F(f, (k + 1) % 3);
+        if (i > j) std::swap(i, j);
+        if (i != j && seen.insert({i, j}).second) sum += (W.row(i) - W.row(j)).norm();
+      }
+    for (const int threads : {1, 2}) {
+      test::ScopedThreads t(threads);
+      EXPECT_EQ(mean_edge_length(W, m.F), sum / static_cast<double>(seen.size()));
     }
-  EXPECT_EQ(mean_edge_length(W, m.F), sum / static_cast<double>(seen.size()));
+  }
 }
