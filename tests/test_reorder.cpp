@@ -3,9 +3,7 @@
 // mesh is in locality order and orders to the identity).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <numeric>
-#include <random>
 #include <vector>
 
 #include "meshdenoise/shapes.h"
@@ -15,27 +13,9 @@
 
 using namespace meshdenoise;
 
-namespace {
-
-TriMesh shuffled(const TriMesh& m) {
-  std::mt19937 rng(5);
-  std::vector<int> fperm(static_cast<size_t>(m.F.rows())), vperm(static_cast<size_t>(m.V.rows()));
-  std::iota(fperm.begin(), fperm.end(), 0);
-  std::iota(vperm.begin(), vperm.end(), 0);
-  std::shuffle(fperm.begin(), fperm.end(), rng);
-  std::shuffle(vperm.begin(), vperm.end(), rng);
-  TriMesh out{Vertices(m.V.rows(), 3), Faces(m.F.rows(), 3)};
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) out.V.row(vperm[static_cast<size_t>(v)]) = m.V.row(v);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      out.F(fperm[static_cast<size_t>(f)], k) = vperm[static_cast<size_t>(m.F(f, k))];
-  return out;
-}
-
-}  // namespace
 
 TEST(LocalityOrder, SameOnOneAndTwoThreadsAndIdempotent) {
-  const TriMesh m = shuffled(icosphere(7));  // 327,680 faces: two chunks of the radix sort
+  const TriMesh m = test::shuffled(icosphere(7), 5);  // 327,680 faces: two chunks of the radix sort
   ASSERT_GE(m.F.rows(), 1 << 18);
   ASSERT_FALSE(detail::in_locality_order(m.V, m.F));
   detail::MeshOrder one, two;

@@ -65,6 +65,13 @@ Block3 rhs(Eigen::Index n) {
   return B;
 }
 
+Matrix from_triplets(int n, const std::vector<Eigen::Triplet<double>>& t) {
+  Matrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
 SpdSolverOptions ichol_options(double tolerance) {
   SpdSolverOptions o;
   o.cg_tolerance = tolerance;
@@ -90,9 +97,7 @@ TEST(IncompleteCholesky, ExactOnATridiagonalMatrix) {
     if (i > 0) t.emplace_back(i, i - 1, -1.0);
     if (i + 1 < n) t.emplace_back(i, i + 1, -1.0);
   }
-  Matrix A(n, n);
-  A.setFromTriplets(t.begin(), t.end());
-  A.makeCompressed();
+  const Matrix A = from_triplets(n, t);
   IncompleteCholesky ic;
   ic.analyse(A);
   EXPECT_EQ(ic.factorise(A), 0.0);
@@ -120,9 +125,7 @@ TEST(IncompleteCholesky, ExactOnAnArrowMatrixWithLongRows) {
   t.emplace_back(n - 1, n - 1, 31.0);
   t.emplace_back(n - 2, n - 1, -1.0);
   t.emplace_back(n - 1, n - 2, -1.0);
-  Matrix A(n, n);
-  A.setFromTriplets(t.begin(), t.end());
-  A.makeCompressed();
+  const Matrix A = from_triplets(n, t);
   IncompleteCholesky ic;
   ic.analyse(A);
   EXPECT_EQ(ic.factorise(A), 0.0);

@@ -24,18 +24,7 @@ namespace {
 
 // A noisy icosphere with faces and vertices in a seeded random order (far from the internal one).
 TriMesh shuffled_sphere(bool flip_some) {
-  TriMesh m = test::with_noise(icosphere(3), 7);
-  std::mt19937 rng(11);
-  std::vector<int> fperm(static_cast<size_t>(m.F.rows())), vperm(static_cast<size_t>(m.V.rows()));
-  std::iota(fperm.begin(), fperm.end(), 0);
-  std::iota(vperm.begin(), vperm.end(), 0);
-  std::shuffle(fperm.begin(), fperm.end(), rng);
-  std::shuffle(vperm.begin(), vperm.end(), rng);
-  TriMesh out{Vertices(m.V.rows(), 3), Faces(m.F.rows(), 3)};
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) out.V.row(vperm[static_cast<size_t>(v)]) = m.V.row(v);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      out.F(fperm[static_cast<size_t>(f)], k) = vperm[static_cast<size_t>(m.F(f, k))];
+  TriMesh out = test::shuffled(test::with_noise(icosphere(3), 7), 11);
   if (flip_some)
     for (Eigen::Index f = 0; f < out.F.rows(); f += 5) std::swap(out.F(f, 1), out.F(f, 2));
   return out;

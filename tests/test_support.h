@@ -2,9 +2,13 @@
 #pragma once
 
 #include <omp.h>
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <numeric>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/noise.h"
@@ -20,6 +24,22 @@ inline TriMesh with_noise(TriMesh shape, std::uint64_t seed, double level = 0.2)
   n.seed = seed;
   shape.V = add_noise(shape.V, shape.F, n);
   return shape;
+}
+
+/// m with its faces and vertices in a seeded random order (far from the library's internal one).
+inline TriMesh shuffled(const TriMesh& m, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<int> fperm(static_cast<size_t>(m.F.rows())), vperm(static_cast<size_t>(m.V.rows()));
+  std::iota(fperm.begin(), fperm.end(), 0);
+  std::iota(vperm.begin(), vperm.end(), 0);
+  std::shuffle(fperm.begin(), fperm.end(), rng);
+  std::shuffle(vperm.begin(), vperm.end(), rng);
+  TriMesh out{Vertices(m.V.rows(), 3), Faces(m.F.rows(), 3)};
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) out.V.row(vperm[static_cast<size_t>(v)]) = m.V.row(v);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      out.F(fperm[static_cast<size_t>(f)], k) = vperm[static_cast<size_t>(m.F(f, k))];
+  return out;
 }
 
 inline Eigen::Matrix3d rotation(double angle, const Eigen::Vector3d& axis) {
