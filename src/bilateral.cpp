@@ -216,10 +216,17 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   for (int j = 0; j < nf; ++j)
     for (int p = rings.offsets[j]; p < rings.offsets[j + 1]; ++p) {
       const int i = rings.faces[p];
-      const auto first = rings.faces.begin() + rings.offsets[i];
-      const auto last = rings.faces.begin() + rings.offsets[i + 1];
-      const auto q = std::lower_bound(first, last, j);
-      sys.wt[p] = (q != last && *q == j) ? sys.w[q - rings.faces.begin()] : 0.0;
+      const int* first = rings.faces.data() + rings.offsets[i];
+      const int len = rings.offsets[i + 1] - rings.offsets[i];
+      // j's position in i's sorted ring: a branch-free count on short rings (a binary search's
+      // branches mispredict), a binary search on long ones.
+      int at = 0;
+      if (len <= 32) {
+        for (int x = 0; x < len; ++x) at += first[x] < j ? 1 : 0;
+      } else {
+        at = static_cast<int>(std::lower_bound(first, first + len, j) - first);
+      }
+      sys.wt[p] = (at < len && first[at] == j) ? sys.w[static_cast<size_t>(rings.offsets[i] + at)] : 0.0;
     }
   // Areas over their mean (the model is invariant to a common factor); the floor keeps the rows
   // of zero-area faces definite without changing any other face noticeably.
