@@ -160,6 +160,7 @@ struct GlobalSystem {
   std::vector<double> diagonal() const {
     const int nf = static_cast<int>(d.size());
     std::vector<double> diag(d.size());
+#pragma omp parallel for schedule(static)
     for (int j = 0; j < nf; ++j) {
       double s = d[j];
       for (int p = rings.offsets[j]; p < rings.offsets[j + 1]; ++p)
@@ -232,6 +233,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   // of zero-area faces definite without changing any other face noticeably.
   const double mean_area = A.mean() > 0 ? A.mean() : 1.0;
   sys.d.resize(nf);
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) sys.d[i] = std::max(A(i) / mean_area, 1e-8);
   detail::resize_with_huge_pages(sys.tmp, static_cast<size_t>(nf));
 
@@ -245,8 +247,10 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
     detail::resize_with_huge_pages(*v, static_cast<size_t>(nf));
   detail::resize_with_huge_pages(p, static_cast<size_t>(nf), Vec3(Vec3::Zero()));
   std::copy(N0.begin(), N0.end(), x.begin());
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) b[i] = (o.lambda * sys.d[i]) * N0[i];
   sys.direction_product(x, p, 0.0, p_next, q);  // q = M x
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
     r[i] = b[i] - q[i];
     z[i] = r[i] / diag[i];
@@ -291,6 +295,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
   profile.add_count("cg iterations", cg_iterations);
   profile.add_count("thread drops", threads.drops());
   profile.add_seconds("solve", clock.lap());
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < nf; ++i) {
     const double len = x[i].norm();
     x[i] = len > 0 ? Vec3(x[i] / len) : N0[i];
