@@ -421,19 +421,9 @@ TriMesh estimate_patches(const VerticesRef& V, const FacesRef& F, const Topology
   return out;
 }
 
-}  // namespace
-
-MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options) {
-  options.validate();
-  validate_mesh(TriMeshRef{V, F});
-  return estimate(V, F, build_topology(F, static_cast<int>(V.rows())), options);
-}
-
-MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const Topology& topo,
-                      const EstimateOptions& options) {
-  options.validate();
-  validate_mesh(TriMeshRef{V, F});
-  check_topology(topo, V, F, "estimate");
+// estimate() once its arguments are checked (the options, the mesh, topo built for it).
+MeshEstimate estimate_checked(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                              const EstimateOptions& options) {
   const double L = mean_edge_length(V, F);
   if (!(L > 0)) throw InvalidMeshError("estimate: the mesh's mean edge length is zero");
   const int nv = static_cast<int>(V.rows());
@@ -657,6 +647,22 @@ MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const Topology& t
   }
   out.feature_score = interior ? static_cast<double>(sharp) / interior : 0.0;
   return out;
+}
+
+}  // namespace
+
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const EstimateOptions& options) {
+  options.validate();
+  validate_mesh(TriMeshRef{V, F});
+  return estimate_checked(V, F, build_topology(F, static_cast<int>(V.rows())), options);
+}
+
+MeshEstimate estimate(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                      const EstimateOptions& options) {
+  options.validate();
+  validate_mesh(TriMeshRef{V, F});
+  check_topology(topo, V, F, "estimate");
+  return estimate_checked(V, F, topo, options);
 }
 
 bool reads_tangential_noise(const MeshEstimate& e) {

@@ -154,7 +154,7 @@ void IncompleteCholesky::analyse_pairs() {
       const int kj = pos_[static_cast<size_t>(col_[static_cast<size_t>(e)])];
       for (int f = outer_[static_cast<size_t>(kj)]; f < outer_[static_cast<size_t>(kj) + 1]; ++f) {
         const int m = mark[static_cast<size_t>(col_[static_cast<size_t>(f)])];
-        if (m >= 0) emit(e, m - eb, f - outer_[static_cast<size_t>(kj)]);
+        if (m >= 0) emit(e, m, f, outer_[static_cast<size_t>(kj)]);
       }
     }
     for (int e = eb; e < ee; ++e) mark[static_cast<size_t>(col_[static_cast<size_t>(e)])] = -1;
@@ -165,7 +165,7 @@ void IncompleteCholesky::analyse_pairs() {
     std::vector<int> mark(static_cast<size_t>(n_), -1);
 #pragma omp for schedule(static)
     for (int k = 0; k < n_; ++k)
-      for_pairs(k, mark, [&](int e, int, int) { ++pair_start_[static_cast<size_t>(e) + 1]; });
+      for_pairs(k, mark, [&](int e, int, int, int) { ++pair_start_[static_cast<size_t>(e) + 1]; });
   }
   for (size_t e = 0; e < col_.size(); ++e) pair_start_[e + 1] += pair_start_[e];
   const size_t slots = 2 * static_cast<size_t>(pair_start_.back());
@@ -183,14 +183,15 @@ void IncompleteCholesky::analyse_pairs() {
     for (int k = 0; k < n_; ++k) {
       const int eb = outer_[static_cast<size_t>(k)], ee = outer_[static_cast<size_t>(k) + 1];
       next.assign(pair_start_.begin() + eb, pair_start_.begin() + ee);
-      for_pairs(k, mark, [&](int e, int m_off, int f_off) {
+      // fb: the first entry of row j, the row of entry f.
+      for_pairs(k, mark, [&](int e, int m, int f, int fb) {
         const size_t t = static_cast<size_t>(next[static_cast<size_t>(e - eb)]++);
         if (narrow_pairs_) {
-          pairs_narrow_[2 * t] = static_cast<std::uint8_t>(m_off);
-          pairs_narrow_[2 * t + 1] = static_cast<std::uint8_t>(f_off);
+          pairs_narrow_[2 * t] = static_cast<std::uint8_t>(m - eb);
+          pairs_narrow_[2 * t + 1] = static_cast<std::uint8_t>(f - fb);
         } else {
-          pairs_[2 * t] = eb + m_off;
-          pairs_[2 * t + 1] = outer_[static_cast<size_t>(pos_[static_cast<size_t>(col_[static_cast<size_t>(e)])])] + f_off;
+          pairs_[2 * t] = m;
+          pairs_[2 * t + 1] = f;
         }
       });
     }

@@ -6,8 +6,6 @@
 
 #include <omp.h>
 
-// The reorderings and their inverses are permutations: each output row is written once, so
-// they run in parallel.
 namespace meshdenoise::detail {
 namespace {
 
@@ -175,6 +173,8 @@ MeshOrder locality_order(const VerticesRef& V, const FacesRef& F) {
   return order;
 }
 
+// The reorderings and their inverses are permutations: each output row is written once, so
+// they run in parallel.
 Vertices reorder_vertices(const VerticesRef& V, const MeshOrder& order) {
   Vertices out(V.rows(), 3);
 #pragma omp parallel for schedule(static)
