@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise_tools/huge_page_malloc.h"
 
 namespace {
 
@@ -69,6 +70,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace meshdenoise;
+  tools::restart_with_huge_page_malloc(argv);  // returns in the restarted process
   try {
     return run(argc, argv);
   } catch (const cli::UsageError& e) {  // before Error, which it derives from

@@ -3,7 +3,7 @@ file(GLOB MESHDENOISE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 foreach(src ${MESHDENOISE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE meshdenoise benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE meshdenoise meshdenoise_toolkit benchmark::benchmark)
   get_filename_component(MESHDENOISE_BENCH_DATA ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
   target_compile_definitions(${name} PRIVATE MESHDENOISE_DATA_DIR="${MESHDENOISE_BENCH_DATA}")
 endforeach()

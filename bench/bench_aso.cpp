@@ -19,6 +19,7 @@
 #include "meshdenoise/noise.h"
 #include "meshdenoise/shapes.h"
 #include "bench_support.h"
+#include "meshdenoise_tools/huge_page_malloc.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
@@ -90,6 +91,7 @@ BENCHMARK(BM_AsoCadPart)->Unit(benchmark::kSecond)->Iterations(3);
 BENCHMARK(BM_AsoMillionFaces)->Unit(benchmark::kSecond)->Iterations(1);
 
 int main(int argc, char** argv) {
+  meshdenoise::tools::restart_with_huge_page_malloc(argv);  // as the CLI runs
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--data") == 0) {
       g_data = argv[i + 1];
@@ -97,6 +99,9 @@ int main(int argc, char** argv) {
       argc -= 2;
       break;
     }
+  benchmark::AddCustomContext(
+      "heap", meshdenoise::tools::huge_page_malloc_active() ? "huge pages (glibc.malloc.hugetlb=1)"
+                                                            : "4 KiB pages");
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

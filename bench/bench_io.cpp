@@ -20,6 +20,7 @@
 #include "meshdenoise/io.h"
 #include "meshdenoise/shapes.h"
 #include "bench_support.h"
+#include "meshdenoise_tools/huge_page_malloc.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
@@ -44,6 +45,7 @@ int read_once(const std::string& path) {
 }
 
 int main(int argc, char** argv) {
+  meshdenoise::tools::restart_with_huge_page_malloc(argv);  // as the CLI runs
   if (argc == 3 && std::string(argv[1]) == "--read") return read_once(argv[2]);
   std::string data = MESHDENOISE_DATA_DIR, dir;
   int repeat = 3;

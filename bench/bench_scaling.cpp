@@ -42,6 +42,7 @@
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
 #include "bench_support.h"
+#include "meshdenoise_tools/huge_page_malloc.h"
 
 using namespace meshdenoise;
 namespace fs = std::filesystem;
@@ -166,6 +167,7 @@ double phase(const CaseResult& r, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  meshdenoise::tools::restart_with_huge_page_malloc(argv);  // as the CLI runs
   // The parent stays on one thread: libgomp's thread pool does not survive fork(), so a child
   // whose parent had started worker threads hangs in its first parallel region of more than one
   // thread (CHOLMOD's supernodal factorisation opens such regions whatever the child's count).
@@ -230,7 +232,10 @@ int main(int argc, char** argv) {
             << (automatic ? "preset auto (choose_options, then the chosen method; the auto "
                             "column is choose_options' seconds, outside total s)"
                           : "ASO preset " + preset)
-            << set_text << "\n";
+            << set_text << "; heap "
+            << (meshdenoise::tools::huge_page_malloc_active() ? "on huge pages (glibc.malloc.hugetlb=1)"
+                                                             : "on 4 KiB pages")
+            << "\n";
   std::cout << "| faces | threads | method | iters | auto | topology | operator | assembly | solve "
                "| shrinkage | weights | normals | vertex factor | vertex iterations | vertices "
                "| total s | user s | peak MiB | us/face | MSAE |\n"

@@ -7,6 +7,7 @@ set(MESHDENOISE_DATA_DIR ${MESHDENOISE_DEFAULT_DATA} CACHE PATH "Shared benchmar
 # Libraries beyond the core that a test links (the harness tests call it directly).
 set(MESHDENOISE_TEST_LIBS_test_bench_manifest meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_progress_line meshdenoise_toolkit)
+set(MESHDENOISE_TEST_LIBS_test_huge_page_malloc meshdenoise_toolkit)
 set(MESHDENOISE_TEST_LIBS_test_bench_peers meshdenoise_bench)
 set(MESHDENOISE_TEST_LIBS_test_threads OpenMP::OpenMP_CXX)  # omp_set_num_threads
 set(MESHDENOISE_TEST_LIBS_test_thread_budget OpenMP::OpenMP_CXX)  # a parallel region
@@ -36,6 +37,13 @@ foreach(src ${MESHDENOISE_TEST_SOURCES})
 endforeach()
 
 target_include_directories(test_spd_solver PRIVATE ${CHOLMOD_INCLUDE_DIR})
+
+# The process test_huge_page_malloc restarts and inspects.
+add_executable(huge_page_probe ${CMAKE_CURRENT_SOURCE_DIR}/huge_page_probe.cpp)
+target_link_libraries(huge_page_probe PRIVATE meshdenoise_toolkit)
+add_dependencies(test_huge_page_malloc huge_page_probe)
+target_compile_definitions(test_huge_page_malloc PRIVATE
+  MESHDENOISE_PROBE_PATH="$<TARGET_FILE:huge_page_probe>")
 
 # find_package(meshdenoise) + meshdenoise::meshdenoise from an installed tree.
 add_test(NAME InstallAndConsume
