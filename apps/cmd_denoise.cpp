@@ -122,6 +122,11 @@ Command register_denoise(CLI::App& parent) {
           .add("reoriented_faces", result.reoriented_faces)
           .add("non_orientable_components", result.non_orientable_components)
           .add("parameters", method_parameters_json(options));
+      // Per-stage wall seconds and counts (StageProfile's names: "normals/solve", ...).
+      JsonObject stages, counts;
+      for (const auto& [name, seconds] : result.profile.seconds) stages.add(name, seconds);
+      for (const auto& [name, n] : result.profile.counts) counts.add(name, static_cast<double>(n));
+      j.add("stage_seconds", stages).add("stage_counts", counts);
       const UnfoldMode unfold = unfold_options(options).mode;
       if (unfold == UnfoldMode::Both) j.add("unfold_input", unfold_json(result.unfold_input));
       else j.add_null("unfold_input");

@@ -396,8 +396,16 @@ TEST_F(Cli, DenoiseReducesNormalErrorAndReportsEverything) {
   expect_keys(d, {"method", "seconds", "seconds_normals", "seconds_vertices", "iterations",
                   "residual", "vertices", "faces", "alpha", "sigma", "penalty", "alpha_bbox",
                   "reoriented_faces", "output", "preset", "parameters", "estimate",
-                  "auto_reason", "seconds_auto"});
+                  "auto_reason", "seconds_auto", "stage_seconds", "stage_counts"});
   EXPECT_GE(num(d, "seconds_auto"), 0.0);
+  // The method run here is RHM (below): its stages, and their sum within the total.
+  double stages = 0;
+  for (const auto& [name, v] : d["stage_seconds"].object) {
+    EXPECT_GE(v.number, 0.0) << name;
+    stages += v.number;
+  }
+  EXPECT_GT(d["stage_seconds"].object.size(), 0u);
+  EXPECT_LE(stages, num(d, "seconds") * 1.001 + 1e-6);
   EXPECT_EQ(d["preset"].string, "auto");
   EXPECT_EQ(d["output"].string, path("out.obj"));
   EXPECT_EQ(num(d, "vertices"), 6 * 36 + 2);
