@@ -33,7 +33,7 @@ TEST(HugePageMalloc, TheCallersTunablesComeBack) {
 namespace {
 
 std::string probe(const std::string& env) {
-  const std::string cmd = "env -u GLIBC_TUNABLES -u MESHDENOISE_HUGE_PAGES " + env + " " +
+  const std::string cmd = "env -u GLIBC_TUNABLES -u MESHDENOISE_HUGE_PAGES -u LD_PRELOAD " + env + " " +
                           MESHDENOISE_PROBE_PATH;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return "popen failed";
@@ -70,6 +70,9 @@ TEST(HugePageMalloc, RestartsOnceWithTheTunableAndHidesIt) {
 TEST(HugePageMalloc, NoRestartWhenTurnedOffOrAlreadySet) {
   EXPECT_EQ(probe("MESHDENOISE_HUGE_PAGES=0"),
             "active=0 tunables=(unset) flag=0 started_with=(unset)\n");
+  // A preloaded library keeps the process as started (valgrind, heaptrack, an allocator).
+  EXPECT_EQ(probe("LD_PRELOAD=libm.so.6"),
+            "active=0 tunables=(unset) flag=(unset) started_with=(unset)\n");
   EXPECT_EQ(probe("GLIBC_TUNABLES=glibc.malloc.hugetlb=0"),
             "active=0 tunables=glibc.malloc.hugetlb=0 flag=(unset) "
             "started_with=glibc.malloc.hugetlb=0\n");

@@ -69,13 +69,21 @@ void restart_with_huge_page_malloc(char** argv) {
   }
   if (flag && std::strcmp(flag, "0") == 0) return;
   if (!argv || !argv[0] || !glibc_has_hugetlb_tunable() || !thp_mode_is_madvise()) return;
+  // A preloaded library (valgrind's, heaptrack's, another allocator) wants this process as it
+  // was started; under valgrind /proc/self/exe is valgrind's own tool, not this program.
+  const char* preload = std::getenv("LD_PRELOAD");
+  if (preload && *preload) return;
+  char self[4096];
+  const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (length <= 0) return;
+  self[length] = '\0';
   const char* current = std::getenv("GLIBC_TUNABLES");
   const std::optional<std::string> tunables = tunables_with_huge_pages(current);
   if (!tunables) return;
   const std::string saved = current ? current : "";
   setenv("GLIBC_TUNABLES", tunables->c_str(), 1);
   setenv(kHugePagesVariable, kRestarted, 1);
-  execv("/proc/self/exe", argv);
+  execv(self, argv);
   // execv failed (no /proc, for example): carry on as started.
   if (current) setenv("GLIBC_TUNABLES", saved.c_str(), 1);
   else unsetenv("GLIBC_TUNABLES");

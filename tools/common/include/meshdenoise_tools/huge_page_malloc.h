@@ -25,9 +25,10 @@ std::optional<std::string> tunables_with_huge_pages(const char* current);
 /// entry; nullopt when the caller had none.
 std::optional<std::string> tunables_before_restart(const std::string& restarted);
 
-/// Call first thing in main(). Restarts the program (execv of /proc/self/exe with argv) with
-/// glibc.malloc.hugetlb=1 where that helps: Linux, glibc 2.35 or later, THP in "madvise" mode,
-/// the tunable not already set, MESHDENOISE_HUGE_PAGES not "0". In the restarted process it
+/// Call first thing in main(). Restarts the program (execv of the file /proc/self/exe names,
+/// with argv) with glibc.malloc.hugetlb=1 where that helps: Linux, glibc 2.35 or later, THP in
+/// "madvise" mode, the tunable not already set, MESHDENOISE_HUGE_PAGES not "0", no LD_PRELOAD
+/// (valgrind, heaptrack or another allocator keep the process as started). In the restarted process it
 /// restores the caller's GLIBC_TUNABLES (child processes see the caller's environment) and
 /// returns. Returns without restarting wherever any of that does not hold or execv fails.
 void restart_with_huge_page_malloc(char** argv);
