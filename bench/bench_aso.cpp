@@ -99,9 +99,7 @@ int main(int argc, char** argv) {
       argc -= 2;
       break;
     }
-  benchmark::AddCustomContext(
-      "heap", meshdenoise::tools::huge_page_malloc_active() ? "huge pages (glibc.malloc.hugetlb=1)"
-                                                            : "4 KiB pages");
+  benchmark::AddCustomContext("heap", meshdenoise::tools::heap_pages());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

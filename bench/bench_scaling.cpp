@@ -232,10 +232,7 @@ int main(int argc, char** argv) {
             << (automatic ? "preset auto (choose_options, then the chosen method; the auto "
                             "column is choose_options' seconds, outside total s)"
                           : "ASO preset " + preset)
-            << set_text << "; heap "
-            << (meshdenoise::tools::huge_page_malloc_active() ? "on huge pages (glibc.malloc.hugetlb=1)"
-                                                             : "on 4 KiB pages")
-            << "\n";
+            << set_text << "; heap on " << meshdenoise::tools::heap_pages() << "\n";
   std::cout << "| faces | threads | method | iters | auto | topology | operator | assembly | solve "
                "| shrinkage | weights | normals | vertex factor | vertex iterations | vertices "
                "| total s | user s | peak MiB | us/face | MSAE |\n"

@@ -95,4 +95,8 @@ void restart_with_huge_page_malloc(char** argv) {
 
 bool huge_page_malloc_active() { return g_active; }
 
+const char* heap_pages() {
+  return g_active ? "huge pages (glibc.malloc.hugetlb=1)" : "4 KiB pages";
+}
+
 }  // namespace meshdenoise::tools

@@ -36,5 +36,7 @@ void restart_with_huge_page_malloc(char** argv);
 /// Whether this process runs with glibc.malloc.hugetlb=1 from restart_with_huge_page_malloc
 /// (for the benchmarks' header lines).
 bool huge_page_malloc_active();
+/// "huge pages (glibc.malloc.hugetlb=1)" or "4 KiB pages", by huge_page_malloc_active().
+const char* heap_pages();
 
 }  // namespace meshdenoise::tools
