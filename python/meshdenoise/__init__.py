@@ -90,6 +90,10 @@ class Result:
     unfold_output: Optional[Dict[str, int]] = None
     #: preset "auto": {"noise_level", "feature_score", "reason"} the parameters came from
     auto: Optional[Dict[str, Any]] = None
+    #: each stage's wall seconds and counts ("normals/solve", "normals/cg iterations", ...), as
+    #: `meshdenoise denoise --json`'s stage_seconds and stage_counts
+    stage_seconds: Dict[str, float] = _dataclasses.field(default_factory=dict)
+    stage_counts: Dict[str, int] = _dataclasses.field(default_factory=dict)
 
 
 @_dataclasses.dataclass

@@ -67,6 +67,8 @@ class Result:
     unfold_input: Optional[Dict[str, int]] = None
     unfold_output: Optional[Dict[str, int]] = None
     auto: Optional[Dict[str, Any]] = None
+    stage_seconds: Dict[str, float] = ...
+    stage_counts: Dict[str, int] = ...
 
 class NormalsResult:
     normals: npt.NDArray[np.float64]
@@ -151,7 +153,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='aso': ASO: anisotropic second-order normal filtering (Liu et al. 2019)
       presets: 'cad' (sharp features (CAD parts): the defaults); 'smooth' (organic shapes and scans)
@@ -238,7 +241,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='bnf-local': local bilateral normal filtering (Zheng et al. 2011)
       sigma_c : float, default 1, range (0, 100]
@@ -298,7 +302,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='bnf-global': global bilateral normal filtering (Zheng et al. 2011)
       lambda_ : float, default 0.003, range (0, 1)
@@ -361,7 +366,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='tv': TV normal filtering (Zhang et al. 2015a)
       alpha : float, default 4, range (0, 1e8]
@@ -430,7 +436,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='l0': L0 minimisation (He and Schaefer 2013)
       lambda_ : float, default 0.02, range (0, 100]
@@ -495,7 +502,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None).
+    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='rhm': robust and high fidelity mesh denoising (Yadav et al. 2018b)
       iterations : int, default 100, range [1, 10000]

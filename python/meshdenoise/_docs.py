@@ -91,7 +91,8 @@ non_orientable_components, method, preset, parameters (every parameter's value, 
 does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
 unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
 moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-feature_score, reason} with preset "auto", else None).
+feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 """
 
 FILTER_HEAD = """Filter the face normals of (V, F) with a normal-filtering method (no vertex update).

@@ -83,7 +83,12 @@ def result_classes() -> str:
         out.append(f"class {cls.__name__}:")
         for f in dataclasses.fields(cls):
             kind = str(f.type).replace("_np.ndarray", "npt.NDArray[np.float64]")
-            default = "" if f.default is dataclasses.MISSING else f" = {f.default!r}"
+            if f.default is not dataclasses.MISSING:
+                default = f" = {f.default!r}"
+            elif f.default_factory is not dataclasses.MISSING:
+                default = " = ..."  # a default_factory: the stub only says there is a default
+            else:
+                default = ""
             out.append(f"    {f.name}: {kind}{default}")
         out.append("")
     return "\n".join(out) + "\n"

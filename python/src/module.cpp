@@ -603,6 +603,12 @@ py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::s
   d["seconds"] = r.seconds;
   d["seconds_normals"] = r.seconds_normals;
   d["seconds_vertices"] = r.seconds_vertices;
+  // Per-stage wall seconds and counts, as `denoise --json`'s stage_seconds and stage_counts.
+  py::dict stages, counts;
+  for (const auto& [name, seconds] : r.profile.seconds) stages[py::str(name)] = seconds;
+  for (const auto& [name, n] : r.profile.counts) counts[py::str(name)] = n;
+  d["stage_seconds"] = stages;
+  d["stage_counts"] = counts;
   d["reoriented_faces"] = r.reoriented_faces;
   d["non_orientable_components"] = r.non_orientable_components;
   // The fold repair's reports, as `denoise --json` has them: None where it did not run.

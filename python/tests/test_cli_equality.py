@@ -45,6 +45,11 @@ def compare(tmp_path, V, F, method, params=None, preset="auto"):
     assert r.reoriented_faces == j["reoriented_faces"]
     assert r.non_orientable_components == j["non_orientable_components"]
     assert (r.alpha_bbox is None and j["alpha_bbox"] is None) or r.alpha_bbox == j["alpha_bbox"]
+    # The same stages (their times differ between runs) and the same counts but thread drops.
+    assert list(r.stage_seconds) == list(j["stage_seconds"])
+    assert all(s >= 0 for s in r.stage_seconds.values())
+    same = lambda c: {k: v for k, v in c.items() if not k.endswith("thread drops")}
+    assert same(r.stage_counts) == same(j["stage_counts"])
     return r
 
 
