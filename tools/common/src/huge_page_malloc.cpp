@@ -61,7 +61,8 @@ void restart_with_huge_page_malloc(char** argv) {
     // The restarted process: glibc has read the tunable; hand children the caller's value.
     g_active = true;
     const char* t = std::getenv("GLIBC_TUNABLES");
-    const std::optional<std::string> before = tunables_before_restart(t ? t : "");
+    const std::optional<std::string> before =
+        t ? tunables_before_restart(t) : std::optional<std::string>();
     if (before) setenv("GLIBC_TUNABLES", before->c_str(), 1);
     else unsetenv("GLIBC_TUNABLES");
     unsetenv(kHugePagesVariable);
