@@ -90,7 +90,7 @@ def main():
       "quadratic-strong = alpha 0.5; and against bnf-global, the global bilateral filter, at "
       "lambda from the level; judged by SURE (docs/methods/auto.md); auto parameters "
       "then are RHM's, the quadratic norm's or bnf-global's; below that level bnf-global "
-      "is scored beside ASO's five and runs where it scores best or a smooth-regime winner gives way). Targets: auto <= 1.05 x "
+      "is scored beside ASO's five and runs where it scores best or a smooth-regime winner gives way by SURE). Targets: auto <= 1.05 x "
       "min(cad, smooth) and <= 1.10 x tuned; `*` marks a miss.")
     w("")
     w("| input | true | est. | score | rule | chosen | auto parameters (aso: alpha, sigma) | auto | cad | smooth | "

@@ -95,12 +95,21 @@ double evaluate(const Rule& r, const MeshEstimate& e) {
   return std::clamp(std::exp(r.c0 + r.cx * x + r.cf * f + r.cxf * x * f), r.lo, r.hi);
 }
 
+std::string percent(double share) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f %% of the faces", 100 * share);
+  return buf;
+}
+
 // The main parameters of a trial candidate, for the reason line.
 std::string describe(const MethodOptions& options) {
   char buf[192];
   if (const auto* a = std::get_if<AsoOptions>(&options))
-    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g%s", a->alpha, a->sigma,
-                  a->norm == RegularizerNorm::L1 ? "" : (", norm " + std::string(enum_name(a->norm))).c_str());
+    std::snprintf(buf, sizeof buf, "alpha %.3g, sigma %.3g%s%s", a->alpha, a->sigma,
+                  a->norm == RegularizerNorm::L1 ? "" : (", norm " + std::string(enum_name(a->norm))).c_str(),
+                  a->regularizer == RegularizerOperator::SecondOrder
+                      ? ""
+                      : (", operator " + std::string(enum_name(a->regularizer))).c_str());
   else if (const auto* r = std::get_if<RhmOptions>(&options))
     std::snprintf(buf, sizeof buf, "rhm: sigma-s %.3g, radius %.3g", r->sigma_s, r->radius);
   else if (const auto* g = std::get_if<BnfGlobalOptions>(&options)) {
@@ -346,15 +355,41 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
     c.reason += buf;
   }
   const bool bnf_won = !method_level && &won != &aso_won;
-  const bool by_score = bnf_won && won.score < aso_won.score;  // else the smooth regime's switch
+  // Below the floor SURE decides where it ran (ASO's winner then carries one), else the score
+  // or the smooth regime's switch.
+  const bool by_sure = !method_level && aso_won.sure_contender;
+  const bool by_score = bnf_won && !by_sure && won.score < aso_won.score;
   c.reason += " -> " + (by_score ? won.label : aso_won.label);
   if (select.methods == SelectMethods::AsoAndRhm && !method_level) {
     std::snprintf(buf, sizeof buf, "; method level not tried (noise level below %g): ",
                   select.method_min_noise);
     c.reason += buf;
+    // Where SURE decided (the smooth regime's switch, or thin faces' first-order candidate),
+    // its contenders carry a SURE: ASO's winner first.
+    if (by_sure) {
+      char line[768];
+      std::snprintf(line, sizeof line, "%s by SURE of the vertex positions (Monte-Carlo, per "
+                    "vertex, in units of the noise variance%s): %s (%s) %.3g",
+                    s.thin_share >= select.thin_share && select.thin_share < 1
+                        ? ("thin faces (" + percent(s.thin_share) + ")").c_str()
+                        : "the smooth regime",
+                    s.every_axis ? " per axis" : "", aso_won.label.c_str(),
+                    describe(aso_won.options).c_str(), aso_won.sure);
+      c.reason += line;
+      for (size_t i = 0; i < n_stage1; ++i) {
+        const SelectCandidate& t = s.candidates[i];
+        if (!t.sure_contender || &t == &aso_won) continue;
+        std::snprintf(line, sizeof line, ", %s (%s) %.3g", t.label.c_str(),
+                      describe(t.options).c_str(), t.sure);
+        c.reason += line;
+      }
+      c.reason += " -> ";
+    }
     if (!bnf_won) c.reason += "aso kept";
+    else if (std::holds_alternative<AsoOptions>(won.options))
+      c.reason += won.label + ": " + describe(won.options) + " (aso kept)";
     else
-      c.reason += std::string(by_score ? "" : "the smooth regime runs ") +
+      c.reason += std::string(by_score || by_sure ? "" : "the smooth regime runs ") +
                   describe(won.options) + " (method " + std::string(method_name(won.options)) +
                   " instead of aso)";
   }

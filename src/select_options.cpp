@@ -79,6 +79,23 @@ constexpr double kRenoiseFloor = 0.01;
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's sigma
 constexpr size_t kSmooth = 4;         // preset smooth among them
+// A face is thin below this quality 4 sqrt(3) area / sum of squared edge lengths (1: equilateral;
+// 0.3: about 4.5 times as long as high). Well-shaped meshes have at most 10 % of such faces (the
+// meshes of ../shared and CGAL's data), CAD tessellations 35-100 % (docs/methods/aso.md, Known
+// behaviour).
+constexpr double kThinQuality = 0.3;
+
+double thin_face_share(const VerticesRef& V, const FacesRef& F) {
+  if (F.rows() == 0) return 0;
+  Eigen::Index thin = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const double twice_area = (b - a).cross(c - a).norm();
+    const double e2 = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+    if (2 * std::sqrt(3.0) * twice_area < kThinQuality * e2) ++thin;
+  }
+  return static_cast<double>(thin) / static_cast<double>(F.rows());
+}
 
 // SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
 // below the method level's noise floor. sigma-s 1 and lambda 0.05 at noise 0.12-0.25 come from a
@@ -256,9 +273,19 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     return s.candidates.size() - 1;
   };
   size_t bnf = 0;  // its index when present (never 0)
+  size_t first_order = 0;  // the same
   if (!ranking && o.methods == SelectMethods::AsoAndRhm &&
       o.smooth_method == SelectSmooth::BnfGlobal && !method_level && e.samples > 0) {
     bnf = add_bnf_global(kSmoothBnfGlobal.lambda_lo);
+    // On thin faces ASO's second-order operator fails and its first-order one does not
+    // (docs/methods/aso.md, Known behaviour): that one joins, and SURE decides below.
+    s.thin_share = thin_face_share(V, F);
+    if (s.thin_share >= o.thin_share && o.thin_share < 1) {
+      AsoOptions g = smooth;
+      g.regularizer = RegularizerOperator::Gradient;
+      add("first-order", g);
+      first_order = s.candidates.size() - 1;
+    }
     s.first_stage = static_cast<int>(s.candidates.size());
   }
   // From the floor on, under SURE, bnf-global at the same rule is one more of SURE's contenders
@@ -364,6 +391,39 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     s.seconds = clock.seconds();
     return s;
   }
+  // Monte-Carlo SURE of `contenders` on the patches, into their SelectCandidate::sure (B along
+  // preset smooth's vertex normals, or every axis for tangential noise; y + eps B is run anew).
+  auto sure_of = [&](const std::vector<size_t>& contenders) {
+    const double sd = e.noise_level * e.mean_edge_length, eps = kSureStep * sd;
+    std::vector<Vertices> B(np);
+    std::vector<TriMesh> Y(np);
+    for (size_t p = 0; p < np; ++p) {
+      std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed) + p);
+      if (tangential) {
+        B[p].resize(patches[p].V.rows(), 3);
+        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
+          for (int c = 0; c < 3; ++c) B[p](v, c) = (rng() >> 63) ? -1.0 : 1.0;
+      } else {
+        B[p] = vertex_normals(D[p][kSmooth], patches[p].F);
+        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
+          if (rng() >> 63) B[p].row(v) *= -1.0;
+      }
+      Y[p] = {patches[p].V + eps * B[p], patches[p].F};
+    }
+    const size_t nc = contenders.size();
+    std::vector<std::vector<double>> risk(np, std::vector<double>(nc, 0.0));
+    run_jobs(np * nc, [&](size_t j) {
+      const size_t p = j / nc, q = j % nc, i = contenders[q];
+      const Vertices D1 = denoise(Y[p], exact(s.candidates[i].options)).V;
+      risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps, tangential ? 3 : 1);
+    });
+    for (size_t q = 0; q < nc; ++q) {
+      double sum = 0;
+      for (size_t p = 0; p < np; ++p) sum += scale * risk[p][q];
+      s.candidates[contenders[q]].sure = sum;
+      s.candidates[contenders[q]].sure_contender = true;
+    }
+  };
   // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
   // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
   const size_t n1 = static_cast<size_t>(s.first_stage);  // stage 1's candidates come first
@@ -385,14 +445,32 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
   for (size_t i = 0; i < kAsoCandidates; ++i)  // the first smallest
     if (score1[i] < score1[static_cast<size_t>(s.aso_chosen)]) s.aso_chosen = static_cast<int>(i);
   s.chosen = s.aso_chosen;
-  // Below the method level's floor the smooth regime switches to the global bilateral filter,
-  // which does better there than ASO (docs/methods/auto.md, "The smooth regime at low noise"),
-  // and it wins anywhere it scores best.
+  // Below the method level's floor bnf-global wins where it scores best, and in the smooth
+  // regime, where it does better than ASO on organic shapes (docs/methods/auto.md, "The smooth
+  // regime at low noise"), SURE decides between the two: the re-noise score, whose stand-ins are
+  // ASO's, rates bnf-global low even where it wins, but on CAD parts that ASO's smooth regime
+  // takes the switch alone lost up to 19x (the same section). Under the re-noise criterion, or
+  // on an input read as clean (no noise level to scale SURE), the regime alone switches.
   const bool smooth_regime = s.aso_chosen == static_cast<int>(kRuleSmooth) ||
                              s.aso_chosen == static_cast<int>(kSmooth);
-  if (bnf && (smooth_regime ||
-              s.candidates[bnf].score < s.candidates[static_cast<size_t>(s.aso_chosen)].score))
-    s.chosen = static_cast<int>(bnf);
+  const double aso_score = s.candidates[static_cast<size_t>(s.aso_chosen)].score;
+  const bool sure_below = sure && e.noise_level > 0;
+  if (first_order && sure_below) {  // SURE between the three, ASO's winner first
+    sure_of({static_cast<size_t>(s.aso_chosen), bnf, first_order});
+    for (size_t i : {bnf, first_order})
+      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
+        s.chosen = static_cast<int>(i);
+  } else if (first_order &&
+             s.candidates[first_order].score < std::min(aso_score, s.candidates[bnf].score))
+    s.chosen = static_cast<int>(first_order);
+  else if (bnf && s.candidates[bnf].score < aso_score) s.chosen = static_cast<int>(bnf);
+  else if (bnf && smooth_regime) {
+    if (sure_below) {
+      sure_of({static_cast<size_t>(s.aso_chosen), bnf});
+      if (s.candidates[bnf].sure < s.candidates[static_cast<size_t>(s.aso_chosen)].sure)
+        s.chosen = static_cast<int>(bnf);
+    } else s.chosen = static_cast<int>(bnf);
+  }
   size_t best_rhm = n;  // stage 2 under SURE: the re-noise score's first RHM setting
   if (method_level) {
     // Stage 2, method level: ASO's winner against the other methods' candidates, each scored
@@ -446,35 +524,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm ||
           (bnf_sure && i == bnf_sure))
         contenders.push_back(i);
-    const double sd = e.noise_level * e.mean_edge_length, eps = kSureStep * sd;
-    std::vector<Vertices> B(np);
-    std::vector<TriMesh> Y(np);
-    for (size_t p = 0; p < np; ++p) {
-      std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed) + p);
-      if (tangential) {
-        B[p].resize(patches[p].V.rows(), 3);
-        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
-          for (int c = 0; c < 3; ++c) B[p](v, c) = (rng() >> 63) ? -1.0 : 1.0;
-      } else {
-        B[p] = vertex_normals(D[p][kSmooth], patches[p].F);
-        for (Eigen::Index v = 0; v < B[p].rows(); ++v)
-          if (rng() >> 63) B[p].row(v) *= -1.0;
-      }
-      Y[p] = {patches[p].V + eps * B[p], patches[p].F};
-    }
-    const size_t nc = contenders.size();
-    std::vector<std::vector<double>> risk(np, std::vector<double>(nc, 0.0));
-    run_jobs(np * nc, [&](size_t j) {
-      const size_t p = j / nc, q = j % nc, i = contenders[q];
-      const Vertices D1 = denoise(Y[p], exact(s.candidates[i].options)).V;
-      risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps, tangential ? 3 : 1);
-    });
-    for (size_t q = 0; q < nc; ++q) {
-      double sum = 0;
-      for (size_t p = 0; p < np; ++p) sum += scale * risk[p][q];
-      s.candidates[contenders[q]].sure = sum;
-      s.candidates[contenders[q]].sure_contender = true;
-    }
+    sure_of(contenders);
     s.chosen = s.aso_chosen;
     for (size_t i : contenders)  // the first smallest; ASO's winner first
       if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)

@@ -345,8 +345,9 @@ TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {
 
 TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter) {
   // The bumpy sphere at noise 0.15: the ASO stage picks the smooth regime (test above), and below
-  // the method level's floor auto then runs bnf-global instead, though it scores worse on the
-  // patches, and it does better than ASO's winner there.
+  // the method level's floor SURE then puts bnf-global against ASO's winner: bnf-global scores
+  // worse on the patches (the re-noise score's stand-ins are ASO's), SURE rates it better, and it
+  // does better than ASO's winner there.
   const TriMesh clean = bumpy_sphere(4);
   const TriMesh in = noisy(clean, 0.15, 5);
   const AutoChoice a = choose_options(in.V, in.F, "aso");
@@ -356,21 +357,39 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   ASSERT_EQ(s.candidates.size(), 6u) << a.reason;
   EXPECT_EQ(s.chosen, 5);
   EXPECT_EQ(chosen(s).label, "bnf-global");
-  const std::string& won = s.candidates.at(static_cast<size_t>(s.aso_chosen)).label;
+  const SelectCandidate& aso_won = s.candidates.at(static_cast<size_t>(s.aso_chosen));
+  const std::string& won = aso_won.label;
   EXPECT_TRUE(won == "rule-smooth" || won == "smooth") << a.reason;
-  // Chosen for the regime, not for its score, and the reason says so.
-  EXPECT_GE(chosen(s).score, s.candidates.at(static_cast<size_t>(s.aso_chosen)).score);
+  EXPECT_GE(chosen(s).score, aso_won.score);
+  // SURE ran for these two only, and decided.
+  for (size_t i = 0; i < s.candidates.size(); ++i)
+    EXPECT_EQ(s.candidates[i].sure_contender,
+              i == 5 || i == static_cast<size_t>(s.aso_chosen)) << i;
+  EXPECT_LT(chosen(s).sure, aso_won.sure);
   ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
-  char lambda[32];
+  char lambda[32], sures[96];
   std::snprintf(lambda, sizeof lambda, "%.3g", std::get<BnfGlobalOptions>(a.options).lambda);
+  std::snprintf(sures, sizeof sures, "%.3g", aso_won.sure);
+  const std::string bnf = "bnf-global: lambda " + std::string(lambda) +
+                          ", sigma-s 1, vertex-update zhang, vertex-iterations 30";
   EXPECT_NE(a.reason.find("-> " + won + "; method level not tried (noise level below 0.25): the "
-                          "smooth regime runs bnf-global: lambda " + std::string(lambda) +
-                          ", sigma-s 1, vertex-update zhang, vertex-iterations 30 (method "
-                          "bnf-global instead of aso)"),
+                          "smooth regime by SURE of the vertex positions (Monte-Carlo, per "
+                          "vertex, in units of the noise variance): " + won + " ("),
             std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find(std::string(sures) + ", bnf-global (" + bnf + ") "), std::string::npos)
+      << a.reason;
+  EXPECT_NE(a.reason.find(" -> " + bnf + " (method bnf-global instead of aso)"), std::string::npos)
+      << a.reason;
+  // Under the re-noise criterion the regime alone switches, with no SURE run.
+  SelectOptions renoise;
+  renoise.criterion = SelectCriterion::Renoise;
+  const AutoChoice r = choose_options(in.V, in.F, "aso", renoise);
+  EXPECT_EQ(r.selection.chosen, 5);
+  for (const SelectCandidate& c : r.selection.candidates) EXPECT_FALSE(c.sure_contender);
+  EXPECT_NE(r.reason.find("the smooth regime runs " + bnf + " (method bnf-global instead of aso)"),
+            std::string::npos) << r.reason;
   const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
-  const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
-  EXPECT_LT(got, aso_won);
+  EXPECT_LT(got, msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen))));
   // Off, or with the method pinned (ASO's stage alone), ASO's winner stays.
   SelectOptions off;
   off.smooth_method = SelectSmooth::Aso;
@@ -386,6 +405,43 @@ TEST(SelectOptions, TheSmoothRegimeAtLowNoiseSwitchesToTheGlobalBilateralFilter)
   EXPECT_EQ(c.selection.candidates.size(), 5u);
   EXPECT_TRUE(std::holds_alternative<AsoOptions>(c.options));
   EXPECT_EQ(c.reason.find("bnf-global"), std::string::npos) << c.reason;
+}
+
+TEST(SelectOptions, ThinFacesBringTheFirstOrderOperatorJudgedBySure) {
+  // A cube stretched 6 times along z: its side faces are 6 times as long as wide. ASO's
+  // second-order operator leaves such faces worse than the input at noise 0.1
+  // (docs/methods/aso.md, Known behaviour); below the method level the first-order operator joins
+  // the trial, and SURE picks it.
+  TriMesh clean = cube(12);
+  clean.V.col(2) *= 6.0;
+  const TriMesh in = noisy(clean, 0.1, 1);
+  const AutoChoice a = choose_options(in.V, in.F, "aso");
+  const Selection& s = a.selection;
+  ASSERT_GT(s.patches, 0) << a.reason;
+  EXPECT_GE(s.thin_share, SelectOptions{}.thin_share);
+  ASSERT_EQ(s.candidates.size(), 7u) << a.reason;  // ASO's five, bnf-global, first-order
+  const SelectCandidate& first = s.candidates[6];
+  EXPECT_EQ(first.label, "first-order");
+  ASSERT_TRUE(std::holds_alternative<AsoOptions>(first.options));
+  EXPECT_EQ(std::get<AsoOptions>(first.options).regularizer, RegularizerOperator::Gradient);
+  EXPECT_EQ(s.chosen, 6) << a.reason;
+  for (size_t i = 0; i < s.candidates.size(); ++i)
+    EXPECT_EQ(s.candidates[i].sure_contender, i >= 5 || i == static_cast<size_t>(s.aso_chosen));
+  for (size_t i : {static_cast<size_t>(s.aso_chosen), size_t{5}})
+    EXPECT_LT(first.sure, s.candidates[i].sure) << i;
+  EXPECT_NE(a.reason.find("by SURE of the vertex positions"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("-> first-order: alpha 8, sigma 3, operator gradient (aso kept)"),
+            std::string::npos) << a.reason;
+  const double got = normal_error(denoise(in, a.options).V, clean.V, clean.F).msae;
+  const double input = normal_error(in.V, clean.V, clean.F).msae;
+  const double aso_won = msae_with(in, clean, aso(s, static_cast<size_t>(s.aso_chosen)));
+  EXPECT_LT(got, 0.25 * std::min(input, aso_won)) << got << " " << input << " " << aso_won;
+  // Off: the candidates as on a well-shaped mesh.
+  SelectOptions off;
+  off.thin_share = 1;
+  const AutoChoice b = choose_options(in.V, in.F, "aso", off);
+  EXPECT_EQ(b.selection.candidates.size(), 6u);
+  EXPECT_EQ(b.reason.find("first-order"), std::string::npos) << b.reason;
 }
 
 TEST(SelectOptions, BelowTheFloorBnfGlobalWinsWhereItScoresBest) {

@@ -47,9 +47,9 @@ struct EnumNames<SelectMethods> {
 enum class SelectSmooth {
   Aso,        ///< no: ASO's winner stays (or the method level's)
   BnfGlobal,  ///< at kSmoothBnfGlobal's setting: below select-method-min-noise scored in stage 1
-              ///< (it runs where it scores best or where ASO's winner is in the smooth regime,
-              ///< rule-smooth or smooth); from it on, under the SURE criterion, one of SURE's
-              ///< contenders
+              ///< (it runs where it scores best, or where ASO's winner is in the smooth regime,
+              ///< rule-smooth or smooth, and SURE rates it better; under the re-noise criterion
+              ///< there always); from it on, under the SURE criterion, one of SURE's contenders
 };
 
 template <>
@@ -91,6 +91,7 @@ struct SelectOptions {
   double method_min_noise = 0.25;
   SelectSmooth smooth_method = SelectSmooth::BnfGlobal;
   double rhm_margin = 0;
+  double thin_share = 0.2;
   int patches = 3;
   int patch_faces = 2000;
   int seed = 1;
@@ -136,9 +137,11 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "tries the global bilateral normal filter (its lambda set from the "
                         "estimated level; kSmoothBnfGlobal in src/select_options.cpp): below "
                         "select-method-min-noise scored beside ASO's five and run where it scores "
-                        "best or where ASO's winner is in the smooth regime (rule-smooth or "
-                        "smooth: preset smooth's sigma), from it on one of SURE's contenders "
-                        "(select-criterion sure); measured in docs/methods/auto.md",
+                        "best or, where ASO's winner is in the smooth regime (rule-smooth or "
+                        "smooth: preset smooth's sigma), where SURE rates it better than that "
+                        "winner (select-criterion sure; under renoise there always), from it on "
+                        "one of SURE's contenders (select-criterion sure); measured in "
+                        "docs/methods/auto.md",
                  .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::rhm_margin,
                 {.name = "select-rhm-margin",
@@ -149,6 +152,16 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "but cost 1.05x on balance: off by default); only with select-criterion "
                         "renoise",
                  .range = closed(0, 2)}),
+      parameter(&O::thin_share,
+                {.name = "select-thin-share",
+                 .doc = "share of thin faces (quality 4 sqrt(3) area / sum of squared edge "
+                        "lengths below 0.3) from which, below select-method-min-noise, ASO with "
+                        "the first-order operator (preset smooth, operator gradient) joins the "
+                        "trial and SURE decides between ASO's winner, bnf-global and it (ASO's "
+                        "second-order operator fails on such faces: docs/methods/aso.md, Known "
+                        "behaviour); 1: never",
+                 .range = closed(0, 1),
+                 .applies_when = "select-methods aso-and-rhm"}),
       parameter(&O::patches, {.name = "select-patches",
                               .doc = "connected patches of the input the candidates run on; 0 "
                                      "turns the selection off (the rule alone)",
@@ -180,9 +193,11 @@ struct SelectCandidate {
   /// rule, rule-sharp, rule-smooth, cad, smooth; with the SURE criterion quadratic,
   /// quadratic-strong; rhm, rhm-strong, rhm-wide; with a margin also rhm-mid, rhm-wide-mid and
   /// probes (a contender's label + "-up"); with SelectSmooth::BnfGlobal bnf-global, below the
-  /// method level's noise floor scored with ASO's five in stage 1, from it on (SURE) after RHM's
+  /// method level's noise floor scored with ASO's five in stage 1, from it on (SURE) after RHM's;
+  /// below the floor on a mesh of thin faces (SelectOptions::thin_share) first-order after it
   std::string label;
-  /// What it runs: ASO's for the first five and the quadratic ones, then RHM's (or bnf-global's)
+  /// What it runs: ASO's for the first five and the quadratic ones, then RHM's (or bnf-global's;
+  /// first-order: ASO's preset smooth with RegularizerOperator::Gradient)
   MethodOptions options;
   /// The re-noise MSAEs as ratios to the best candidate's (geometric mean over the stand-ins)
   /// x exp(w x correlation); the smallest wins.
@@ -203,7 +218,10 @@ struct SelectCandidate {
   double margin_score = 0;
   bool probe = false;
   /// Stage 2 with SelectCriterion::Sure, its contenders only (ASO's winner, the quadratic norm's,
-  /// the RHM setting with the smallest method_score; 0 for the rest, sure_contender false): the mean over the patches of Stein's
+  /// the RHM setting with the smallest method_score), or below the method level's floor ASO's
+  /// winner and bnf-global where the smooth regime's switch was put to SURE, and with them
+  /// first-order where it was tried (0 for the rest,
+  /// sure_contender false): the mean over the patches of Stein's
   /// unbiased estimate of the squared position error per vertex, in units of the noise variance
   /// (1: no better than the input; can be below 0 by the estimate's scatter); the smallest wins.
   double sure = 0;
@@ -225,6 +243,9 @@ struct Selection {
   /// The estimate read tangential noise under noise_model Estimate: SURE counted the error along
   /// every axis and the candidates ran the longer vertex stage
   bool every_axis = false;
+  /// Share of (V, F)'s faces that are thin (quality 4 sqrt(3) area / sum of squared edge lengths
+  /// below 0.3): from options.thin_share on, below the method level, first-order is tried
+  double thin_share = 0;
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches
   double seconds = 0;  ///< wall time of the selection
@@ -259,7 +280,8 @@ struct Selection {
 /// Below options.method_min_noise (no method level), with AsoAndRhm and options.smooth_method
 /// BnfGlobal, a bnf-global candidate (lambda from e.noise_level) is scored with ASO's five in
 /// stage 1 (one more run and its re-noised runs per patch) and chosen where it scores best or
-/// where ASO's winner is rule-smooth or smooth.
+/// where ASO's winner is rule-smooth or smooth and, with the SURE criterion, SURE (as above)
+/// rates it below that winner (one perturbed run of each of the two per patch).
 /// With options.noise_model Estimate (the default) and an estimate that reads tangential noise
 /// (reads_tangential_noise: random directions), SURE's b is +-1 per coordinate and counts the
 /// error along all three axes (3 per vertex for the input itself), and every candidate runs the
