@@ -8,6 +8,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/select_options.h"
 #include "meshdenoise/topology.h"
 #include "meshdenoise/unfold.h"
 
@@ -44,6 +45,7 @@ Command register_info(CLI::App& parent) {
     Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
     const OrientationReport orient = orient_consistently(mesh.V, oriented, topo);
     const int degenerate = count_degenerate_faces(mesh.V, mesh.F);
+    const int thin = count_thin_faces(mesh.V, mesh.F);
     // In the consistent winding, as denoise() judges them.
     const int folded = count_folded_faces(mesh.V, oriented, topo);
     const double edge = mean_edge_length(mesh.V, mesh.F);
@@ -66,7 +68,8 @@ Command register_info(CLI::App& parent) {
           .add("inconsistent_edges", topo.num_inconsistent_edges)
           .add("components", topo.num_components)
           .add("non_orientable_components", orient.non_orientable_components)
-          .add("degenerate_faces", degenerate).add("folded_faces", folded)
+          .add("degenerate_faces", degenerate).add("thin_faces", thin)
+          .add("folded_faces", folded)
           .add("unreferenced_vertices", topo.num_unreferenced_vertices)
           .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
           .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
@@ -96,6 +99,14 @@ Command register_info(CLI::App& parent) {
                 << "  inconsistent edges      " << topo.num_inconsistent_edges << "\n"
                 << "  non-orientable comps    " << orient.non_orientable_components << "\n"
                 << "  degenerate faces        " << degenerate << "\n"
+                << "  thin faces              " << thin
+                << (F > 0 && thin >= SelectOptions{}.thin_share * F
+                        ? " (" + fmt(100.0 * thin / F, 3) +
+                              " %: ASO's second-order operator fails on such faces; below noise " +
+                              fmt(SelectOptions{}.method_min_noise, 3) +
+                              " auto also tries its first-order one)"
+                        : std::string())
+                << "\n"
                 << "  folded faces            " << folded
                 << (folded > 0 ? " (turned over their neighbours: --unfold repairs them)" : "")
                 << "\n"

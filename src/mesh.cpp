@@ -168,6 +168,17 @@ double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F) {
   return (hi - lo).norm();
 }
 
+int count_thin_faces(const VerticesRef& V, const FacesRef& F) {
+  int n = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const double twice_area = (b - a).cross(c - a).norm();
+    const double e2 = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+    if (!(2 * std::sqrt(3.0) * twice_area >= kThinFaceQuality * e2)) ++n;
+  }
+  return n;
+}
+
 int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol) {
   const double l = mean_edge_length(V, F);
   const Eigen::VectorXd A = face_areas(V, F);

@@ -79,24 +79,6 @@ constexpr double kRenoiseFloor = 0.01;
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's sigma
 constexpr size_t kSmooth = 4;         // preset smooth among them
-// A face is thin below this quality 4 sqrt(3) area / sum of squared edge lengths (1: equilateral;
-// 0.3: about 4.5 times as long as high). Well-shaped meshes have at most 10 % of such faces (the
-// meshes of ../shared and CGAL's data), CAD tessellations 35-100 % (docs/methods/aso.md, Known
-// behaviour).
-constexpr double kThinQuality = 0.3;
-
-double thin_face_share(const VerticesRef& V, const FacesRef& F) {
-  if (F.rows() == 0) return 0;
-  Eigen::Index thin = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const double twice_area = (b - a).cross(c - a).norm();
-    const double e2 = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
-    if (2 * std::sqrt(3.0) * twice_area < kThinQuality * e2) ++thin;
-  }
-  return static_cast<double>(thin) / static_cast<double>(F.rows());
-}
-
 // SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
 // below the method level's noise floor. sigma-s 1 and lambda 0.05 at noise 0.12-0.25 come from a
 // grid (lambda 0.01-0.1, sigma-s 0.5-2) on six organic shared meshes outside the held-out set
@@ -279,7 +261,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     bnf = add_bnf_global(kSmoothBnfGlobal.lambda_lo);
     // On thin faces ASO's second-order operator fails and its first-order one does not
     // (docs/methods/aso.md, Known behaviour): that one joins, and SURE decides below.
-    s.thin_share = thin_face_share(V, F);
+    s.thin_share = F.rows() == 0 ? 0.0 : count_thin_faces(V, F) / static_cast<double>(F.rows());
     if (s.thin_share >= o.thin_share && o.thin_share < 1) {
       AsoOptions g = smooth;
       g.regularizer = RegularizerOperator::Gradient;

@@ -575,7 +575,7 @@ TEST_F(Cli, InfoCountsDefects) {
              "f 6 7 8 9\n");
   const Json j = run_json("info " + qpath("defects.obj") + " --json");
   expect_keys(j, {"vertices", "faces", "boundary_edges", "nonmanifold_edges", "components",
-                  "degenerate_faces", "mean_edge_length", "inconsistent_edges",
+                  "degenerate_faces", "thin_faces", "mean_edge_length", "inconsistent_edges",
                   "unreferenced_vertices", "non_triangles", "bbox_diagonal", "format"});
   EXPECT_EQ(num(j, "vertices"), 10);
   EXPECT_EQ(num(j, "faces"), 5);

@@ -53,6 +53,27 @@ TEST(Metrics, DegenerateFaces) {
   EXPECT_EQ(normal_error(flat.V, ref.V, ref.F).flipped, 0);
 }
 
+TEST(Metrics, ThinFaces) {
+  // Isosceles on a unit base with height h: quality 2 sqrt(3) h / (1.5 + 2 h^2), 0.228 at
+  // h = 0.1 (thin), 0.439 at h = 0.2; the equilateral one has quality 1; a collapsed face is thin.
+  const double s3 = std::sqrt(3.0) / 2;
+  for (const auto& [h, thin] : {std::pair{0.1, 1}, {0.2, 0}, {s3, 0}, {0.0, 1}}) {
+    const TriMesh t = triangle({0, 0, 0}, {1, 0, 0}, {0.5, h, 0});
+    EXPECT_EQ(count_thin_faces(t.V, t.F), thin) << h;
+  }
+  // At the threshold: quality 0.3 exactly is not thin (h solves 2 sqrt(3) h = 0.3 (1.5 + 2 h^2)).
+  const double q = kThinFaceQuality, a = 2 * q, b = -2 * std::sqrt(3.0), c = 1.5 * q;
+  const double h = (-b - std::sqrt(b * b - 4 * a * c)) / (2 * a);
+  const TriMesh below = triangle({0, 0, 0}, {1, 0, 0}, {0.5, h * (1 - 1e-9), 0});
+  const TriMesh above = triangle({0, 0, 0}, {1, 0, 0}, {0.5, h * (1 + 1e-9), 0});
+  EXPECT_EQ(count_thin_faces(below.V, below.F), 1);
+  EXPECT_EQ(count_thin_faces(above.V, above.F), 0);
+  // Counted per face: a cube stretched 6 times along z has 2/3 of its faces thin.
+  TriMesh box = cube(4);
+  box.V.col(2) *= 6.0;
+  EXPECT_EQ(count_thin_faces(box.V, box.F), 2 * static_cast<int>(box.F.rows()) / 3);
+}
+
 TEST(Metrics, IdenticalMeshesGiveZero) {
   const TriMesh m = cad_part(10);
   const NormalError n = normal_error(m.V, m.V, m.F);

@@ -53,5 +53,12 @@ double mean_edge_length(const VerticesRef& V, const FacesRef& F);
 double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F);
 /// Number of faces with area <= tol * mean_edge_length^2 (slivers and collapsed faces).
 int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol = 1e-12);
+/// A face is thin when its quality 4 sqrt(3) area / (sum of squared edge lengths), 1 for an
+/// equilateral face, is below this (0.3: about 4.5 times as long as high). Well-shaped meshes have
+/// at most 10 % of such faces, CAD tessellations 35-100 %, where ASO's second-order operator
+/// fails (docs/methods/aso.md, Known behaviour).
+inline constexpr double kThinFaceQuality = 0.3;
+/// Number of thin faces (kThinFaceQuality; degenerate ones included).
+int count_thin_faces(const VerticesRef& V, const FacesRef& F);
 
 }  // namespace meshdenoise

@@ -243,8 +243,8 @@ struct Selection {
   /// The estimate read tangential noise under noise_model Estimate: SURE counted the error along
   /// every axis and the candidates ran the longer vertex stage
   bool every_axis = false;
-  /// Share of (V, F)'s faces that are thin (quality 4 sqrt(3) area / sum of squared edge lengths
-  /// below 0.3): from options.thin_share on, below the method level, first-order is tried
+  /// Share of (V, F)'s faces that are thin (count_thin_faces, mesh.h), measured below the method
+  /// level: from options.thin_share on, first-order is tried there
   double thin_share = 0;
   int patches = 0;     ///< patches tried (0: none, the rule is kept)
   int faces = 0;       ///< faces over all patches

@@ -260,7 +260,8 @@ def evaluate(V, F=None, V_ref=None, F_ref=None) -> Dict[str, Any]:
 def info(V, F=None) -> Dict[str, Any]:
     """Counts and topology of a mesh, the keys of `meshdenoise info --json` that come from the
     mesh (vertices, faces, edges, boundary_edges, nonmanifold_edges, inconsistent_edges,
-    components, non_orientable_components, degenerate_faces, folded_faces (faces turned over
+    components, non_orientable_components, degenerate_faces, thin_faces (quality 4 sqrt(3) area /
+    sum of squared edge lengths below 0.3), folded_faces (faces turned over
     their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
     mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,
     feature_score, outlier_share, rms_level, detail_ratio, detail_share, tangential_share,

@@ -875,7 +875,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   struct Out {
     Topology topo;
     OrientationReport orient;
-    int degenerate = 0, folded = 0;
+    int degenerate = 0, thin = 0, folded = 0;
     double edge = 0, diagonal = 0;
     std::optional<MeshEstimate> est;  // none for a mesh too small to fit, as in the CLI
   };
@@ -890,6 +890,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     Faces oriented = mesh.F;
     x.orient = orient_consistently(mesh.V, oriented, x.topo);
     x.degenerate = count_degenerate_faces(mesh.V, mesh.F);
+    x.thin = count_thin_faces(mesh.V, mesh.F);
     x.folded = count_folded_faces(mesh.V, oriented, x.topo);
     x.edge = mean_edge_length(mesh.V, mesh.F);
     x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
@@ -905,6 +906,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["components"] = o.topo.num_components;
   d["non_orientable_components"] = o.orient.non_orientable_components;
   d["degenerate_faces"] = o.degenerate;
+  d["thin_faces"] = o.thin;
   d["folded_faces"] = o.folded;
   d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
   d["mean_edge_length"] = o.edge;
