@@ -100,7 +100,7 @@ Command register_info(CLI::App& parent) {
                 << "  non-orientable comps    " << orient.non_orientable_components << "\n"
                 << "  degenerate faces        " << degenerate << "\n"
                 << "  thin faces              " << thin
-                << (F > 0 && thin >= SelectOptions{}.thin_share * F
+                << (F > 0 && SelectOptions{}.tries_first_order(static_cast<double>(thin) / F)
                         ? " (" + fmt(100.0 * thin / F, 3) +
                               " %: ASO's second-order operator fails on such faces; below noise " +
                               fmt(SelectOptions{}.method_min_noise, 3) +

@@ -370,7 +370,7 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
       char line[768];
       std::snprintf(line, sizeof line, "%s by SURE of the vertex positions (Monte-Carlo, per "
                     "vertex, in units of the noise variance%s): %s (%s) %.3g",
-                    s.thin_share >= select.thin_share && select.thin_share < 1
+                    select.tries_first_order(s.thin_share)
                         ? ("thin faces (" + percent(s.thin_share) + ")").c_str()
                         : "the smooth regime",
                     s.every_axis ? " per axis" : "", aso_won.label.c_str(),

@@ -262,7 +262,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     // On thin faces ASO's second-order operator fails and its first-order one does not
     // (docs/methods/aso.md, Known behaviour): that one joins, and SURE decides below.
     s.thin_share = F.rows() == 0 ? 0.0 : count_thin_faces(V, F) / static_cast<double>(F.rows());
-    if (s.thin_share >= o.thin_share && o.thin_share < 1) {
+    if (o.tries_first_order(s.thin_share)) {
       AsoOptions g = smooth;
       g.regularizer = RegularizerOperator::Gradient;
       add("first-order", g);
@@ -406,6 +406,14 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       s.candidates[contenders[q]].sure_contender = true;
     }
   };
+  // SURE of `contenders`, and the first smallest of them chosen (ASO's winner comes first).
+  auto choose_by_sure = [&](const std::vector<size_t>& contenders) {
+    sure_of(contenders);
+    s.chosen = static_cast<int>(contenders.front());
+    for (size_t i : contenders)
+      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
+        s.chosen = static_cast<int>(i);
+  };
   // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
   // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
   const size_t n1 = static_cast<size_t>(s.first_stage);  // stage 1's candidates come first
@@ -437,21 +445,15 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
                              s.aso_chosen == static_cast<int>(kSmooth);
   const double aso_score = s.candidates[static_cast<size_t>(s.aso_chosen)].score;
   const bool sure_below = sure && e.noise_level > 0;
-  if (first_order && sure_below) {  // SURE between the three, ASO's winner first
-    sure_of({static_cast<size_t>(s.aso_chosen), bnf, first_order});
-    for (size_t i : {bnf, first_order})
-      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
-        s.chosen = static_cast<int>(i);
-  } else if (first_order &&
+  if (first_order && sure_below)
+    choose_by_sure({static_cast<size_t>(s.aso_chosen), bnf, first_order});
+  else if (first_order &&
              s.candidates[first_order].score < std::min(aso_score, s.candidates[bnf].score))
     s.chosen = static_cast<int>(first_order);
   else if (bnf && s.candidates[bnf].score < aso_score) s.chosen = static_cast<int>(bnf);
   else if (bnf && smooth_regime) {
-    if (sure_below) {
-      sure_of({static_cast<size_t>(s.aso_chosen), bnf});
-      if (s.candidates[bnf].sure < s.candidates[static_cast<size_t>(s.aso_chosen)].sure)
-        s.chosen = static_cast<int>(bnf);
-    } else s.chosen = static_cast<int>(bnf);
+    if (sure_below) choose_by_sure({static_cast<size_t>(s.aso_chosen), bnf});
+    else s.chosen = static_cast<int>(bnf);
   }
   size_t best_rhm = n;  // stage 2 under SURE: the re-noise score's first RHM setting
   if (method_level) {
@@ -506,11 +508,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm ||
           (bnf_sure && i == bnf_sure))
         contenders.push_back(i);
-    sure_of(contenders);
-    s.chosen = s.aso_chosen;
-    for (size_t i : contenders)  // the first smallest; ASO's winner first
-      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
-        s.chosen = static_cast<int>(i);
+    choose_by_sure(contenders);
   }
   s.seconds = clock.seconds();
   return s;

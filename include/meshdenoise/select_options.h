@@ -101,6 +101,9 @@ struct SelectOptions {
   static const std::vector<Parameter<SelectOptions>>& parameters();
   /// Throws InvalidParameterError naming the parameter and its range.
   void validate() const;
+  /// Whether, below the method level, the trial adds ASO's first-order candidate on a mesh whose
+  /// share of thin faces (count_thin_faces / #F) is `share`.
+  bool tries_first_order(double share) const { return thin_share < 1 && share >= thin_share; }
 };
 
 inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() {
