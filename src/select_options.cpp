@@ -79,6 +79,7 @@ constexpr double kRenoiseFloor = 0.01;
 constexpr size_t kAsoCandidates = 5;  // rule, rule-sharp, rule-smooth, cad, smooth
 constexpr size_t kRuleSmooth = 2;     // the rule's alpha with preset smooth's sigma
 constexpr size_t kSmooth = 4;         // preset smooth among them
+
 // SelectSmooth::BnfGlobal: the global bilateral normal filter's setting for the smooth regime
 // below the method level's noise floor. sigma-s 1 and lambda 0.05 at noise 0.12-0.25 come from a
 // grid (lambda 0.01-0.1, sigma-s 0.5-2) on six organic shared meshes outside the held-out set

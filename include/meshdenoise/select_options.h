@@ -220,13 +220,13 @@ struct SelectCandidate {
   int neighbour = -1;
   double margin_score = 0;
   bool probe = false;
-  /// Stage 2 with SelectCriterion::Sure, its contenders only (ASO's winner, the quadratic norm's,
-  /// the RHM setting with the smallest method_score), or below the method level's floor ASO's
-  /// winner and bnf-global where the smooth regime's switch was put to SURE, and with them
-  /// first-order where it was tried (0 for the rest,
-  /// sure_contender false): the mean over the patches of Stein's
-  /// unbiased estimate of the squared position error per vertex, in units of the noise variance
-  /// (1: no better than the input; can be below 0 by the estimate's scatter); the smallest wins.
+  /// SURE's contenders only (sure_contender; 0 for the rest): in stage 2 with
+  /// SelectCriterion::Sure ASO's winner, the quadratic norm's, the RHM setting the re-noise score
+  /// ranks first and, with SelectSmooth::BnfGlobal, bnf-global; below the method level's floor
+  /// ASO's winner and bnf-global where the smooth regime's switch was put to SURE, with
+  /// first-order where it was tried. The mean over the patches of Stein's unbiased estimate of
+  /// the squared position error per vertex, in units of the noise variance (1: no better than
+  /// the input; can be below 0 by the estimate's scatter); the smallest wins.
   double sure = 0;
   bool sure_contender = false;
 };
