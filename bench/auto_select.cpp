@@ -1,6 +1,8 @@
 // Experiments behind the auto preset's selection stage (select_aso_options, docs/methods/auto.md):
 // for each input, every candidate's scores (no ground truth) and, with --truth, its MSAE
-// (rad^2) on the whole input against the clean mesh (--truth: of the candidates named, or all). One CSV line per (input, candidate).
+// (rad^2) on the whole input against the clean mesh (--truth: of the candidates named, or all), and
+// SURE (per vertex, in units of the noise variance) of the SURE criterion's contenders. One CSV
+// line per (input, candidate).
 //   auto_select DATA_DIR --inputs SPEC,... [--patches N] [--patch-faces N] [--stand-in rule|rule-and-smooth|every]
 //               [--methods aso|aso-and-rhm]
 //               [--truth LABEL,...]
@@ -48,7 +50,7 @@ int run(int argc, char** argv) {
   }
   std::printf("input,faces,noise_level,feature_score,candidate,method,p1,p2,renoise_msae,"
               "correlation,score,chosen,msae,select_seconds,patch_faces,renoise_by_stand_in,"
-              "estimate_seconds,method_score,aso_chosen\n");
+              "estimate_seconds,method_score,aso_chosen,sure\n");
   for (const auto& spec : specs) {
     const bench_support::Input in = bench_support::load_input(data, spec);
     const auto t0 = std::chrono::steady_clock::now();
@@ -71,14 +73,15 @@ int run(int argc, char** argv) {
       for (size_t k = 0; k < c.renoise.size(); ++k)  // stage 1: ASO's five and bnf-global
         by += (k ? ";" : "") + s.candidates[static_cast<size_t>(s.stand_ins[k])].label + "=" +
               std::to_string(c.renoise[k]);
-      std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f,%.6g,%d\n",
+      std::printf("%s,%d,%.5f,%.5f,%s,%s,%.4g,%.4g,%.6g,%.5f,%.6g,%d,%.6g,%.2f,%d,%s,%.2f,%.6g,%d,%s\n",
                   spec.c_str(),
                   static_cast<int>(in.noisy.F.rows()), e.noise_level, e.feature_score,
                   c.label.c_str(), std::string(method_name(c.options)).c_str(), p1, p2,
                   c.renoise_msae,
                   c.correlation, c.score, &c == &s.candidates[static_cast<size_t>(s.chosen)],
                   msae, s.seconds, s.faces, by.c_str(), estimate_seconds, c.method_score,
-                  &c == &s.candidates[static_cast<size_t>(s.aso_chosen)]);
+                  &c == &s.candidates[static_cast<size_t>(s.aso_chosen)],
+                  c.sure_contender ? std::to_string(c.sure).c_str() : "");
       std::fflush(stdout);
     }
   }
