@@ -406,6 +406,10 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
       std::snprintf(buf, sizeof buf, ", %s (%s) %.3g", t.label.c_str(), describe(t.options).c_str(),
                     t.sure);
       sure += buf;
+      if (std::holds_alternative<BnfGlobalOptions>(t.options) && select.bnf_sure_weight != 1) {
+        std::snprintf(buf, sizeof buf, " (judged x %g)", select.bnf_sure_weight);
+        sure += buf;
+      }
     }
     std::snprintf(buf, sizeof buf, "; RHM's settings by re-noised MSAE against each of the %zu ASO "
                   "results / the best one's (geometric mean) x exp(%g x residual correlation): ",

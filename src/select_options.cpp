@@ -407,13 +407,18 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       s.candidates[contenders[q]].sure_contender = true;
     }
   };
-  // SURE of `contenders`, and the first smallest of them chosen (ASO's winner comes first).
-  auto choose_by_sure = [&](const std::vector<size_t>& contenders) {
+  // SURE of `contenders`, and the first smallest of them chosen (ASO's winner comes first),
+  // candidate `weighted` (if any) compared at its SURE x `weight`.
+  auto choose_by_sure = [&](const std::vector<size_t>& contenders, size_t weighted = 0,
+                            double weight = 1) {
     sure_of(contenders);
+    auto judged = [&](size_t i) {  // x weight, or / weight below 0: favoured either way
+      const double x = s.candidates[i].sure;
+      return i != weighted ? x : x >= 0 ? x * weight : x / weight;
+    };
     s.chosen = static_cast<int>(contenders.front());
     for (size_t i : contenders)
-      if (s.candidates[i].sure < s.candidates[static_cast<size_t>(s.chosen)].sure)
-        s.chosen = static_cast<int>(i);
+      if (judged(i) < judged(static_cast<size_t>(s.chosen))) s.chosen = static_cast<int>(i);
   };
   // Stage 1, among ASO's candidates (and bnf-global below the floor): each stand-in's re-noise
   // MSAEs as ratios to its best, combined by the geometric mean, x exp(w x correlation).
@@ -509,7 +514,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm ||
           (bnf_sure && i == bnf_sure))
         contenders.push_back(i);
-    choose_by_sure(contenders);
+    choose_by_sure(contenders, bnf_sure, bnf_sure ? o.bnf_sure_weight : 1.0);  // 0: none
   }
   s.seconds = clock.seconds();
   return s;

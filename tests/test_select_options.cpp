@@ -261,9 +261,9 @@ TEST(SelectOptions, MethodLevelSwitchesToRhmOnFlatFacesWhereItWins) {
 }
 
 TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
-  // SURE needs no stand-in, so the quadratic norm's smooth results are not scored against the L1
-  // results' facets: the bumpy sphere at noise 0.35 gets the low-pass, where the re-noise score
-  // takes a sharper result (measured: quadratic alpha 1, 29.3e-3 rad^2, against 37.6e-3); the cube
+  // SURE needs no stand-in, so low-pass results are not scored against the L1 results' facets:
+  // the bumpy sphere at noise 0.35 gets a low-pass (bnf-global; the quadratic norm at alpha 1
+  // before bnf-global's SURE weight), where the re-noise score takes a sharper result; the cube
   // keeps RHM (rhm-wide, as the re-noise score), the one SURE compares with the others.
   const SelectOptions sure;  // the default
   SelectOptions renoise;
@@ -287,15 +287,19 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
     };
     const AsoOptions* x = std::get_if<AsoOptions>(&a.options);
     if (c.smooth) {
-      ASSERT_TRUE(x && x->norm == RegularizerNorm::Quadratic) << a.reason;
+      // A low-pass of the normals: ASO's quadratic norm or bnf-global. Measured: bnf-global, its
+      // SURE 0.166 x 0.85 against the quadratic norm's 0.141, MSAE 34.5e-3 against 29.3e-3 and
+      // the re-noise criterion's 37.6e-3 (the weight's one loss here, docs/methods/auto.md).
+      ASSERT_TRUE((x && x->norm == RegularizerNorm::Quadratic) ||
+                  std::holds_alternative<BnfGlobalOptions>(a.options)) << a.reason;
       const AutoChoice r = choose_options(in.V, in.F, "aso", renoise);
       const double got = msae(a.options), renoise = msae(r.options);
-      EXPECT_LT(got, 0.85 * renoise) << got << " " << renoise << "\n" << a.reason;
+      EXPECT_LT(got, 0.95 * renoise) << got << " " << renoise << "\n" << a.reason;
       // The sphere is one patch, the whole mesh: SURE estimates the chosen result's true squared
-      // position error (the trial solves to 1e-6, cg_tolerance 0). Measured: 0.141 against 0.188.
+      // position error (the trial solves ASO's N-steps to 1e-6, cg_tolerance 0).
       ASSERT_EQ(s.faces, in.F.rows());
-      AsoOptions trial = *x;
-      trial.cg_tolerance = 0;
+      MethodOptions trial = a.options;
+      if (AsoOptions* t = std::get_if<AsoOptions>(&trial)) t->cg_tolerance = 0;
       const Vertices f = denoise(in, trial).V;
       const double sd = a.estimate.noise_level * a.estimate.mean_edge_length;
       const double truth = (f - c.clean.V).squaredNorm() / (static_cast<double>(f.rows()) * sd * sd);
@@ -316,13 +320,52 @@ TEST(SelectOptions, SureMethodLevelTakesTheLowPassOnABumpySphereAndRhmOnACube) {
       if (!contender) EXPECT_EQ(s.candidates[i].sure, 0.0);
       if (contender) EXPECT_GT(s.candidates[i].sure, -0.5) << s.candidates[i].label;
       if (contender) EXPECT_LT(s.candidates[i].sure, 1.5) << s.candidates[i].label;
-      if (contender) EXPECT_GE(s.candidates[i].sure, chosen(s).sure);
+      // The smallest as judged: bnf-global's SURE x its weight.
+      const auto judged = [&](size_t k) {
+        const bool bnf = std::holds_alternative<BnfGlobalOptions>(s.candidates[k].options);
+        return s.candidates[k].sure * (bnf ? sure.bnf_sure_weight : 1.0);
+      };
+      if (contender) EXPECT_GE(judged(i), judged(static_cast<size_t>(s.chosen)));
     }
     EXPECT_NE(a.reason.find("SURE of the vertex positions"), std::string::npos) << a.reason;
   }
   SelectOptions bad = sure;
   bad.rhm_margin = 1.25;
   EXPECT_THROW(bad.validate(), InvalidParameterError);
+}
+
+TEST(SelectOptions, BnfGlobalsSureWeightOnlyScalesItsComparison) {
+  // The cube at noise 0.4 (RHM wins by SURE): the weight on bnf-global's SURE leaves every
+  // estimate as it was and picks the smallest of them with bnf-global's scaled: just below the
+  // ratio of the two it hands the choice to bnf-global, just above it does not.
+  const TriMesh in = noisy(cube(24), 0.4, 3);
+  SelectOptions o;
+  o.patch_faces = 600;  // small patches: a fast test
+  o.bnf_sure_weight = 1;
+  const Selection one = choose_options(in.V, in.F, "aso", o).selection;
+  ASSERT_EQ(one.candidates.size(), 11u);
+  const size_t bnf = 10;
+  ASSERT_TRUE(std::holds_alternative<BnfGlobalOptions>(one.candidates[bnf].options));
+  ASSERT_TRUE(one.candidates[bnf].sure_contender);
+  ASSERT_NE(one.chosen, static_cast<int>(bnf));
+  const double other = one.candidates[static_cast<size_t>(one.chosen)].sure;
+  const double b = one.candidates[bnf].sure;
+  ASSERT_GT(other, 0);
+  ASSERT_GT(b, other);
+  for (const double w : {0.999 * other / b, 1.001 * other / b}) {
+    o.bnf_sure_weight = w;
+    const AutoChoice a = choose_options(in.V, in.F, "aso", o);
+    const Selection& s = a.selection;
+    ASSERT_EQ(s.candidates.size(), one.candidates.size());
+    for (size_t i = 0; i < s.candidates.size(); ++i) {
+      EXPECT_EQ(s.candidates[i].sure, one.candidates[i].sure) << i;  // bit for bit
+      EXPECT_EQ(s.candidates[i].sure_contender, one.candidates[i].sure_contender) << i;
+    }
+    EXPECT_EQ(s.chosen, w * b < other ? static_cast<int>(bnf) : one.chosen) << w;
+    EXPECT_NE(a.reason.find("(judged x "), std::string::npos) << a.reason;
+  }
+  o.bnf_sure_weight = 0;
+  EXPECT_THROW(o.validate(), InvalidParameterError);
 }
 
 TEST(SelectOptions, MethodLevelIsNotTriedAtLowNoise) {

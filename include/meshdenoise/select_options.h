@@ -91,6 +91,7 @@ struct SelectOptions {
   double method_min_noise = 0.25;
   SelectSmooth smooth_method = SelectSmooth::BnfGlobal;
   double rhm_margin = 0;
+  double bnf_sure_weight = 0.85;
   double thin_share = 0.2;
   int patches = 3;
   int patch_faces = 2000;
@@ -155,6 +156,15 @@ inline const std::vector<Parameter<SelectOptions>>& SelectOptions::parameters() 
                         "but cost 1.05x on balance: off by default); only with select-criterion "
                         "renoise",
                  .range = closed(0, 2)}),
+      parameter(&O::bnf_sure_weight,
+                {.name = "select-bnf-sure-weight",
+                 .doc = "factor on bnf-global's SURE where the method level compares it with the "
+                        "other contenders (select-criterion sure, from select-method-min-noise "
+                        "up): SURE of the positions reads its normal field's results worse than "
+                        "their normals are (docs/methods/auto.md, \"bnf-global above the floor\"); "
+                        "a negative SURE is divided by it instead; 1: SURE as it is",
+                 .range = open_closed(0, 100),
+                 .applies_when = "select-criterion sure"}),
       parameter(&O::thin_share,
                 {.name = "select-thin-share",
                  .doc = "share of thin faces (quality 4 sqrt(3) area / sum of squared edge "

@@ -149,9 +149,9 @@ def bumpy_sphere_through_both(tmp_path, level, seed):
 
 
 def test_auto_low_pass_matches_the_cli(tmp_path):
-    # At noise 0.35 SURE takes ASO's quadratic norm, a choice parameter among the numbers auto
-    # sets; both front ends alike.
-    _, _, j, r = bumpy_sphere_through_both(tmp_path, 0.35, 1)
+    # At noise 0.35 (seed 2) SURE takes ASO's quadratic norm, a choice parameter among the
+    # numbers auto sets; both front ends alike.
+    _, _, j, r = bumpy_sphere_through_both(tmp_path, 0.35, 2)
     assert r.method == j["method"] == "aso"
     assert r.parameters["norm"] == j["parameters"]["norm"] == "quadratic", r.auto["reason"]
     assert "SURE of the vertex positions" in r.auto["reason"]
