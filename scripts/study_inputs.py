@@ -38,6 +38,14 @@ def generated(md, data, mesh, level):
     return md.Mesh(md.add_noise(clean.V, clean.F, level=float(level), seed=1), clean.F), clean
 
 
+def load(md, data, spec):
+    """(name, noisy, clean) of SPEC: pair:NAME (a shared pair) or MESH:LEVEL (generated)."""
+    if spec.startswith('pair:'):
+        return (spec[5:],) + pair(md, data, spec[5:])
+    m, level = spec.split(':')
+    return (f'{m}-{level}',) + generated(md, data, m, level)
+
+
 def smooth_regime_inputs(md, data, levels):
     """(mesh, level, V0, F, noisy V) per SMOOTH_REGIME_MESHES x levels: `add_noise` along the
     normals, seed 1 (level 0: the clean mesh itself); V0, F as float and int32 arrays."""
@@ -47,3 +55,13 @@ def smooth_regime_inputs(md, data, levels):
         V0, F = np.asarray(m.V, float), np.asarray(m.F, np.int32)
         for level in levels:
             yield name, level, V0, F, (md.add_noise(V0, F, level=level, seed=1) if level > 0 else V0)
+
+
+def vnormals(V, F):
+    """Unit vertex normals of (V, F): the sum of the area-weighted face normals at each vertex."""
+    import numpy as np
+    fn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    vn = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(vn, F[:, k], fn)
+    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)

@@ -18,25 +18,10 @@ import study_inputs
 args, md = study_inputs.parse('docs/results/auto/sure/prototype.csv',
                               lambda ap: ap.add_argument('inputs'))
 
-
-def vnormals(V, F):
-    fn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    vn = np.zeros_like(V)
-    for k in range(3):
-        np.add.at(vn, F[:, k], fn)
-    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)
-
-
 out = csv.writer(open(args.out, 'w', newline=''))
 out.writerow(['input', 'candidate', 'msae', 'pos_mse', 'nrm_mse', 'sure_noisy', 'sure_pilot', 'sure_pilot_proj'])
 for spec in args.inputs.split(','):
-    if spec.startswith('pair:'):
-        name = spec[5:]
-        noisy, clean = study_inputs.pair(md, args.data, name)
-    else:
-        m, level = spec.split(':')
-        name = f'{m}-{level}'
-        noisy, clean = study_inputs.generated(md, args.data, m, level)
+    name, noisy, clean = study_inputs.load(md, args.data, spec)
     V, F = noisy.V, noisy.F
     nv = len(V)
     level = md.info(noisy)['noise_level']
@@ -47,9 +32,9 @@ for spec in args.inputs.split(','):
                   ('quadratic', dict(method='aso', preset='smooth', norm='quadratic', alpha=1.0, sigma=1.0)),
                   ('rhm', dict(method='rhm', sigma_s=float(np.clip(1.75 * level, 0.35, 1)), radius=2))]
     res = {k: md.denoise(V, F, **kw).V for k, kw in candidates}
-    pilot = vnormals(res['smooth'], F)
-    b_noisy, b_pilot = signs * vnormals(V, F), signs * pilot
-    cn = vnormals(clean.V, F)
+    pilot = study_inputs.vnormals(res['smooth'], F)
+    b_noisy, b_pilot = signs * study_inputs.vnormals(V, F), signs * pilot
+    cn = study_inputs.vnormals(clean.V, F)
     eps = 0.3 * s
     for k, kw in candidates:
         f0 = res[k]

@@ -25,14 +25,6 @@ args, md = study_inputs.parse('docs/results/auto/sure/tilt.csv',
                               lambda ap: ap.add_argument('inputs'))
 
 
-def vnormals(V, F):
-    fn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    vn = np.zeros_like(V)
-    for k in range(3):
-        np.add.at(vn, F[:, k], fn)
-    return vn / np.maximum(np.linalg.norm(vn, axis=1, keepdims=True), 1e-300)
-
-
 def laplacian(F, nv):
     """x -> W x and tr W for W = sum over faces and their edges (i, j) of (x_i - x_j)^2."""
     i = np.concatenate([F[:, 0], F[:, 1], F[:, 2]])
@@ -51,13 +43,7 @@ out = csv.writer(open(args.out, 'w', newline=''))
 losses = ['pos', 'tilt', 'tilt3']
 out.writerow(['input', 'candidate', 'msae'] + [f'{k}_{w}' for k in losses for w in ('sure', 'true')])
 for spec in args.inputs.split(','):
-    if spec.startswith('pair:'):
-        name = spec[5:]
-        noisy, clean = study_inputs.pair(md, args.data, name)
-    else:
-        m, level = spec.split(':')
-        name = f'{m}-{level}'
-        noisy, clean = study_inputs.generated(md, args.data, m, level)
+    name, noisy, clean = study_inputs.load(md, args.data, spec)
     V, F = np.asarray(noisy.V, float), np.asarray(noisy.F, np.int32)
     Vc = np.asarray(clean.V, float)
     nv = len(V)
@@ -74,7 +60,7 @@ for spec in args.inputs.split(','):
         ('bnf-global', dict(method='bnf-global', lambda_=lam, sigma_s=1.0, vertex_update='zhang',
                             vertex_iterations=30))]
     res = {k: np.asarray(md.denoise(V, F, **kw).V) for k, kw in candidates}
-    u, un = vnormals(res['smooth'], F), vnormals(Vc, F)
+    u, un = study_inputs.vnormals(res['smooth'], F), study_inputs.vnormals(Vc, F)
     signs = np.random.default_rng(7).choice([-1.0, 1.0], size=nv)
     B = signs[:, None] * u
     eps = 0.3 * s
