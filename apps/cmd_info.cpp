@@ -16,6 +16,10 @@ namespace meshdenoise::cli {
 
 namespace {
 
+// From this spread of the components' mean edge lengths on, info says what it costs (measured:
+// two spheres 100x apart, the larger one 18x worse than alone; docs/methods/auto.md, Limits).
+constexpr double kScaleSpreadNote = 4;
+
 struct InfoArgs {
   std::string input;
   bool json = false;
@@ -50,6 +54,7 @@ Command register_info(CLI::App& parent) {
     const int folded = count_folded_faces(mesh.V, oriented, topo);
     const double edge = mean_edge_length(mesh.V, mesh.F);
     const double diagonal = bounding_box_diagonal(mesh.V, mesh.F);
+    const double spread = component_scale_spread(mesh.V, topo, kScaleSpreadMinFaces);
     const int V = static_cast<int>(mesh.V.rows()), F = static_cast<int>(mesh.F.rows());
     // A mesh too small to fit (or with a zero mean edge length) has no estimate: null, not a
     // failure of the whole report.
@@ -67,6 +72,7 @@ Command register_info(CLI::App& parent) {
           .add("nonmanifold_edges", topo.num_nonmanifold_edges)
           .add("inconsistent_edges", topo.num_inconsistent_edges)
           .add("components", topo.num_components)
+          .add("component_scale_spread", spread)
           .add("non_orientable_components", orient.non_orientable_components)
           .add("degenerate_faces", degenerate).add("thin_faces", thin)
           .add("folded_faces", folded)
@@ -93,7 +99,13 @@ Command register_info(CLI::App& parent) {
                 << "  faces                   " << F << " (" << report.polygons_read
                 << " polygons read, " << report.non_triangles << " non-triangles triangulated)\n"
                 << "  edges                   " << topo.num_edges() << "\n"
-                << "  components              " << topo.num_components << "\n"
+                << "  components              " << topo.num_components
+                << (spread > kScaleSpreadNote
+                        ? " (their mean edge lengths up to " + fmt(spread, 3) +
+                              "x apart: noise level and parameters are per mesh, so such parts "
+                              "are better denoised one by one)"
+                        : std::string())
+                << "\n"
                 << "  boundary edges          " << topo.num_boundary_edges << "\n"
                 << "  non-manifold edges      " << topo.num_nonmanifold_edges << "\n"
                 << "  inconsistent edges      " << topo.num_inconsistent_edges << "\n"

@@ -193,6 +193,34 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   return t;
 }
 
+double component_scale_spread(const VerticesRef& V, const Topology& topo, int min_faces) {
+  if (V.rows() != topo.num_vertices)
+    throw InvalidParameterError("component_scale_spread: the topology is of another mesh");
+  const size_t nc = static_cast<size_t>(topo.num_components);
+  std::vector<int> faces(nc, 0);
+  for (Eigen::Index f = 0; f < topo.face_component.size(); ++f)
+    ++faces[static_cast<size_t>(topo.face_component[f])];
+  std::vector<double> length(nc, 0.0), count(nc, 0.0);
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    const int a = topo.edges(e, 0), b = topo.edges(e, 1);
+    if (a == b || topo.edge_valence(e) == 0) continue;
+    const int first = topo.edge_faces[static_cast<size_t>(topo.edge_face_offsets[e])];
+    const size_t c = static_cast<size_t>(topo.face_component[first]);
+    length[c] += (V.row(a) - V.row(b)).norm();
+    count[c] += 1;
+  }
+  double lo = 0, hi = 0;
+  int large = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    if (faces[c] < min_faces || count[c] == 0) continue;
+    const double mean = length[c] / count[c];
+    lo = large ? std::min(lo, mean) : mean;
+    hi = large ? std::max(hi, mean) : mean;
+    ++large;
+  }
+  return large < 2 || !(lo > 0) ? 1.0 : hi / lo;
+}
+
 OrientationReport orient_consistently(const VerticesRef& V, Faces& F, const Topology& topo) {
   OrientationReport report;
   const int nf = static_cast<int>(F.rows());

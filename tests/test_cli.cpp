@@ -582,6 +582,7 @@ TEST_F(Cli, InfoCountsDefects) {
   EXPECT_EQ(num(j, "boundary_edges"), 10);
   EXPECT_EQ(num(j, "nonmanifold_edges"), 1);
   EXPECT_EQ(num(j, "components"), 2);
+  EXPECT_EQ(num(j, "component_scale_spread"), 1);  // neither has kScaleSpreadMinFaces faces
   EXPECT_EQ(num(j, "degenerate_faces"), 0);
   EXPECT_EQ(num(j, "inconsistent_edges"), 0);
   EXPECT_EQ(num(j, "unreferenced_vertices"), 1);
@@ -635,6 +636,24 @@ TEST_F(Cli, InfoCountsFoldedFacesAndDenoiseRepairsThem) {
   const CliRun r = run("info " + qpath("folded.obj"));
   EXPECT_NE(r.out.find("folded faces            " + std::to_string(turned)), std::string::npos)
       << r.out;
+}
+
+TEST_F(Cli, InfoSaysWhenComponentsDifferInScale) {
+  // Two icospheres(2) (320 faces each), one scaled by 0.1: their mean edge lengths 10x apart.
+  const meshdenoise::TriMesh s = meshdenoise::icosphere(2);
+  meshdenoise::TriMesh m;
+  m.V.resize(2 * s.V.rows(), 3);
+  m.V << s.V, (0.1 * s.V).rowwise() + Eigen::RowVector3d(5, 0, 0);
+  m.F.resize(2 * s.F.rows(), 3);
+  m.F << s.F, s.F.array() + static_cast<int>(s.V.rows());
+  meshdenoise::write_mesh(path("two.obj"), m);
+  EXPECT_NEAR(num(run_json("info " + qpath("two.obj") + " --json"), "component_scale_spread"), 10,
+              1e-6);  // OBJ's printed digits
+  const CliRun r = run("info " + qpath("two.obj"));
+  EXPECT_NE(r.out.find("components              2 (their mean edge lengths up to 10x apart"),
+            std::string::npos) << r.out;
+  meshdenoise::write_mesh(path("one.obj"), s);
+  EXPECT_EQ(run("info " + qpath("one.obj")).out.find("apart"), std::string::npos);
 }
 
 TEST_F(Cli, InfoEstimatesNoise) {

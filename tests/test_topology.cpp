@@ -76,6 +76,27 @@ TEST(Topology, ComponentsAndUnreferencedVertices) {
   EXPECT_EQ(t.num_boundary_edges, 6);
 }
 
+TEST(Topology, ComponentScaleSpreadComparesTheComponentsMeanEdgeLengths) {
+  // A unit square (two triangles: edges 1, 1, 1, 1, sqrt 2) and the same square at scale 0.1,
+  // one file; a lone triangle of edges 10 joins only when one face is enough.
+  TriMesh m;
+  m.V.resize(11, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,                    // square
+      5, 5, 5, 5.1, 5, 5, 5.1, 5.1, 5, 5, 5.1, 5,              // square x 0.1
+      20, 0, 0, 30, 0, 0, 25, 10 * std::sqrt(0.75), 0;          // equilateral, edge 10
+  m.F.resize(5, 3);
+  m.F << 0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7, 8, 9, 10;
+  const Topology t = build_topology(m.F, 11);
+  ASSERT_EQ(t.num_components, 3);
+  const double square = (4 + std::sqrt(2.0)) / 5;  // the unit square's mean edge length
+  EXPECT_NEAR(component_scale_spread(m.V, t, 2), 10.0, 1e-9);
+  EXPECT_NEAR(component_scale_spread(m.V, t, 1), 10.0 / (0.1 * square), 1e-9);
+  EXPECT_EQ(component_scale_spread(m.V, t, 3), 1.0);  // no component of three faces
+  const Topology one = build_topology(m.F.topRows(2), 11);
+  EXPECT_EQ(component_scale_spread(m.V, one, 1), 1.0);
+  EXPECT_THROW(component_scale_spread(m.V.topRows(4), t, 1), InvalidParameterError);
+}
+
 // The edges are numbered in (lo, hi) order and each edge lists its faces in (face, corner)
 // order, as a comparison sort of the half-edges by (lo, hi, face, corner) gives them; the
 // counting sort that builds them must agree with that sort exactly, also with repeated

@@ -48,6 +48,15 @@ Topology build_topology(const FacesRef& F, int num_vertices);
 void check_topology(const Topology& topo, const VerticesRef& V, const FacesRef& F,
                     std::string_view who);
 
+/// The largest over the smallest mean edge length (unique edges, mesh units) among the
+/// components of at least `min_faces` faces; 1 where fewer than two components are that large.
+/// The noise estimate and every length-based parameter are per mesh, in its mean edge length, so
+/// parts far apart in scale are denoised at one scale (docs/methods/auto.md, Limits).
+double component_scale_spread(const VerticesRef& V, const Topology& topo, int min_faces);
+
+/// Components from this many faces count in `meshdenoise info`'s component_scale_spread.
+inline constexpr int kScaleSpreadMinFaces = 50;
+
 struct OrientationReport {
   int flipped_faces = 0;              ///< faces whose winding was reversed
   int non_orientable_components = 0;  ///< components where no consistent orientation exists

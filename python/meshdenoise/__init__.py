@@ -260,7 +260,10 @@ def evaluate(V, F=None, V_ref=None, F_ref=None) -> Dict[str, Any]:
 def info(V, F=None) -> Dict[str, Any]:
     """Counts and topology of a mesh, the keys of `meshdenoise info --json` that come from the
     mesh (vertices, faces, edges, boundary_edges, nonmanifold_edges, inconsistent_edges,
-    components, non_orientable_components, degenerate_faces, thin_faces (quality 4 sqrt(3) area /
+    components, component_scale_spread (the largest over the smallest mean edge length among
+    components of kScaleSpreadMinFaces faces or more, include/meshdenoise/topology.h: parameters
+    are per mesh, so parts far apart in scale are better denoised one by one),
+    non_orientable_components, degenerate_faces, thin_faces (quality 4 sqrt(3) area /
     sum of squared edge lengths below 0.3), folded_faces (faces turned over
     their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
     mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,

@@ -876,7 +876,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     Topology topo;
     OrientationReport orient;
     int degenerate = 0, thin = 0, folded = 0;
-    double edge = 0, diagonal = 0;
+    double edge = 0, diagonal = 0, spread = 1;
     std::optional<MeshEstimate> est;  // none for a mesh too small to fit, as in the CLI
   };
   const Out o = without_gil([&] {
@@ -894,6 +894,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
     x.folded = count_folded_faces(mesh.V, oriented, x.topo);
     x.edge = mean_edge_length(mesh.V, mesh.F);
     x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
+    x.spread = component_scale_spread(mesh.V, x.topo, kScaleSpreadMinFaces);
     return x;
   });
   py::dict d;
@@ -904,6 +905,7 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   d["nonmanifold_edges"] = o.topo.num_nonmanifold_edges;
   d["inconsistent_edges"] = o.topo.num_inconsistent_edges;
   d["components"] = o.topo.num_components;
+  d["component_scale_spread"] = o.spread;
   d["non_orientable_components"] = o.orient.non_orientable_components;
   d["degenerate_faces"] = o.degenerate;
   d["thin_faces"] = o.thin;
