@@ -408,13 +408,13 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     }
   };
   // SURE of `contenders`, and the first smallest of them chosen (ASO's winner comes first),
-  // candidate `weighted` (if any) compared at its SURE x `weight`.
-  auto choose_by_sure = [&](const std::vector<size_t>& contenders, size_t weighted = 0,
-                            double weight = 1) {
+  // bnf-global's compared at its SURE x `bnf_weight`.
+  auto choose_by_sure = [&](const std::vector<size_t>& contenders, double bnf_weight = 1) {
     sure_of(contenders);
     auto judged = [&](size_t i) {  // x weight, or / weight below 0: favoured either way
       const double x = s.candidates[i].sure;
-      return i != weighted ? x : x >= 0 ? x * weight : x / weight;
+      if (!std::holds_alternative<BnfGlobalOptions>(s.candidates[i].options)) return x;
+      return x >= 0 ? x * bnf_weight : x / bnf_weight;
     };
     s.chosen = static_cast<int>(contenders.front());
     for (size_t i : contenders)
@@ -514,7 +514,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       if (std::holds_alternative<AsoOptions>(s.candidates[i].options) || i == best_rhm ||
           (bnf_sure && i == bnf_sure))
         contenders.push_back(i);
-    choose_by_sure(contenders, bnf_sure, bnf_sure ? o.bnf_sure_weight : 1.0);  // 0: none
+    choose_by_sure(contenders, o.bnf_sure_weight);
   }
   s.seconds = clock.seconds();
   return s;

@@ -203,7 +203,7 @@ double component_scale_spread(const VerticesRef& V, const Topology& topo, int mi
   std::vector<double> length(nc, 0.0), count(nc, 0.0);
   for (int e = 0; e < topo.num_edges(); ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a == b || topo.edge_valence(e) == 0) continue;
+    if (a == b) continue;  // a face repeating a vertex; mean_edge_length skips it too
     const int first = topo.edge_faces[static_cast<size_t>(topo.edge_face_offsets[e])];
     const size_t c = static_cast<size_t>(topo.face_component[first]);
     length[c] += (V.row(a) - V.row(b)).norm();
