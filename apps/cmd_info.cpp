@@ -3,14 +3,14 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <variant>
 
 #include "cli_common.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/estimate.h"
+#include "meshdenoise/inspect.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/select_options.h"
-#include "meshdenoise/topology.h"
-#include "meshdenoise/unfold.h"
 
 namespace meshdenoise::cli {
 
@@ -44,42 +44,17 @@ Command register_info(CLI::App& parent) {
     ReadReport report;
     MeshData data = read_mesh_data(a->input, &report);
     const std::vector<AttributeInfo> attributes = describe_attributes(data);
-    const TriMesh mesh{std::move(data.V), std::move(data.F)};
-    const Topology topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
-    Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
-    const OrientationReport orient = orient_consistently(mesh.V, oriented, topo);
-    const int degenerate = count_degenerate_faces(mesh.V, mesh.F);
-    const int thin = count_thin_faces(mesh.V, mesh.F);
-    // In the consistent winding, as denoise() judges them.
-    const int folded = count_folded_faces(mesh.V, oriented, topo);
-    const double edge = mean_edge_length(mesh.V, mesh.F);
-    const double diagonal = bounding_box_diagonal(mesh.V, mesh.F);
-    const double spread = component_scale_spread(mesh.V, topo, kScaleSpreadMinFaces);
-    const int V = static_cast<int>(mesh.V.rows()), F = static_cast<int>(mesh.F.rows());
-    // A mesh too small to fit (or with a zero mean edge length) has no estimate: null, not a
-    // failure of the whole report.
-    std::optional<MeshEstimate> est;
-    try {
-      est = estimate(mesh.V, mesh.F);
-    } catch (const InvalidMeshError&) {
-    }
+    const MeshReport r = inspect_mesh(TriMeshRef(data.V, data.F));
+    const std::optional<MeshEstimate>& est = r.estimate;
+    const int F = r.faces;
 
     if (a->json) {
       JsonObject j;
-      j.add("file", a->input).add("format", report.format).add("binary", report.binary)
-          .add("vertices", V).add("faces", F).add("edges", topo.num_edges())
-          .add("boundary_edges", topo.num_boundary_edges)
-          .add("nonmanifold_edges", topo.num_nonmanifold_edges)
-          .add("inconsistent_edges", topo.num_inconsistent_edges)
-          .add("components", topo.num_components)
-          .add("component_scale_spread", spread)
-          .add("non_orientable_components", orient.non_orientable_components)
-          .add("degenerate_faces", degenerate).add("thin_faces", thin)
-          .add("folded_faces", folded)
-          .add("unreferenced_vertices", topo.num_unreferenced_vertices)
-          .add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
-          .add("welded_vertices", report.welded_vertices).add("mean_edge_length", edge)
-          .add("bbox_diagonal", diagonal);
+      j.add("file", a->input).add("format", report.format).add("binary", report.binary);
+      for (const MeshReportField& f : kMeshReportFields)
+        std::visit([&](auto member) { j.add(f.key, r.*member); }, f.member);
+      j.add("polygons_read", report.polygons_read).add("non_triangles", report.non_triangles)
+          .add("welded_vertices", report.welded_vertices);
       add_estimate_fields(j, est ? &*est : nullptr);
       JsonObject attrs;
       for (const AttributeInfo& at : attributes) {
@@ -95,38 +70,38 @@ Command register_info(CLI::App& parent) {
       print_json(j);
     } else {
       std::cout << a->input << ": " << report.format << (report.binary ? " (binary)" : "") << "\n"
-                << "  vertices                " << V << "\n"
+                << "  vertices                " << r.vertices << "\n"
                 << "  faces                   " << F << " (" << report.polygons_read
                 << " polygons read, " << report.non_triangles << " non-triangles triangulated)\n"
-                << "  edges                   " << topo.num_edges() << "\n"
-                << "  components              " << topo.num_components
-                << (spread > kScaleSpreadNote
-                        ? " (their mean edge lengths up to " + fmt(spread, 3) +
+                << "  edges                   " << r.edges << "\n"
+                << "  components              " << r.components
+                << (r.component_scale_spread > kScaleSpreadNote
+                        ? " (their mean edge lengths up to " + fmt(r.component_scale_spread, 3) +
                               "x apart: noise level and parameters are per mesh, so such parts "
                               "are better denoised one by one)"
                         : std::string())
                 << "\n"
-                << "  boundary edges          " << topo.num_boundary_edges << "\n"
-                << "  non-manifold edges      " << topo.num_nonmanifold_edges << "\n"
-                << "  inconsistent edges      " << topo.num_inconsistent_edges << "\n"
-                << "  non-orientable comps    " << orient.non_orientable_components << "\n"
-                << "  degenerate faces        " << degenerate << "\n"
-                << "  thin faces              " << thin
-                << (F > 0 && SelectOptions{}.tries_first_order(static_cast<double>(thin) / F)
-                        ? " (" + fmt(100.0 * thin / F, 3) +
+                << "  boundary edges          " << r.boundary_edges << "\n"
+                << "  non-manifold edges      " << r.nonmanifold_edges << "\n"
+                << "  inconsistent edges      " << r.inconsistent_edges << "\n"
+                << "  non-orientable comps    " << r.non_orientable_components << "\n"
+                << "  degenerate faces        " << r.degenerate_faces << "\n"
+                << "  thin faces              " << r.thin_faces
+                << (F > 0 && SelectOptions{}.tries_first_order(static_cast<double>(r.thin_faces) / F)
+                        ? " (" + fmt(100.0 * r.thin_faces / F, 3) +
                               " %: ASO's second-order operator fails on such faces; below noise " +
                               fmt(SelectOptions{}.method_min_noise, 3) +
                               " auto also tries its first-order one)"
                         : std::string())
                 << "\n"
-                << "  folded faces            " << folded
-                << (folded > 0 ? " (turned over their neighbours: --unfold repairs them)" : "")
+                << "  folded faces            " << r.folded_faces
+                << (r.folded_faces > 0 ? " (turned over their neighbours: --unfold repairs them)" : "")
                 << "\n"
-                << "  unreferenced vertices   " << topo.num_unreferenced_vertices << "\n";
+                << "  unreferenced vertices   " << r.unreferenced_vertices << "\n";
       if (report.format == "stl")
         std::cout << "  welded vertices         " << report.welded_vertices << "\n";
-      std::cout << "  mean edge length        " << fmt(edge, 6) << "\n"
-                << "  bbox diagonal           " << fmt(diagonal, 6) << "\n";
+      std::cout << "  mean edge length        " << fmt(r.mean_edge_length, 6) << "\n"
+                << "  bbox diagonal           " << fmt(r.bbox_diagonal, 6) << "\n";
       if (est)
         std::cout << "  noise level             " << fmt(est->noise_level, 3)
                   << " (std along normals / mean edge length)\n"

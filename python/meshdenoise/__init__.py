@@ -258,21 +258,17 @@ def evaluate(V, F=None, V_ref=None, F_ref=None) -> Dict[str, Any]:
 
 
 def info(V, F=None) -> Dict[str, Any]:
-    """Counts and topology of a mesh, the keys of `meshdenoise info --json` that come from the
-    mesh (vertices, faces, edges, boundary_edges, nonmanifold_edges, inconsistent_edges,
-    components, component_scale_spread (the largest over the smallest mean edge length among
-    components of kScaleSpreadMinFaces faces or more, include/meshdenoise/topology.h: parameters
-    are per mesh, so parts far apart in scale are better denoised one by one),
-    non_orientable_components, degenerate_faces, thin_faces (quality 4 sqrt(3) area /
-    sum of squared edge lengths below 0.3), folded_faces (faces turned over
-    their neighbours, which denoise(..., unfold=...) repairs), unreferenced_vertices,
-    mean_edge_length, bbox_diagonal), then the noise estimate's fields (noise_level, noise_std,
-    feature_score, outlier_share, rms_level, detail_ratio, detail_share, tangential_share,
-    tail_ratio,
-    clean_mean_edge_length,
-    estimate_samples, estimate_faces: the faces the estimate was made on, fewer than faces on a
-    mesh of more than 250,000; None where the mesh is too small to measure; the library's
-    kEstimateFields, include/meshdenoise/estimate.h). info(mesh) of a Mesh read from a file adds the reader's
+    """Counts and topology of a mesh: the keys of `meshdenoise info --json` that come from the
+    mesh, MeshReport's (vertices, faces, edges, boundary_edges, nonmanifold_edges,
+    inconsistent_edges, components, component_scale_spread, non_orientable_components,
+    degenerate_faces, thin_faces, folded_faces, unreferenced_vertices, mean_edge_length,
+    bbox_diagonal), then the noise estimate's (noise_level, ... estimate_faces; None where the
+    mesh is too small to measure). What each means is in include/meshdenoise/inspect.h and
+    estimate.h, whose tables kMeshReportFields and kEstimateFields name them. Of note:
+    component_scale_spread, the largest over the smallest mean edge length among components of
+    50 faces or more (parameters are per mesh, so parts far apart in scale are better denoised
+    one by one); folded_faces, which denoise(..., unfold=...) repairs; estimate_faces, fewer than
+    faces on a mesh of more than 250,000. info(mesh) of a Mesh read from a file adds the reader's
     keys (file, format, binary, polygons_read, non_triangles, welded_vertices): all of them."""
     V, F, mesh = _split_mesh(V, F, "info")
     d = _core.info(V, F)

@@ -33,6 +33,7 @@
 #include "meshdenoise/errors.h"
 #include "meshdenoise/choose_options.h"
 #include "meshdenoise/estimate.h"
+#include "meshdenoise/inspect.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/mesh_data.h"
 #include "meshdenoise/methods.h"
@@ -872,51 +873,14 @@ py::dict py_info(const py::handle& Vobj, const py::handle& Fobj) {
   const VerticesView V = to_vertices(Vobj, "V");
   const FacesView F = to_faces(Fobj, "F");
   const TriMeshRef mesh{V, F};
-  struct Out {
-    Topology topo;
-    OrientationReport orient;
-    int degenerate = 0, thin = 0, folded = 0;
-    double edge = 0, diagonal = 0, spread = 1;
-    std::optional<MeshEstimate> est;  // none for a mesh too small to fit, as in the CLI
-  };
-  const Out o = without_gil([&] {
-    validate_mesh(mesh);
-    Out x;
-    try {
-      x.est = estimate(mesh.V, mesh.F);
-    } catch (const InvalidMeshError&) {
-    }
-    x.topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
-    Faces oriented = mesh.F;
-    x.orient = orient_consistently(mesh.V, oriented, x.topo);
-    x.degenerate = count_degenerate_faces(mesh.V, mesh.F);
-    x.thin = count_thin_faces(mesh.V, mesh.F);
-    x.folded = count_folded_faces(mesh.V, oriented, x.topo);
-    x.edge = mean_edge_length(mesh.V, mesh.F);
-    x.diagonal = bounding_box_diagonal(mesh.V, mesh.F);
-    x.spread = component_scale_spread(mesh.V, x.topo, kScaleSpreadMinFaces);
-    return x;
-  });
+  const MeshReport r = without_gil([&] { return inspect_mesh(mesh); });
   py::dict d;
-  d["vertices"] = static_cast<int>(mesh.V.rows());
-  d["faces"] = static_cast<int>(mesh.F.rows());
-  d["edges"] = o.topo.num_edges();
-  d["boundary_edges"] = o.topo.num_boundary_edges;
-  d["nonmanifold_edges"] = o.topo.num_nonmanifold_edges;
-  d["inconsistent_edges"] = o.topo.num_inconsistent_edges;
-  d["components"] = o.topo.num_components;
-  d["component_scale_spread"] = o.spread;
-  d["non_orientable_components"] = o.orient.non_orientable_components;
-  d["degenerate_faces"] = o.degenerate;
-  d["thin_faces"] = o.thin;
-  d["folded_faces"] = o.folded;
-  d["unreferenced_vertices"] = o.topo.num_unreferenced_vertices;
-  d["mean_edge_length"] = o.edge;
-  d["bbox_diagonal"] = o.diagonal;
+  for (const MeshReportField& f : kMeshReportFields)
+    d[py::str(std::string(f.key))] = std::visit([&](auto member) { return py::cast(r.*member); }, f.member);
   for (const EstimateField& f : kEstimateFields)
     d[py::str(std::string(f.key))] =
-        o.est ? std::visit([&](auto member) { return py::object(py::cast((*o.est).*member)); }, f.member)
-              : py::object(py::none());
+        r.estimate ? std::visit([&](auto member) { return py::object(py::cast((*r.estimate).*member)); }, f.member)
+                   : py::object(py::none());
   return d;
 }
 
