@@ -15,6 +15,7 @@
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/parts.h"
 
 namespace meshdenoise::cli {
 
@@ -79,21 +80,37 @@ Command register_denoise(CLI::App& parent) {
     MeshData data = read_mesh_data(a.input, &report);
     print_warnings(a.input, report.notes);
     const TriMesh mesh{std::move(data.V), std::move(data.F)};
-    std::optional<AutoChoice> choice;
+    std::optional<AutoChoice> choice;  // the first (largest) part's where auto split the mesh
+    std::vector<MeshPart> parts;       // under auto, parts of one scale each (parts.h)
+    std::vector<AutoChoice> choices;   // one per part
+    std::vector<MethodOptions> part_options;
     double seconds_auto = 0;
     if (a.method.is_auto()) {
       const auto t0 = std::chrono::steady_clock::now();
       SelectOptions select;  // the library's default: auto may switch method where another wins
       if (a.method.method_pinned()) select.methods = SelectMethods::Aso;
-      choice = choose_options(mesh.V, mesh.F, a.method.method(), select);
+      parts = scale_parts(mesh);
+      for (const MeshPart& part : parts) {
+        const TriMesh m = parts.size() > 1 ? part_mesh(mesh, part) : TriMesh{};
+        const TriMeshRef ref = parts.size() > 1 ? TriMeshRef(m) : TriMeshRef(mesh);
+        choices.push_back(choose_options(ref.V, ref.F, a.method.method(), select));
+        part_options.push_back(a.method.build(choices.back().options));
+      }
       seconds_auto = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      options = a.method.build(choice->options);
+      choice = choices.front();
+      options = part_options.front();
     }
-    const MainParameters p = main_parameters(options, mesh.V, mesh.F);
+    // Of the first part where auto split the mesh (alpha_bbox is in that part's diagonal).
+    const TriMesh first = parts.size() > 1 ? part_mesh(mesh, parts.front()) : TriMesh{};
+    const MainParameters p = parts.size() > 1 ? main_parameters(options, first.V, first.F)
+                                              : main_parameters(options, mesh.V, mesh.F);
     DenoiseResult result;
+    std::vector<PartResult> part_results;
     {
       ProgressDisplay progress(!a.quiet && !a.json);
-      result = denoise(mesh, options, progress.callback());
+      result = parts.size() > 1
+                   ? denoise_parts(mesh, parts, part_options, progress.callback(), &part_results)
+                   : denoise(mesh, options, progress.callback());
     }
     WriteOptions wo;
     wo.binary = a.binary;
@@ -141,10 +158,38 @@ Command register_denoise(CLI::App& parent) {
       } else {
         j.add_null("estimate").add_null("auto_reason").add_null("seconds_auto");
       }
+      if (parts.size() > 1) {
+        std::vector<JsonObject> items;
+        for (size_t i = 0; i < parts.size(); ++i) {
+          const PartResult& pr = part_results[i];
+          JsonObject part, e;
+          add_estimate_fields(e, &choices[i].estimate);
+          part.add("faces", pr.faces).add("vertices", pr.vertices)
+              .add("method", std::string(method_name(pr.options)))
+              .add("parameters", method_parameters_json(pr.options))
+              .add("iterations", pr.result.iterations).add("seconds", pr.result.seconds);
+          if (choices[i].estimate.samples > 0) part.add("estimate", e);
+          else part.add_null("estimate");
+          part.add("auto_reason", choices[i].reason);
+          items.push_back(part);
+        }
+        j.add("parts", items);
+      } else {
+        j.add_null("parts");
+      }
       print_json(j);
     } else if (!a.quiet) {
       std::cout << "denoised " << a.input << " -> " << a.output << " with "
                 << method_name(options) << (preset.empty() ? "" : " (preset " + preset + ")") << "\n";
+      if (parts.size() > 1) {
+        std::cout << "  " << parts.size() << " parts of mean edge lengths more than "
+                  << fmt(kScalePartSpread) << "x apart, each denoised with its own auto choice; "
+                     "the first (largest) one's is printed below\n";
+        for (size_t i = 0; i < parts.size(); ++i)
+          std::cout << "  part " << i + 1 << ": " << part_results[i].faces << " faces, "
+                    << method_name(part_options[i]) << ", " << part_results[i].result.iterations
+                    << " iterations\n";
+      }
       if (choice) std::cout << "  auto: " << choice->reason << "\n";
       if (p.alpha) {
         std::cout << "  alpha " << fmt(*p.alpha) << " (paper convention, unit bbox diagonal: "

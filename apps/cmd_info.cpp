@@ -10,15 +10,12 @@
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/inspect.h"
 #include "meshdenoise/io.h"
+#include "meshdenoise/parts.h"
 #include "meshdenoise/select_options.h"
 
 namespace meshdenoise::cli {
 
 namespace {
-
-// From this spread of the components' mean edge lengths on, info says what it costs (measured:
-// two spheres 100x apart, the larger one 18x worse than alone; docs/methods/auto.md, Limits).
-constexpr double kScaleSpreadNote = 4;
 
 struct InfoArgs {
   std::string input;
@@ -75,10 +72,10 @@ Command register_info(CLI::App& parent) {
                 << " polygons read, " << report.non_triangles << " non-triangles triangulated)\n"
                 << "  edges                   " << r.edges << "\n"
                 << "  components              " << r.components
-                << (r.component_scale_spread > kScaleSpreadNote
+                << (r.component_scale_spread > kScalePartSpread
                         ? " (their mean edge lengths up to " + fmt(r.component_scale_spread, 3) +
-                              "x apart: noise level and parameters are per mesh, so such parts "
-                              "are better denoised one by one)"
+                              "x apart: noise level and parameters are per mesh, so preset auto "
+                              "denoises such parts one by one)"
                         : std::string())
                 << "\n"
                 << "  boundary edges          " << r.boundary_edges << "\n"

@@ -193,27 +193,31 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   return t;
 }
 
-double component_scale_spread(const VerticesRef& V, const Topology& topo, int min_faces) {
+ComponentEdgeLengths component_edge_lengths(const VerticesRef& V, const Topology& topo) {
   if (V.rows() != topo.num_vertices)
-    throw InvalidParameterError("component_scale_spread: the topology is of another mesh");
+    throw InvalidParameterError("component_edge_lengths: the topology is of another mesh");
   const size_t nc = static_cast<size_t>(topo.num_components);
-  std::vector<int> faces(nc, 0);
+  ComponentEdgeLengths c{std::vector<int>(nc, 0), std::vector<int>(nc, 0), std::vector<double>(nc, 0.0)};
   for (Eigen::Index f = 0; f < topo.face_component.size(); ++f)
-    ++faces[static_cast<size_t>(topo.face_component[f])];
-  std::vector<double> length(nc, 0.0), count(nc, 0.0);
+    ++c.faces[static_cast<size_t>(topo.face_component[f])];
   for (int e = 0; e < topo.num_edges(); ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
     if (a == b) continue;  // a face repeating a vertex; mean_edge_length skips it too
     const int first = topo.edge_faces[static_cast<size_t>(topo.edge_face_offsets[e])];
-    const size_t c = static_cast<size_t>(topo.face_component[first]);
-    length[c] += (V.row(a) - V.row(b)).norm();
-    count[c] += 1;
+    const size_t k = static_cast<size_t>(topo.face_component[first]);
+    c.length_sum[k] += (V.row(a) - V.row(b)).norm();
+    ++c.edges[k];
   }
+  return c;
+}
+
+double component_scale_spread(const VerticesRef& V, const Topology& topo, int min_faces) {
+  const ComponentEdgeLengths c = component_edge_lengths(V, topo);
   double lo = 0, hi = 0;
   int large = 0;
-  for (size_t c = 0; c < nc; ++c) {
-    if (faces[c] < min_faces || count[c] == 0) continue;
-    const double mean = length[c] / count[c];
+  for (size_t k = 0; k < c.faces.size(); ++k) {
+    if (c.faces[k] < min_faces || c.edges[k] == 0) continue;
+    const double mean = c.length_sum[k] / c.edges[k];
     lo = large ? std::min(lo, mean) : mean;
     hi = large ? std::max(hi, mean) : mean;
     ++large;

@@ -29,6 +29,7 @@
 #include "meshdenoise/shapes.h"
 
 #include "cli_support.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace meshdenoise::test;
@@ -654,6 +655,38 @@ TEST_F(Cli, InfoSaysWhenComponentsDifferInScale) {
             std::string::npos) << r.out;
   meshdenoise::write_mesh(path("one.obj"), s);
   EXPECT_EQ(run("info " + qpath("one.obj")).out.find("apart"), std::string::npos);
+}
+
+TEST_F(Cli, DenoiseUnderAutoSplitsPartsFarApartInScale) {
+  // A noisy icosphere(3) beside a copy scaled by 0.01 with the same relative noise: auto denoises
+  // them as two parts, each as if alone.
+  const meshdenoise::TriMesh a = meshdenoise::test::with_noise(meshdenoise::icosphere(3), 1, 0.3);
+  const meshdenoise::TriMesh b = meshdenoise::test::with_noise(meshdenoise::icosphere(3), 2, 0.3);
+  meshdenoise::TriMesh m;
+  m.V.resize(2 * a.V.rows(), 3);
+  m.V << a.V, (0.01 * b.V).rowwise() + Eigen::RowVector3d(5, 0, 0);
+  m.F.resize(2 * a.F.rows(), 3);
+  m.F << a.F, a.F.array() + static_cast<int>(a.V.rows());
+  meshdenoise::WriteOptions binary;
+  binary.binary = true;  // exact coordinates
+  meshdenoise::write_mesh(path("two.ply"), m, binary);
+  meshdenoise::write_mesh(path("one.ply"), a, binary);
+  const Json j = run_json("denoise " + qpath("two.ply") + " -o " + qpath("two_out.ply") + " --binary --json");
+  ASSERT_EQ(j["parts"].type, Json::Array);
+  ASSERT_EQ(j["parts"].array.size(), 2u);
+  for (const Json& part : j["parts"].array) {
+    EXPECT_EQ(num(part, "faces"), 1280);
+    EXPECT_EQ(part["estimate"].type, Json::Object);
+    EXPECT_NEAR(num(part["estimate"], "noise_level"), 0.3, 0.06);  // each in its own edge length
+  }
+  const Json one = run_json("denoise " + qpath("one.ply") + " -o " + qpath("one_out.ply") + " --binary --json");
+  EXPECT_EQ(one["parts"].type, Json::Null);
+  const meshdenoise::TriMesh two_out = meshdenoise::read_mesh(path("two_out.ply"));
+  const meshdenoise::TriMesh one_out = meshdenoise::read_mesh(path("one_out.ply"));
+  EXPECT_TRUE(two_out.V.topRows(a.V.rows()) == one_out.V);  // bit for bit
+  // preset cad keeps the one mesh (and its one scale).
+  const Json cad = run_json("denoise " + qpath("two.ply") + " -o " + qpath("cad.ply") + " --preset cad --json");
+  EXPECT_EQ(cad["parts"].type, Json::Null);
 }
 
 TEST_F(Cli, InfoEstimatesNoise) {

@@ -48,6 +48,14 @@ Topology build_topology(const FacesRef& F, int num_vertices);
 void check_topology(const Topology& topo, const VerticesRef& V, const FacesRef& F,
                     std::string_view who);
 
+/// Per component of topo (face_component's ids), #components each: its faces, and the number and
+/// summed length (mesh units) of its unique edges (those of a face repeating a vertex skipped).
+struct ComponentEdgeLengths {
+  std::vector<int> faces, edges;
+  std::vector<double> length_sum;
+};
+ComponentEdgeLengths component_edge_lengths(const VerticesRef& V, const Topology& topo);
+
 /// The largest over the smallest mean edge length (unique edges, mesh units) among the
 /// components of at least `min_faces` faces; 1 where fewer than two components are that large.
 /// The noise estimate and every length-based parameter are per mesh, in its mean edge length, so

@@ -88,7 +88,10 @@ class Result:
     #: "folded_faces_left", "moved_vertices", "rounds"}, None where it did not run
     unfold_input: Optional[Dict[str, int]] = None
     unfold_output: Optional[Dict[str, int]] = None
-    #: preset "auto": {"noise_level", "feature_score", "reason"} the parameters came from
+    #: preset "auto": {"noise_level", "feature_score", "reason"} the parameters came from; on a
+    #: mesh of parts far apart in scale (include/meshdenoise/parts.h) those of the first
+    #: (largest) part, and
+    #: "parts": [{"faces", "vertices", "method", "parameters", "iterations", "seconds", "auto"}]
     auto: Optional[Dict[str, Any]] = None
     #: each stage's wall seconds and counts ("normals/solve", "normals/cg iterations", ...), as
     #: `meshdenoise denoise --json`'s stage_seconds and stage_counts
@@ -167,11 +170,32 @@ def _resolve_auto(V, F, method, preset, params, may_switch):
 def denoise(V, F, method=None, preset="auto", progress=None, **params) -> Result:
     # method None: ASO, which auto may leave for another method (the CLI without --method).
     may_switch = method is None
+    if preset == "auto":
+        parts = _core.scale_parts(V, F)
+        if len(parts) > 1:
+            return _denoise_parts(V, F, parts, method or "aso", progress, params, may_switch)
     method, core_preset, params, auto = _resolve_auto(V, F, method or "aso", preset, params,
                                                       may_switch)
     d = _core.denoise(V, F, method, core_preset, params, progress)
     if auto is not None:
         d["preset"] = "auto"
+    return Result(**d, auto=auto)
+
+
+def _denoise_parts(V, F, parts, method, progress, params, may_switch):
+    """Preset auto on a mesh whose parts are far apart in scale (include/meshdenoise/parts.h):
+    each part gets its own choice, as `meshdenoise denoise` does."""
+    autos = []
+    for part in parts:
+        Vp, Fp = _core.part_mesh(V, F, part)
+        part["method"], _, part["params"], a = _resolve_auto(Vp, Fp, method, "auto", params,
+                                                              may_switch)
+        autos.append(a)
+    d = _core.denoise_parts(V, F, parts, progress)
+    d["preset"] = "auto"
+    for item, a in zip(d["parts"], autos):
+        item["auto"] = a
+    auto = {**autos[0], "parts": d.pop("parts")}
     return Result(**d, auto=auto)
 
 
@@ -266,8 +290,8 @@ def info(V, F=None) -> Dict[str, Any]:
     mesh is too small to measure). What each means is in include/meshdenoise/inspect.h and
     estimate.h, whose tables kMeshReportFields and kEstimateFields name them. Of note:
     component_scale_spread, the largest over the smallest mean edge length among components of
-    50 faces or more (parameters are per mesh, so parts far apart in scale are better denoised
-    one by one); folded_faces, which denoise(..., unfold=...) repairs; estimate_faces, fewer than
+    50 faces or more (parameters are per mesh, so from 4x preset auto denoises such parts one
+    by one); folded_faces, which denoise(..., unfold=...) repairs; estimate_faces, fewer than
     faces on a mesh of more than 250,000. info(mesh) of a Mesh read from a file adds the reader's
     keys (file, format, binary, polygons_read, non_triangles, welded_vertices): all of them."""
     V, F, mesh = _split_mesh(V, F, "info")

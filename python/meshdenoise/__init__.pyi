@@ -140,7 +140,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -153,7 +155,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='aso': ASO: anisotropic second-order normal filtering (Liu et al. 2019)
@@ -228,7 +231,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -241,7 +246,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='bnf-local': local bilateral normal filtering (Zheng et al. 2011)
@@ -289,7 +295,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -302,7 +310,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='bnf-global': global bilateral normal filtering (Zheng et al. 2011)
@@ -353,7 +362,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -366,7 +377,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='tv': TV normal filtering (Zhang et al. 2015a)
@@ -423,7 +435,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -436,7 +450,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='l0': L0 minimisation (He and Schaefer 2013)
@@ -489,7 +504,9 @@ def denoise(
     denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
     "aso", except that under preset "auto" with no parameter keyword auto may end with another of
     the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+    bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+    without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+    as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
     is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
     value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
     ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -502,7 +519,8 @@ def denoise(
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-    feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+    feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+    else None), stage_seconds and stage_counts (each
     stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 
     method='rhm': robust and high fidelity mesh denoising (Yadav et al. 2018b)

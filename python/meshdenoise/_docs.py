@@ -78,7 +78,9 @@ from the mesh's estimated noise level and feature score (docs/methods/auto.md), 
 denoise`; None gives the method's defaults (the first preset). `method` None (the default) is
 "aso", except that under preset "auto" with no parameter keyword auto may end with another of
 the methods where it wins on the mesh (RHM on flat-faced parts at moderate and high noise,
-bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise` without --method; every other keyword
+bnf-global on smooth shapes at low noise; Result.method says which), as `meshdenoise denoise`
+without --method. Under "auto", components more than 4x apart in mean edge length are denoised
+as parts of one scale each, each with its own choice (Result.auto["parts"]). Every other keyword
 is a parameter of the method (the CLI's --name with '_' for '-'), None meaning "keep the preset's
 value". Unknown keywords raise TypeError, out-of-range values InvalidParameterError (a
 ValueError) with the library's message. `progress(stage, iteration, max_iterations, residual)`
@@ -91,7 +93,8 @@ non_orientable_components, method, preset, parameters (every parameter's value, 
 does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
 unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
 moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
-feature_score, reason} with preset "auto", else None), stage_seconds and stage_counts (each
+feature_score, reason} with preset "auto", and "parts" where the mesh was denoised in parts,
+else None), stage_seconds and stage_counts (each
 stage's wall seconds and counts, as `meshdenoise denoise --json` has them).
 """
 

@@ -39,6 +39,7 @@
 #include "meshdenoise/methods.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
+#include "meshdenoise/parts.h"
 #include "meshdenoise/shapes.h"
 #include "meshdenoise/topology.h"
 #include "meshdenoise/unfold.h"
@@ -582,14 +583,10 @@ py::dict unfold_report(const UnfoldReport& u) {
   return x;
 }
 
-py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
-                    const py::object& preset, const py::dict& params, const py::object& progress) {
-  const MethodOptions options = build_options(method, preset, params, "denoise");
-  const VerticesView V = to_vertices(Vobj, "V");
-  const FacesView F = to_faces(Fobj, "F");
-  const TriMeshRef mesh{V, F};
-  ProgressBridge bridge(progress);
-  DenoiseResult r = bridge.run([&] { return denoise(mesh, options, bridge.callback()); });
+// A denoise() result as md.denoise's dict; `options` and (Vp, Fp), for alpha_bbox, are those of
+// the first part where the mesh was denoised in parts.
+py::dict result_dict(DenoiseResult&& r, const MethodOptions& options, const py::object& preset,
+                     const VerticesRef& Vp, const FacesRef& Fp) {
   py::dict d;
   const MethodInfo& m = method_info(method_name(options));
   d["method"] = std::string(m.name);
@@ -618,10 +615,86 @@ py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::s
   d["unfold_output"] = unfold != UnfoldMode::Off ? py::object(unfold_report(r.unfold_output)) : py::none();
   d["parameters"] = parameters_dict(options);
   if (find_parameter(m, "alpha"))
-    d["alpha_bbox"] = alpha_bbox_equivalent(std::get<double>(get_parameter(options, "alpha")),
-                                            mesh.V, mesh.F);
+    d["alpha_bbox"] = alpha_bbox_equivalent(std::get<double>(get_parameter(options, "alpha")), Vp, Fp);
   else
     d["alpha_bbox"] = py::none();
+  return d;
+}
+
+py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::string& method,
+                    const py::object& preset, const py::dict& params, const py::object& progress) {
+  const MethodOptions options = build_options(method, preset, params, "denoise");
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const TriMeshRef mesh{V, F};
+  ProgressBridge bridge(progress);
+  DenoiseResult r = bridge.run([&] { return denoise(mesh, options, bridge.callback()); });
+  return result_dict(std::move(r), options, preset, mesh.V, mesh.F);
+}
+
+// scale_parts() as [{"faces": int32 array, "vertices": int32 array}], largest first.
+py::list py_scale_parts(const py::handle& Vobj, const py::handle& Fobj) {
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const TriMeshRef mesh{V, F};
+  std::vector<MeshPart> parts = without_gil([&] { return scale_parts(mesh); });
+  py::list out;
+  for (MeshPart& p : parts) {
+    py::dict d;
+    d["faces"] = py::array_t<int>(static_cast<py::ssize_t>(p.faces.size()), p.faces.data());
+    d["vertices"] = py::array_t<int>(static_cast<py::ssize_t>(p.vertices.size()), p.vertices.data());
+    out.append(d);
+  }
+  return out;
+}
+
+MeshPart to_part(const py::handle& part) {
+  MeshPart p;
+  p.faces = py::cast<std::vector<int>>(part["faces"]);
+  p.vertices = py::cast<std::vector<int>>(part["vertices"]);
+  return p;
+}
+
+// part_mesh() as (V, F) arrays.
+py::tuple py_part_mesh(const py::handle& Vobj, const py::handle& Fobj, const py::handle& part) {
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  TriMesh m = part_mesh(TriMeshRef{V, F}, to_part(part));
+  return py::make_tuple(owned(std::move(m.V)), owned(std::move(m.F)));
+}
+
+// denoise_parts(): parts as py_scale_parts gives them, each with "method" and "params" added (the
+// auto choice under the caller's keywords). The first part's method and parameters head the
+// dict, as `denoise --json`'s; "parts" lists each part's.
+py::dict py_denoise_parts(const py::handle& Vobj, const py::handle& Fobj, const py::list& parts,
+                          const py::object& progress) {
+  std::vector<MeshPart> ps;
+  std::vector<MethodOptions> options;
+  for (const py::handle& part : parts) {
+    ps.push_back(to_part(part));
+    options.push_back(build_options(py::cast<std::string>(part["method"]), py::none(),
+                                    py::cast<py::dict>(part["params"]), "denoise"));
+  }
+  const VerticesView V = to_vertices(Vobj, "V");
+  const FacesView F = to_faces(Fobj, "F");
+  const TriMeshRef mesh{V, F};
+  ProgressBridge bridge(progress);
+  std::vector<PartResult> done;
+  DenoiseResult r = bridge.run([&] { return denoise_parts(mesh, ps, options, bridge.callback(), &done); });
+  const TriMesh first = part_mesh(mesh, ps.front());
+  py::dict d = result_dict(std::move(r), options.front(), py::none(), first.V, first.F);
+  py::list items;
+  for (const PartResult& pr : done) {
+    py::dict x;
+    x["faces"] = pr.faces;
+    x["vertices"] = pr.vertices;
+    x["method"] = std::string(method_name(pr.options));
+    x["parameters"] = parameters_dict(pr.options);
+    x["iterations"] = pr.result.iterations;
+    x["seconds"] = pr.result.seconds;
+    items.append(x);
+  }
+  d["parts"] = items;
   return d;
 }
 
@@ -1103,6 +1176,12 @@ PYBIND11_MODULE(_meshdenoise, m) {
         "The validated parameters {snake_name: value} of a method with a preset and keywords.");
   m.def("denoise", &py_denoise, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("preset"),
         py::arg("params"), py::arg("progress"));
+  m.def("scale_parts", &py_scale_parts, py::arg("V"), py::arg("F"),
+        "Parts of one scale each (scale_parts): [{faces, vertices}], largest first.");
+  m.def("part_mesh", &py_part_mesh, py::arg("V"), py::arg("F"), py::arg("part"),
+        "One part as (V, F) (part_mesh).");
+  m.def("denoise_parts", &py_denoise_parts, py::arg("V"), py::arg("F"), py::arg("parts"),
+        py::arg("progress"));
   m.def("filter_normals", &py_filter_normals, py::arg("V"), py::arg("F"), py::arg("method"),
         py::arg("preset"), py::arg("params"), py::arg("progress"));
   m.def("update_vertices", &py_update_vertices, py::arg("V"), py::arg("F"), py::arg("normals"),

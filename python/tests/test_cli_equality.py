@@ -165,3 +165,24 @@ def test_auto_smooth_regime_switch_matches_the_cli(tmp_path):
     assert "(method bnf-global instead of aso)" in r.auto["reason"]
     for pinned in (md.denoise(*md.read(src), method="aso"), md.denoise(*md.read(src), alpha=8.0)):
         assert pinned.method == "aso" and "bnf-global" not in pinned.auto["reason"]
+
+
+def test_parts_far_apart_in_scale_match_the_cli(tmp_path):
+    # Two noisy spheres, one 100x smaller: auto denoises them as two parts, each as if alone, in
+    # both front ends; an explicit preset keeps the one mesh.
+    s = md.shape("icosphere", 3)
+    a = md.add_noise(s.V, s.F, level=0.3, seed=1)
+    b = md.add_noise(s.V, s.F, level=0.3, seed=2)
+    V = np.vstack([a, 0.01 * b + [5, 0, 0]])
+    F = np.vstack([s.F, s.F + len(s.V)]).astype(np.int32)
+    src, out = tmp_path / "two.ply", tmp_path / "out.ply"
+    md.write(src, V, F, binary=True)
+    j = json.loads(run_cli("denoise", src, "-o", out, "--binary", "--json").stdout)
+    r = md.denoise(V, F)
+    assert np.array_equal(md.read(out).V, r.V)
+    assert [p["faces"] for p in r.auto["parts"]] == [p["faces"] for p in j["parts"]] == [1280, 1280]
+    assert [p["parameters"] for p in r.auto["parts"]] == [p["parameters"] for p in j["parts"]]
+    assert r.parameters == j["parameters"] and r.alpha_bbox == j["alpha_bbox"]
+    alone = md.denoise(a, s.F)
+    assert np.array_equal(r.V[:len(s.V)], alone.V)
+    assert md.denoise(V, F, preset="cad").auto is None
