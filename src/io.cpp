@@ -3,6 +3,8 @@
 // io_stl.cpp; docs/io.md describes what each keeps.
 #include "meshdenoise/io.h"
 
+#include <cstdio>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -272,6 +274,15 @@ MeshData read_input(Input& in, Format format, ReadReport* report) {
     case Format::stl: read_stl(in, mesh, r); break;
   }
   in.check_unchanged();
+  // The readers reject non-finite values; finite ones too large to compute with are named here.
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (mesh.V.row(v).cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      char value[64];
+      std::snprintf(value, sizeof value, "%.6g, beyond %g", mesh.V.row(v).cwiseAbs().maxCoeff(), kMaxCoordinate);
+      fail(in.path(), "vertex " + std::to_string(v) + " has a coordinate of magnitude " + value +
+                          ": face areas and normals would overflow; scale the mesh "
+                          "down or remove the far-off vertices");
+    }
   if (report) *report = std::move(r);
   return mesh;
 }

@@ -1,5 +1,7 @@
 #include "meshdenoise/mesh.h"
 
+#include <cstdio>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -22,6 +24,15 @@ constexpr Eigen::Index kParallelFaces = 20000;
 void validate_mesh(const TriMeshRef& mesh) {
   if (mesh.F.rows() == 0) throw InvalidMeshError("mesh has no faces");
   if (!mesh.V.allFinite()) throw InvalidMeshError("mesh has non-finite (NaN or inf) coordinates");
+  const double largest = mesh.V.rows() ? mesh.V.cwiseAbs().maxCoeff() : 0.0;
+  if (largest > kMaxCoordinate) {
+    char value[64];
+    std::snprintf(value, sizeof value, "%.6g, beyond %g", largest, kMaxCoordinate);
+    throw InvalidMeshError(std::string("mesh has a coordinate of magnitude ") + value +
+                           ": face areas and normals would "
+                           "overflow double precision; scale the mesh down or remove the "
+                           "far-off vertices");
+  }
   const int n = static_cast<int>(mesh.V.rows());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k)

@@ -249,6 +249,20 @@ TEST_F(IoTest, NonFiniteCoordinates) {
   expect_error("g.stl", stl, "is not finite");
 }
 
+TEST_F(IoTest, CoordinatesTooLargeToComputeWith) {
+  // Finite but beyond kMaxCoordinate: areas would overflow (a segfault in the estimate before).
+  Rows V = kTetV;
+  V[1][0] = 1e160;
+  expect_error("a.obj", obj_text(V, kTetF), "vertex 1 has a coordinate of magnitude 1e+160, beyond 1e+30");
+  expect_error("b.ply", ply_binary(V, kTetF, false), "vertex 1 has a coordinate of magnitude 1e+160");
+  V[1][0] = -1e29;  // within the bound: read
+  EXPECT_EQ(read_as("c.obj", obj_text(V, kTetF)).V(1, 0), -1e29);
+  TriMesh m{Vertices(4, 3), Faces(1, 3)};
+  m.V << 0, 0, 0, 2e30, 0, 0, 0, 1, 0, 0, 0, 1;
+  m.F << 0, 1, 2;
+  EXPECT_THROW(validate_mesh(m), InvalidMeshError);
+}
+
 TEST_F(IoTest, TruncatedTextFiles) {
   const std::string obj = obj_text(kTetV, kTetF);
   expect_error("a.obj", obj.substr(0, obj.size() - 3), "face has 2 corners");

@@ -36,7 +36,13 @@ struct TriMeshRef {
   TriMeshRef(const TriMesh& mesh) : V(mesh.V), F(mesh.F) {}  // NOLINT: implicit on purpose
 };
 
-/// Throws InvalidMeshError unless F indexes V in range, V is finite and F is non-empty.
+/// Coordinates are at most this in magnitude: areas and squared normal lengths are products of
+/// four coordinates, which overflow double precision from about 1e76; the bound leaves room for
+/// sums of them. No physical mesh comes near it.
+inline constexpr double kMaxCoordinate = 1e30;
+
+/// Throws InvalidMeshError unless F indexes V in range, V is finite with no coordinate beyond
+/// kMaxCoordinate in magnitude, and F is non-empty.
 void validate_mesh(const TriMeshRef& mesh);
 
 /// #F x 3 unit face normals (right-hand rule over F's winding); zero rows for degenerate faces.

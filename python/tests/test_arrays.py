@@ -181,3 +181,12 @@ def test_every_function_checks_its_arrays(noisy):
                  lambda: md.filter_normals(bad, F)):
         with pytest.raises(TypeError):
             call()
+
+
+def test_coordinates_too_large_raise_instead_of_crashing():
+    # 1e300 is finite, but its areas overflow: every entry point says so (it was a segfault).
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]]) * 1e300
+    F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], np.int32)
+    for call in (lambda: md.info(V, F), lambda: md.denoise(V, F), lambda: md.denoise(V, F, preset="cad")):
+        with pytest.raises(md.InvalidMeshError, match="beyond 1e\\+30"):
+            call()
