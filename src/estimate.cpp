@@ -59,7 +59,8 @@ constexpr double kDetailGrowth = 3.375;
 constexpr double kRatioTolerance = 0.1;
 
 // Faces sharing a vertex with each face (itself included), CSR, weighted by area times the number
-// of shared vertices: the face itself counts 3, edge neighbours 2, vertex neighbours 1.
+// of shared vertices: the face itself counts 3, edge neighbours 2, vertex neighbours 1 (at a
+// vertex of more than kMaxRingValence faces only f and the faces across its edges there count).
 struct FaceRing {
   std::vector<int> offsets, faces;
   std::vector<double> weights;
@@ -74,17 +75,24 @@ FaceRing face_ring(const FacesRef& F, const Eigen::VectorXd& A, const Topology& 
   std::vector<int> slot(static_cast<size_t>(nf), -1);  // position of g in f's list, or -1
   for (int f = 0; f < nf; ++f) {
     const size_t begin = r.faces.size();
+    auto add = [&](int g) {
+      if (slot[g] < 0) {
+        slot[g] = static_cast<int>(r.faces.size());
+        r.faces.push_back(g);
+        r.weights.push_back(0);
+      }
+      r.weights[static_cast<size_t>(slot[g])] += A(g);
+    };
     for (int k = 0; k < 3; ++k) {
       const int v = F(f, k);
-      for (int q = topo.vertex_face_offsets[v]; q < topo.vertex_face_offsets[v + 1]; ++q) {
-        const int g = topo.vertex_faces[q];
-        if (slot[g] < 0) {
-          slot[g] = static_cast<int>(r.faces.size());
-          r.faces.push_back(g);
-          r.weights.push_back(0);
-        }
-        r.weights[static_cast<size_t>(slot[g])] += A(g);
+      if (topo.vertex_face_offsets[v + 1] - topo.vertex_face_offsets[v] > kMaxRingValence) {
+        add(f);  // f and the faces across its edges at v only (neighborhoods.h)
+        for (int side = 1; side <= 2; ++side)
+          if (const int h = topo.face_neighbors(f, (k + side) % 3); h >= 0) add(h);
+        continue;
       }
+      for (int q = topo.vertex_face_offsets[v]; q < topo.vertex_face_offsets[v + 1]; ++q)
+        add(topo.vertex_faces[q]);
     }
     for (size_t p = begin; p < r.faces.size(); ++p) slot[r.faces[p]] = -1;
     r.offsets[f + 1] = static_cast<int>(r.faces.size());
@@ -293,12 +301,14 @@ double detail_ratio(const VerticesRef& V, const Topology& topo, const VertexNeig
       mark[i] = i;
       for (int depth = 1; depth <= 3; ++depth) {
         next.clear();
-        for (const int v : frontier)
+        for (const int v : frontier) {
+          if (v != i && g.offsets[v + 1] - g.offsets[v] > kMaxRingValence) continue;  // as above
           for (int q = g.offsets[v]; q < g.offsets[v + 1]; ++q)
             if (const int u = g.neighbors[q]; mark[u] != i) {
               mark[u] = i;
               if (on_side(topo, M, u, c, cos_side)) next.push_back(u);
             }
+        }
         ring.insert(ring.end(), next.begin(), next.end());
         std::swap(frontier, next);
         if (depth < 2) continue;
@@ -481,7 +491,12 @@ MeshEstimate estimate_checked(const VerticesRef& V, const FacesRef& F, const Top
       };
       add_faces_of(i);
       const size_t one_ring = ring.size();
-      for (size_t r = 0; r < one_ring; ++r) add_faces_of(ring[r]);
+      // Not through a vertex of very many faces (neighborhoods.h): the rings would be quadratic.
+      for (size_t r = 0; r < one_ring; ++r) {
+        const int v = ring[r];
+        if (topo.vertex_face_offsets[v + 1] - topo.vertex_face_offsets[v] <= kMaxRingValence)
+          add_faces_of(v);
+      }
 
       VertexFits& out = fits[static_cast<size_t>(i)];
       out.full = fit_height(V, ring, V.row(i), frame.row(i), L, scratch);

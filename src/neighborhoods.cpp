@@ -107,6 +107,13 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
         const int s = slot[3 * f + k];
         if (s < 0) continue;  // repeated vertex index: the first corner covers it
         const int v = F(f, k);
+        if (vo[v + 1] - vo[v] > kMaxRingValence) {  // only the faces across f's edges at v
+          for (int side = 1; side <= 2; ++side) {
+            const int h = topo.face_neighbors(f, (k + side) % 3);
+            if (h >= 0) ring.push_back(h);
+          }
+          continue;
+        }
         for (int u = vo[v]; u < vo[v + 1]; ++u)
           if (fan[u] == fan[s] && vf[u] != f) ring.push_back(vf[u]);
       }

@@ -13,6 +13,7 @@
 #include "meshdenoise/neighborhoods.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
+#include "meshdenoise/estimate.h"
 #include "meshdenoise/io.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/noise.h"
@@ -96,6 +97,30 @@ TEST(FaceVertexRings, NeverCrossesNonManifoldEdgeOrTouchingVertex) {
   for (int f = 0; f < 3; ++f) EXPECT_TRUE(ring_of(r, f).empty()) << "face " << f;
   EXPECT_EQ(ring_of(r, 3), std::vector<int>({4}));
   EXPECT_EQ(ring_of(r, 4), std::vector<int>({3}));
+}
+
+TEST(FaceVertexRings, AFanOfManyFacesKeepsTheRingsLinear) {
+  // A cone of n faces around one apex (a fan-filled hole): past kMaxRingValence faces the apex
+  // adds only the faces across each face's edges, so each ring is its two fan neighbours plus the
+  // faces at its rim vertices (the neighbours again): exactly 2, and the rings are symmetric.
+  const int n = 3 * kMaxRingValence;
+  TriMesh m{Vertices(n + 1, 3), Faces(n, 3)};
+  m.V.row(0) << 0, 0, 1;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n;
+    m.V.row(i + 1) << std::cos(t), std::sin(t), 0;
+    m.F.row(i) << 0, i + 1, (i + 1) % n + 1;
+  }
+  const FaceRings r = face_vertex_rings(m.F, build_topology(m.F, n + 1));
+  ASSERT_EQ(r.faces.size(), static_cast<size_t>(2 * n));
+  for (int f = 0; f < n; ++f) {
+    const std::vector<int> ring(r.faces.begin() + r.offsets[f], r.faces.begin() + r.offsets[f + 1]);
+    std::vector<int> expected{(f + n - 1) % n, (f + 1) % n};
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(ring, expected) << f;
+  }
+  // The estimate runs on it too (it was quadratic in the valence: 23 s at 10,000 faces).
+  EXPECT_LT(estimate(m.V, m.F).noise_level, 0.03);  // a clean mesh reads clean
 }
 
 TEST(FaceVertexRings, MeanCentroidDistanceOfTwoTriangles) {

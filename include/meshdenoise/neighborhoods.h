@@ -9,12 +9,19 @@
 
 namespace meshdenoise {
 
+/// Vertices with more faces than this (no shared or CGAL mesh has more than 44) add only edge
+/// neighbours to the face rings: a ring over every face there makes the rings quadratic in the
+/// valence (a 10,000-face fan took 23 s and 1.3 GB to estimate).
+inline constexpr int kMaxRingValence = 256;
+
 /// Face neighbourhoods N(i) of the bilateral filters, CSR: the neighbours of face i are
 /// faces[offsets[i] .. offsets[i+1]), ascending, i excluded. They are the faces sharing a vertex v
 /// with i that are reached from i by turning around v across manifold-interior edges
 /// (Topology::face_neighbors). On a manifold mesh this is the usual vertex ring (faces sharing at
 /// least one vertex); it never couples faces through a boundary or non-manifold edge, nor through a
-/// vertex where two sheets only touch. The relation is symmetric.
+/// vertex where two sheets only touch. The relation is symmetric. At a vertex of more than
+/// kMaxRingValence faces (the centre of a fan-triangulated polygon or hole) only the faces across
+/// i's edges count, so that the rings stay linear in the mesh size.
 struct FaceRings {
   std::vector<int> offsets;  ///< #F + 1
   std::vector<int> faces;
