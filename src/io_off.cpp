@@ -105,7 +105,7 @@ void read_off(Input& in, MeshData& mesh, ReadReport& report) {
   mesh.V.resize(nv, 3);
   Staging<double, 3> normals;
   Staging<double, 2> uv;
-  bool nrm_ok = nrm, st_ok = st;
+  bool nrm_ok = nrm, st_ok = st, plain_extra_noted = false;
   ColorColumn vc, fc;
   if (!col) vc.cols = 0;
   string_view tok;
@@ -120,7 +120,15 @@ void read_off(Input& in, MeshData& mesh, ReadReport& report) {
       if (const Num n = parse_double(tok, mesh.V(v, k)); n != Num::ok)
         fail(path, at_line(ln) + "vertex " + coordinate_problem(n, tok));
     }
-    if (!nrm && !col && !st) continue;  // plain OFF: anything after x y z is ignored
+    if (!nrm && !col && !st) {  // plain OFF: values after x y z are not kept, but said so
+      if (!plain_extra_noted && vt.next(tok)) {
+        note("OFF vertex values after x y z not kept: " + at_line(ln) +
+             "a plain OFF header declares none (COFF, NOFF or STOFF name colours, normals, "
+             "texture coordinates)");
+        plain_extra_noted = true;
+      }
+      continue;
+    }
     double x[12];
     string_view toks[12];
     int n = 0;

@@ -283,6 +283,23 @@ TEST_F(IoAttr, InconsistentOffColorsAreNotedNotFatal) {
   EXPECT_NE(r.notes[0].find("OFF face colors not kept"), std::string::npos) << r.notes[0];
 }
 
+TEST_F(IoAttr, PlainOffVertexExtrasAreNoted) {
+  // Values after x y z under a plain OFF header (colours a writer forgot to declare) are not
+  // kept, and the report says so once; without them, no note.
+  const std::string off = "OFF\n4 4 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0\n0 0 1 1 1 1\n"
+                          "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  ReadReport r;
+  const MeshData m = read_mesh_data(file("d.off", off), &r);
+  EXPECT_EQ(m.V.rows(), 4);
+  EXPECT_EQ(m.vertex_colors.rows(), 0);
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("OFF vertex values after x y z not kept: line 3"), std::string::npos)
+      << r.notes[0];
+  ReadReport clean;
+  read_mesh_data(file("e.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), &clean);
+  EXPECT_TRUE(clean.notes.empty());
+}
+
 TEST_F(IoAttr, PolygonsStayPolygonsInEveryPolygonFormat) {
   MeshData m;
   m.V.resize(6, 3);
