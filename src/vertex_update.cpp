@@ -24,6 +24,10 @@ void validate(const VertexUpdateOptions& o, const FacesRef& F, const Vectors& ta
   o.validate();
   if (targets.rows() != F.rows())
     throw InvalidParameterError("target normals must have one row per face");
+  for (Eigen::Index f = 0; f < targets.rows(); ++f)
+    if (!targets.row(f).allFinite())
+      throw InvalidParameterError("target normal of face " + std::to_string(f) +
+                                  " is not finite (NaN or inf)");
 }
 
 using RowVertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;

@@ -4,6 +4,9 @@
 // exact solves.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "meshdenoise/errors.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/metrics.h"
 #include "meshdenoise/shapes.h"
@@ -41,6 +44,17 @@ TEST(VertexUpdate, OwnNormalsAreAFixedPoint) {
   const TriMesh m = with_noise(cube(6), 3);
   const double l = mean_edge_length(m.V, m.F);
   EXPECT_LT(max_row_distance(update_with_own_normals(m), m.V), 1e-10 * l);
+}
+
+TEST(VertexUpdate, NonFiniteTargetsAreAnError) {
+  // NaN targets once left V unchanged with a NaN residual, as if they had been used.
+  const TriMesh m = icosphere(2);
+  const Topology topo = build_topology(m.F, static_cast<int>(m.V.rows()));
+  Vectors targets = face_normals(m.V, m.F);
+  targets(7, 1) = std::nan("");
+  EXPECT_THROW(update_vertices(m.V, m.F, topo, targets, {}), InvalidParameterError);
+  targets(7, 1) = INFINITY;
+  EXPECT_THROW(update_vertices(m.V, m.F, topo, targets, {}), InvalidParameterError);
 }
 
 TEST(VertexUpdate, FaceRepeatingAVertexKeepsTheFixedPoint) {
