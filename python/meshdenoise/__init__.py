@@ -148,13 +148,15 @@ def _every_methods_parameters():
     return frozenset.intersection(*(frozenset(p["name"] for p in m["parameters"]) for m in methods()))
 
 
-def _resolve_auto(V, F, method, preset, params, may_switch):
+def _resolve_auto(V, F, method, preset, params, may_switch, function="denoise"):
     """preset "auto" (every method): the parameters choose_options() gives for the mesh's
     estimates, under the caller's own keywords. With may_switch and no keyword given, auto may
     end with another method than `method` where it wins on the mesh (as the CLI with no method
     option). Returns (method, preset, params, auto record or None)."""
     if preset != "auto":
         return method, preset, params, None
+    # Typos and bad values fail now, not after the choice's seconds on a large mesh.
+    _core.check_keywords(method, params, function)
     # A keyword every method has (unfold) applies whichever method auto ends with.
     everywhere = _every_methods_parameters()
     given_any = any(v is not None and k.rstrip("_") not in everywhere for k, v in params.items())
@@ -206,7 +208,8 @@ def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -
         raise InvalidParameterError("filter_normals: unfold applies to denoise() only; repair the "
                                     "mesh with md.unfold(V, F) before or after the stages")
     # Normals only: auto keeps the method (it could switch to one without a normal stage).
-    method, core_preset, params, _ = _resolve_auto(V, F, method, preset, params, False)
+    method, core_preset, params, _ = _resolve_auto(V, F, method, preset, params, False,
+                                                   "filter_normals")
     params = {**params, "unfold": "off"}
     return NormalsResult(**_core.filter_normals(V, F, method, core_preset, params, progress))
 

@@ -110,7 +110,10 @@ def batch(inputs: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
     Returns {"files": [per-file status dicts: input, output, status ("done", "skipped" or
     "failed"), error, iterations, residual, seconds, dropped (what the output format could not
     hold, "; "-separated)], "done": n, "skipped": n, "failed": n,
-    "seconds": wall time, "method", "parameters"}, also written to OUTPUT_DIR/batch-summary.json.
+    "seconds": wall time, "method", "parameters", "interrupted"}, also written to
+    OUTPUT_DIR/batch-summary.json. On Ctrl-C the files not started are cancelled, those running
+    finish, and the summary of what was done ("interrupted": True) is written before
+    KeyboardInterrupt propagates; a re-run with resume=True takes up the rest.
     """
     from . import _core
 
@@ -142,35 +145,57 @@ def batch(inputs: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
         if status is not None:
             status(_line(r))
 
-    if client is not None:
-        from distributed import as_completed
-        futures = {client.submit(run_one, *a, pure=False, key=f"meshdenoise-{i}-{os.path.basename(a[0])}"): i
-                   for i, a in enumerate(args)}
-        for future in as_completed(list(futures)):
-            i = futures[future]
-            try:
-                finished(i, future.result())
-            except Exception as e:  # the task itself died (worker lost, unpicklable, ...)
-                finished(i, {"input": args[i][0], "output": args[i][1], "status": "failed",
-                             "error": f"{type(e).__name__}: {e}"})
-    elif jobs == 1:
-        for i, a in enumerate(args):
-            finished(i, run_one(*a))
-    else:
-        from concurrent.futures import ThreadPoolExecutor, as_completed as done_in_order
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(run_one, *a): i for i, a in enumerate(args)}
-            for future in done_in_order(futures):
-                finished(futures[future], future.result())
+    interrupted = False
+    try:
+        if client is not None:
+            from distributed import as_completed
+            futures = {client.submit(run_one, *a, pure=False, key=f"meshdenoise-{i}-{os.path.basename(a[0])}"): i
+                       for i, a in enumerate(args)}
+            for future in as_completed(list(futures)):
+                i = futures[future]
+                try:
+                    finished(i, future.result())
+                except Exception as e:  # the task itself died (worker lost, unpicklable, ...)
+                    finished(i, {"input": args[i][0], "output": args[i][1], "status": "failed",
+                                 "error": f"{type(e).__name__}: {e}"})
+        elif jobs == 1:
+            for i, a in enumerate(args):
+                finished(i, run_one(*a))
+        else:
+            _run_in_threads(args, jobs, finished)
+    except KeyboardInterrupt:
+        interrupted = True  # the files finished so far go into the summary, then it propagates
 
     files = [r for r in results if r is not None]
     summary = {"method": method, "preset": preset, "parameters": parameters, "files": files,
                "done": sum(r["status"] == "done" for r in files),
                "skipped": sum(r["status"] == "skipped" for r in files),
                "failed": sum(r["status"] == "failed" for r in files),
-               "seconds": time.perf_counter() - t0}
+               "seconds": time.perf_counter() - t0, "interrupted": interrupted}
     tmp = os.path.join(output_dir, SUMMARY + f".tmp{os.getpid()}")
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(summary, f, indent=1)
     os.replace(tmp, os.path.join(output_dir, SUMMARY))
+    if interrupted:
+        raise KeyboardInterrupt
     return summary
+
+
+def _run_in_threads(args, jobs, finished):
+    """run_one over args on `jobs` threads. On Ctrl-C the files not started are cancelled and
+    those running are waited for (a worker thread's run cannot be interrupted) and recorded."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+    pool = ThreadPoolExecutor(max_workers=jobs)
+    futures = {pool.submit(run_one, *a): i for i, a in enumerate(args)}
+    recorded = set()
+    try:
+        for future in as_completed(futures):
+            finished(futures[future], future.result())
+            recorded.add(future)
+    except KeyboardInterrupt:
+        pool.shutdown(wait=True, cancel_futures=True)
+        for future, i in futures.items():
+            if future not in recorded and future.done() and not future.cancelled():
+                finished(i, future.result())
+        raise
+    pool.shutdown(wait=True)

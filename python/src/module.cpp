@@ -402,6 +402,35 @@ const ParameterInfo* parameter_of_keyword(const MethodInfo& m, const std::string
   return nullptr;
 }
 
+// The parameter of `keyword` (either spelling), or a TypeError naming the method's keywords
+// and the methods that have it.
+const ParameterInfo& keyword_parameter(const MethodInfo& m, const std::string& keyword,
+                                       const char* function) {
+  if (const ParameterInfo* p = parameter_of_keyword(m, keyword)) return *p;
+  std::vector<std::string> owners;
+  for (const MethodInfo& other : methods())
+    if (parameter_of_keyword(other, keyword)) owners.emplace_back(other.name);
+  throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
+                       keyword + "' for method '" + std::string(m.name) + "' (its keywords: " +
+                       join(keywords_of(m)) + ")" +
+                       (owners.empty() ? "" : "; '" + keyword + "' is a parameter of method " +
+                                                  join(owners)));
+}
+
+// build_options' checks of each keyword and its value (type, range, choices) alone, before
+// preset auto's choice, which takes seconds on a large mesh; whether a parameter applies is
+// judged by build_options on the chosen set.
+void py_check_keywords(const std::string& method, const py::dict& params,
+                       const std::string& function) {
+  const MethodInfo& m = method_info(method);
+  for (const auto& [key, value] : params) {
+    if (value.is_none()) continue;
+    const std::string keyword = py::str(key);
+    const ParameterInfo& p = keyword_parameter(m, keyword, function.c_str());
+    check_parameter_value(p, from_python(p, value, m.name, keyword), m.name);
+  }
+}
+
 // The method's options: preset (None: the defaults), then every keyword not None, then the
 // library's validate(). Keywords that are no parameter of the method are a TypeError naming the
 // method's keywords; a given parameter that does not apply (vertex_fidelity with
@@ -412,25 +441,26 @@ MethodOptions build_options(const std::string& method, const py::object& preset,
   if (!preset.is_none() && !py::isinstance<py::str>(preset))
     throw py::type_error(std::string(function) + "(): preset must be a str or None, got " +
                          describe(preset));
-  MethodOptions options =
-      method_defaults(method, preset.is_none() ? std::string() : preset.cast<std::string>());
+  // "defaults" (the CLI's --preset defaults) is None's spelling as a name.
+  const std::string name = preset.is_none() ? std::string() : preset.cast<std::string>();
+  const bool known = name.empty() || name == "defaults" ||
+                     std::any_of(m.presets.begin(), m.presets.end(),
+                                 [&](const auto& p) { return p.name == name; });
+  if (!known) {
+    std::vector<std::string> names{"'auto'"};
+    for (const auto& p : m.presets) names.push_back("'" + std::string(p.name) + "'");
+    throw InvalidParameterError(std::string(function) + "(): unknown preset '" + name +
+                                "' for method '" + std::string(m.name) + "' (expected " +
+                                join(names) + ", 'defaults' or None: the method's defaults)");
+  }
+  MethodOptions options = method_defaults(method, name == "defaults" ? std::string() : name);
   std::vector<std::string> given;
   for (const auto& [key, value] : params) {
     const std::string keyword = py::str(key);
     if (value.is_none()) continue;
-    const ParameterInfo* p = parameter_of_keyword(m, keyword);
-    if (!p) {
-      std::vector<std::string> owners;
-      for (const MethodInfo& other : methods())
-        if (parameter_of_keyword(other, keyword)) owners.emplace_back(other.name);
-      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
-                           keyword + "' for method '" + method + "' (its keywords: " +
-                           join(keywords_of(m)) + ")" +
-                           (owners.empty() ? "" : "; '" + keyword + "' is a parameter of method " +
-                                                      join(owners)));
-    }
-    set_parameter(options, p->name, from_python(*p, value, m.name, keyword));
-    given.emplace_back(p->name);
+    const ParameterInfo& p = keyword_parameter(m, keyword, function);
+    set_parameter(options, p.name, from_python(p, value, m.name, keyword));
+    given.emplace_back(p.name);
   }
   for (const std::string& name : given)
     if (!parameter_applies(options, name))
@@ -1176,6 +1206,8 @@ PYBIND11_MODULE(_meshdenoise, m) {
         "The validated parameters {snake_name: value} of a method with a preset and keywords.");
   m.def("denoise", &py_denoise, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("preset"),
         py::arg("params"), py::arg("progress"));
+  m.def("check_keywords", &py_check_keywords, py::arg("method"), py::arg("params"),
+        py::arg("function"), "Keyword and value checks of a method's parameters (no preset).");
   m.def("scale_parts", &py_scale_parts, py::arg("V"), py::arg("F"),
         "Parts of one scale each (scale_parts): [{faces, vertices}], largest first.");
   m.def("part_mesh", &py_part_mesh, py::arg("V"), py::arg("F"), py::arg("part"),

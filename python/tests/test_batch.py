@@ -80,3 +80,28 @@ def test_dask_local_cluster_equals_serial(tmp_path, inputs, monkeypatch):
     assert workers == 2
     assert (dask["done"], dask["failed"]) == (serial["done"], serial["failed"]) == (4, 1)
     assert outputs(tmp_path / "dask") == outputs(tmp_path / "serial")  # bitwise
+
+
+def test_interrupt_on_threads_cancels_the_files_not_started(tmp_path):
+    # Ctrl-C (here: raised from the status callback, in the calling thread as a signal would be)
+    # during a threaded batch: the files not started are cancelled, those running finish, and the
+    # summary of what was done is written before KeyboardInterrupt propagates.
+    d = tmp_path / "in"
+    d.mkdir()
+    V, F = md.shape("icosphere", 4)
+    for i in range(8):
+        md.write(d / f"m{i}.ply", md.add_noise(V, F, level=0.3, seed=i + 1), F, binary=True)
+    raised = []
+
+    def status(line):
+        if not raised:
+            raised.append(line)
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        md.batch(d, tmp_path / "out", jobs=2, status=status)
+    s = json.loads((tmp_path / "out" / "batch-summary.json").read_text())
+    assert s["interrupted"] is True
+    assert 1 <= s["done"] < 8, s["done"]
+    written = {p.name for p in (tmp_path / "out").glob("*.ply")}
+    assert written == {os.path.basename(f["output"]) for f in s["files"]}

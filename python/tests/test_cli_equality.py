@@ -186,3 +186,23 @@ def test_parts_far_apart_in_scale_match_the_cli(tmp_path):
     alone = md.denoise(a, s.F)
     assert np.array_equal(r.V[:len(s.V)], alone.V)
     assert md.denoise(V, F, preset="cad").auto is None
+
+
+def test_preset_defaults_matches_cli(tmp_path, noisy):
+    r = compare(tmp_path, *noisy, "aso", preset="defaults")
+    assert r.preset == "defaults" and r.parameters == md.denoise(*noisy, preset=None).parameters
+    with pytest.raises(md.InvalidParameterError, match="'auto', 'cad', 'smooth', 'defaults' or None"):
+        md.denoise(*noisy, preset="bogus")
+
+
+def test_keywords_are_checked_before_the_auto_choice(noisy, monkeypatch):
+    # The choice takes seconds on a large mesh: a typo or a bad value must not wait for it.
+    def never(*args):
+        raise AssertionError("choose_options ran before the keywords were checked")
+    monkeypatch.setattr(md._core, "choose_options", never)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'alhpa'"):
+        md.denoise(*noisy, alhpa=3)
+    with pytest.raises(md.InvalidParameterError, match="alpha = -1 is out of range"):
+        md.denoise(*noisy, alpha=-1)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'alhpa'"):
+        md.filter_normals(*noisy, alhpa=3)
