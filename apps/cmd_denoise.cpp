@@ -136,9 +136,8 @@ Command register_denoise(CLI::App& parent) {
           .add("seconds_vertices", result.seconds_vertices).add("iterations", result.iterations)
           .add("residual", result.residual).add("alpha", p.alpha).add("sigma", p.sigma)
           .add("penalty", p.penalty).add("alpha_bbox", p.alpha_bbox)
-          .add("reoriented_faces", result.reoriented_faces)
-          .add("non_orientable_components", result.non_orientable_components)
           .add("parameters", method_parameters_json(options));
+      for (const DenoiseCountField& c : kDenoiseCountFields) j.add(c.key, result.*c.member);
       // Per-stage wall seconds and counts (StageProfile's names: "normals/solve", ...).
       JsonObject stages, counts;
       for (const auto& [name, seconds] : result.profile.seconds) stages.add(name, seconds);
@@ -203,6 +202,12 @@ Command register_denoise(CLI::App& parent) {
                 << "  time " << fmt(result.seconds, 3) << " s (normals "
                 << fmt(result.seconds_normals, 3) << " s, vertices "
                 << fmt(result.seconds_vertices, 3) << " s), without I/O\n";
+      if (result.boundary_edges > 0 || result.nonmanifold_edges > 0 || result.components > 1 ||
+          result.degenerate_faces > 0 || result.unreferenced_vertices > 0)
+        std::cout << "  input: " << result.components << " components, " << result.boundary_edges
+                  << " boundary edges, " << result.nonmanifold_edges << " non-manifold edges, "
+                  << result.degenerate_faces << " degenerate faces, "
+                  << result.unreferenced_vertices << " unreferenced vertices (all handled)\n";
       if (result.reoriented_faces > 0 || result.non_orientable_components > 0)
         std::cout << "  " << result.reoriented_faces
                   << " faces processed with reversed winding for consistent orientation; "

@@ -56,6 +56,11 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
 
   // Filters need consistent winding; the result keeps the caller's F.
   Topology topo = build_topology(F, nv);
+  result.boundary_edges = topo.num_boundary_edges;
+  result.nonmanifold_edges = topo.num_nonmanifold_edges;
+  result.components = topo.num_components;
+  result.unreferenced_vertices = topo.num_unreferenced_vertices;
+  result.degenerate_faces = count_degenerate_faces(V, F);
   result.profile.add_seconds("topology", clock.lap());
   Faces oriented;  // the caller's faces, consistently wound, when that needed flips
   if (topo.num_inconsistent_edges > 0) {

@@ -190,8 +190,7 @@ DenoiseResult denoise_parts(const TriMeshRef& mesh, const std::vector<MeshPart>&
     whole.seconds += r.seconds;
     whole.seconds_normals += r.seconds_normals;
     whole.seconds_vertices += r.seconds_vertices;
-    whole.reoriented_faces += r.reoriented_faces;
-    whole.non_orientable_components += r.non_orientable_components;
+    for (const DenoiseCountField& c : kDenoiseCountFields) whole.*c.member += r.*c.member;
     add_unfold(whole.unfold_input, r.unfold_input);
     add_unfold(whole.unfold_output, r.unfold_output);
     for (const auto& [name, s] : r.profile.seconds) whole.profile.add_seconds(name, s);

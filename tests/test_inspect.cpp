@@ -4,6 +4,7 @@
 #include <set>
 #include <string>
 
+#include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/inspect.h"
 
@@ -63,4 +64,17 @@ TEST(InspectMesh, InvalidMeshThrows) {
   TriMesh m = defective_mesh();
   m.F(0, 0) = 99;
   EXPECT_THROW(inspect_mesh(m), InvalidMeshError);
+}
+
+TEST(InspectMesh, DenoiseReportsTheSameCountsOfItsInput) {
+  const TriMesh m = defective_mesh();
+  const MeshReport r = inspect_mesh(m);
+  const DenoiseResult d = denoise(m, method_defaults("aso"));
+  EXPECT_EQ(d.boundary_edges, r.boundary_edges);  // 7
+  EXPECT_EQ(d.nonmanifold_edges, r.nonmanifold_edges);
+  EXPECT_EQ(d.components, r.components);  // 2
+  EXPECT_EQ(d.degenerate_faces, r.degenerate_faces);  // 1
+  EXPECT_EQ(d.unreferenced_vertices, r.unreferenced_vertices);  // 1
+  EXPECT_EQ(d.reoriented_faces, 1);  // the square's second half
+  EXPECT_TRUE(d.V.allFinite());
 }

@@ -2,6 +2,7 @@
 // vertex update, timings and a report of what was found in the mesh.
 #pragma once
 
+#include <string_view>
 
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/methods.h"
@@ -21,11 +22,31 @@ struct DenoiseResult {
   double seconds_vertices = 0;
   int reoriented_faces = 0;  ///< faces processed with reversed winding for consistency
   int non_orientable_components = 0;
+  /// What the input held of what scans and CAD exports often do (its topology's counts; the
+  /// methods handle all of it): edges with one face, edges with three or more, components joined
+  /// through edges, faces of area <= 1e-12 mean edge length^2, vertices no face uses.
+  int boundary_edges = 0, nonmanifold_edges = 0, components = 0, degenerate_faces = 0,
+      unreferenced_vertices = 0;
   UnfoldReport unfold_input;   ///< the fold repair of the input (unfold both), else all zero
   UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both, new)
   /// Phases of the run (for benchmarks): "topology", "orient", "reorder", "unfold", then the
   /// stages' own entries under "normals/" and "vertices/" (StageProfile, meshdenoise/stage.h).
   StageProfile profile;
+};
+
+/// DenoiseResult's counts of the input, by their `denoise --json` / md.denoise keys: the one list.
+struct DenoiseCountField {
+  std::string_view key;
+  int DenoiseResult::*member;
+};
+inline constexpr DenoiseCountField kDenoiseCountFields[] = {
+    {"reoriented_faces", &DenoiseResult::reoriented_faces},
+    {"non_orientable_components", &DenoiseResult::non_orientable_components},
+    {"boundary_edges", &DenoiseResult::boundary_edges},
+    {"nonmanifold_edges", &DenoiseResult::nonmanifold_edges},
+    {"components", &DenoiseResult::components},
+    {"degenerate_faces", &DenoiseResult::degenerate_faces},
+    {"unreferenced_vertices", &DenoiseResult::unreferenced_vertices},
 };
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.

@@ -80,6 +80,13 @@ class Result:
     seconds_vertices: float
     reoriented_faces: int
     non_orientable_components: int
+    #: what the input held (its topology's counts; every method handles them): edges with one
+    #: face, with three or more, components, faces of about zero area, vertices no face uses
+    boundary_edges: int
+    nonmanifold_edges: int
+    components: int
+    degenerate_faces: int
+    unreferenced_vertices: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]

@@ -60,6 +60,11 @@ class Result:
     seconds_vertices: float
     reoriented_faces: int
     non_orientable_components: int
+    boundary_edges: int
+    nonmanifold_edges: int
+    components: int
+    degenerate_faces: int
+    unreferenced_vertices: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]
@@ -151,7 +156,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -242,7 +248,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -306,7 +313,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -373,7 +381,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -446,7 +455,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -515,7 +525,8 @@ def denoise(
 
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
-    non_orientable_components, method, preset, parameters (every parameter's value, None where it
+    non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
+    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,

@@ -637,8 +637,7 @@ py::dict result_dict(DenoiseResult&& r, const MethodOptions& options, const py::
   for (const auto& [name, n] : r.profile.counts) counts[py::str(name)] = n;
   d["stage_seconds"] = stages;
   d["stage_counts"] = counts;
-  d["reoriented_faces"] = r.reoriented_faces;
-  d["non_orientable_components"] = r.non_orientable_components;
+  for (const DenoiseCountField& c : kDenoiseCountFields) d[py::str(std::string(c.key))] = r.*c.member;
   // The fold repair's reports, as `denoise --json` has them: None where it did not run.
   const UnfoldMode unfold = unfold_options(options).mode;
   d["unfold_input"] = unfold == UnfoldMode::Both ? py::object(unfold_report(r.unfold_input)) : py::none();

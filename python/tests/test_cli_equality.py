@@ -42,8 +42,9 @@ def compare(tmp_path, V, F, method, params=None, preset="auto"):
     assert r.residual == j["residual"]  # %.17g round-trips a double exactly
     assert r.parameters == j["parameters"]
     assert r.method == j["method"] and r.preset == j["preset"]
-    assert r.reoriented_faces == j["reoriented_faces"]
-    assert r.non_orientable_components == j["non_orientable_components"]
+    for key in ("reoriented_faces", "non_orientable_components", "boundary_edges",
+                "nonmanifold_edges", "components", "degenerate_faces", "unreferenced_vertices"):
+        assert getattr(r, key) == j[key], key
     assert (r.alpha_bbox is None and j["alpha_bbox"] is None) or r.alpha_bbox == j["alpha_bbox"]
     # The same stages (their times differ between runs) and the same counts but thread drops.
     assert list(r.stage_seconds) == list(j["stage_seconds"])
