@@ -267,6 +267,12 @@ MeshData read_input(Input& in, Format format, ReadReport* report) {
   ReadReport r;
   r.format = format_name(format);
   MeshData mesh;
+  // A UTF-8 byte order mark, as some Windows editors write, before a text header (a binary STL's
+  // 80 header bytes are free-form, so there only before "solid").
+  constexpr std::string_view bom = "\xEF\xBB\xBF";
+  const string_view start = in.peek(8);
+  if (start.substr(0, 3) == bom && (format != Format::stl || start.substr(3, 5) == "solid"))
+    in.bytes(3);
   switch (format) {
     case Format::obj: read_obj(in, mesh, r); break;
     case Format::off: read_off(in, mesh, r); break;

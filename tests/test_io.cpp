@@ -263,6 +263,15 @@ TEST_F(IoTest, CoordinatesTooLargeToComputeWith) {
   EXPECT_THROW(validate_mesh(m), InvalidMeshError);
 }
 
+TEST_F(IoTest, Utf8ByteOrderMarkBeforeATextHeader) {
+  const std::string bom = "\xEF\xBB\xBF";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"a.obj", obj_text(kTetV, kTetF)},
+                                   {"b.off", off_text(kTetV, kTetF)},
+                                   {"c.ply", ply_ascii(kTetV, kTetF)},
+                                   {"d.stl", stl_ascii(kTetV, kTetF)}})
+    EXPECT_EQ(read_as(name, bom + text).F.rows(), 4) << name;
+}
+
 TEST_F(IoTest, TruncatedTextFiles) {
   const std::string obj = obj_text(kTetV, kTetF);
   expect_error("a.obj", obj.substr(0, obj.size() - 3), "face has 2 corners");
