@@ -136,10 +136,14 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
     const bool has_key = t.next(key);
     if (line_no == 1) {
       if (key != "ply") fail(path, "not a PLY file (the first line is not 'ply')");
-    } else if (line_no == 2) {
-      if (key != "format" || !t.next(a) || !t.next(b))
-        fail(path,
-             at_line(2) + "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+    } else if (!has_key) {
+      fail(path, at_line(line_no) + "empty line in the PLY header");
+    } else if (key == "format") {  // second by the spec; comments before it are read too
+      if (format >= 0) fail(path, at_line(line_no) + "a second 'format' line");
+      if (!elements.empty()) fail(path, at_line(line_no) + "'format' after an element");
+      if (!t.next(a) || !t.next(b))
+        fail(path, at_line(line_no) +
+                       "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
       if (a == "ascii")
         format = 0;
       else if (a == "binary_little_endian")
@@ -147,9 +151,10 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
       else if (a == "binary_big_endian")
         format = 2;
       else
-        fail(path, at_line(2) + "unknown PLY format " + quoted(a));
-    } else if (!has_key) {
-      fail(path, at_line(line_no) + "empty line in the PLY header");
+        fail(path, at_line(line_no) + "unknown PLY format " + quoted(a));
+    } else if (format < 0 && key != "comment" && key != "obj_info") {
+      fail(path, at_line(line_no) +
+                     "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
     } else if (key == "element") {
       long long n;
       if (!t.next(a) || !t.next(b) || !std::isdigit(static_cast<unsigned char>(b[0])) ||
@@ -199,13 +204,13 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
         const std::string name(1, "xyz"[k]);
         Prop* p = e.find(name);
         if (!p) fail(path, at_line(e.line) + "the vertex element has no property '" + name + "'");
-        if (p->list || !is_float(p->type))
-          fail(path, at_line(e.line) + "vertex property '" + name + "' must be float or double");
+        if (p->list) fail(path, at_line(e.line) + "vertex property '" + name + "' is a list");
         p->role = axes[k];
       }
       ScalarType pt = ScalarType::float32;
       for (const auto& p : e.props)
-        if (p.role == Role::x || p.role == Role::y || p.role == Role::z) pt = wider(pt, p.type);
+        if (p.role == Role::x || p.role == Role::y || p.role == Role::z)  // integers: as doubles
+          pt = wider(pt, is_float(p.type) ? p.type : ScalarType::float64);
       mesh.position_type = pt;
       // Normals: nx ny nz, all float or double.
       Prop *nx = e.find("nx"), *ny = e.find("ny"), *nz = e.find("nz");
@@ -233,14 +238,12 @@ void read_ply(Input& in, MeshData& mesh, ReadReport& report) {
       Prop* list = nullptr;
       for (const char* name : {"vertex_indices", "vertex_index"}) {
         Prop* p = e.find(name);
-        if (!list && p && p->list &&
-            (p->type == ScalarType::int32 || p->type == ScalarType::uint32))
-          list = p;
+        if (!list && p && p->list && !is_float(p->type)) list = p;  // any integer type
       }
       if (!list)
         fail(path, at_line(e.line) +
                        "the face element needs a list property 'vertex_indices' "
-                       "(or 'vertex_index') of int or uint");
+                       "(or 'vertex_index') of an integer type");
       list->role = Role::indices;
     }
     // Colours: red green blue [alpha] of one type, uchar or float or double.

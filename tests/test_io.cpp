@@ -397,14 +397,21 @@ TEST_F(IoTest, OtherMalformedInput) {
   expect_error("h.ply", "ply\nformat ascii 1.0\nproperty float x\n", "property before any element");
   std::string intx = ply;
   intx.replace(intx.find("double x"), 8, "int x");
-  expect_error("i.ply", intx, "vertex property 'x' must be float or double");
+  EXPECT_EQ(read_as("i.ply", intx).V, read_as("i0.ply", ply).V);  // integer x: read as doubles
   std::string int64 = ply;
   int64.replace(int64.find("double y"), 8, "int64 y");
   expect_error("j.ply", int64, "unknown property type 'int64'");
   std::string shortidx = ply;
   shortidx.replace(shortidx.find("uchar int"), 9, "uchar short");
-  expect_error("k.ply", shortidx, "needs a list property 'vertex_indices'");
+  EXPECT_EQ(read_as("k.ply", shortidx).F, read_as("k0.ply", ply).F);  // any integer index type
+  std::string floatidx = ply;
+  floatidx.replace(floatidx.find("uchar int"), 9, "uchar float");
+  expect_error("k1.ply", floatidx, "needs a list property 'vertex_indices' (or 'vertex_index') of an integer type");
   expect_error("l.ply", "ply\nformat ascii 1.0\n\nend_header\n", "empty line in the PLY header");
+  std::string early = ply;  // a comment before the format line: read
+  early.insert(4, "comment written first\n");
+  EXPECT_EQ(read_as("l1.ply", early).F.rows(), 4);
+  expect_error("l2.ply", "ply\ncomment x\nelement vertex 3\n", "line 3: expected 'format");
   expect_error("m.ply", "plx\n", "not a PLY file");
   expect_error("n.stl",
                "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
