@@ -112,6 +112,10 @@ Command register_denoise(CLI::App& parent) {
                    ? denoise_parts(mesh, parts, part_options, progress.callback(), &part_results)
                    : denoise(mesh, options, progress.callback());
     }
+    if (result.far_vertices > 0)
+      print_warnings(a.input, {std::to_string(result.far_vertices) + " far vertices (every edge over " +
+                               fmt(kFarVertexRatio) + "x the median edge length): spikes skew the "
+                               "noise level and every length parameter; remove them first"});
     WriteOptions wo;
     wo.binary = a.binary;
     const SignalsHeld held;  // Ctrl-C from here on takes effect once the file is complete

@@ -94,7 +94,13 @@ Command register_info(CLI::App& parent) {
                 << "  folded faces            " << r.folded_faces
                 << (r.folded_faces > 0 ? " (turned over their neighbours: --unfold repairs them)" : "")
                 << "\n"
-                << "  unreferenced vertices   " << r.unreferenced_vertices << "\n";
+                << "  unreferenced vertices   " << r.unreferenced_vertices << "\n"
+                << "  far vertices            " << r.far_vertices
+                << (r.far_vertices > 0 ? " (every edge over " + fmt(kFarVertexRatio) +
+                                             "x the median: spikes that skew the noise level and "
+                                             "every parameter; remove them first)"
+                                       : std::string())
+                << "\n";
       if (report.format == "stl")
         std::cout << "  welded vertices         " << report.welded_vertices << "\n";
       std::cout << "  mean edge length        " << fmt(r.mean_edge_length, 6) << "\n"

@@ -24,6 +24,7 @@ MeshReport inspect_mesh(const TriMeshRef& mesh) {
   r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F);
   r.thin_faces = count_thin_faces(mesh.V, mesh.F);
   r.folded_faces = count_folded_faces(mesh.V, oriented, topo);  // as denoise() judges them
+  r.far_vertices = count_far_vertices(mesh.V, mesh.F);
   r.mean_edge_length = mean_edge_length(mesh.V, mesh.F);
   r.bbox_diagonal = bounding_box_diagonal(mesh.V, mesh.F);
   try {

@@ -190,6 +190,29 @@ int count_thin_faces(const VerticesRef& V, const FacesRef& F) {
   return n;
 }
 
+int count_far_vertices(const VerticesRef& V, const FacesRef& F) {
+  std::vector<double> lengths;
+  lengths.reserve(static_cast<size_t>(F.rows()) * 3);
+  std::vector<double> shortest(static_cast<size_t>(V.rows()), INFINITY);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      const double l = (V.row(a) - V.row(b)).norm();
+      if (!(l > 0)) continue;
+      lengths.push_back(l);
+      shortest[static_cast<size_t>(a)] = std::min(shortest[static_cast<size_t>(a)], l);
+      shortest[static_cast<size_t>(b)] = std::min(shortest[static_cast<size_t>(b)], l);
+    }
+  if (lengths.empty()) return 0;
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  const double bound = kFarVertexRatio * *mid;
+  int n = 0;
+  for (const double l : shortest)
+    if (std::isfinite(l) && l > bound) ++n;
+  return n;
+}
+
 int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol) {
   const double l = mean_edge_length(V, F);
   const Eigen::VectorXd A = face_areas(V, F);

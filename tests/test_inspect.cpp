@@ -39,6 +39,7 @@ TEST(InspectMesh, ExactOnAHandBuiltDefectiveMesh) {
   EXPECT_EQ(r.degenerate_faces, 1);
   EXPECT_EQ(r.thin_faces, 1);  // the degenerate one; the square's halves have quality 0.87
   EXPECT_EQ(r.unreferenced_vertices, 1);
+  EXPECT_EQ(r.far_vertices, 0);
   EXPECT_DOUBLE_EQ(r.mean_edge_length, (8 + std::sqrt(2.0)) / 8);
   EXPECT_DOUBLE_EQ(r.bbox_diagonal, std::sqrt(26.0));  // of the referenced vertices
   EXPECT_FALSE(r.estimate.has_value());                // too small to fit
@@ -77,4 +78,15 @@ TEST(InspectMesh, DenoiseReportsTheSameCountsOfItsInput) {
   EXPECT_EQ(d.unreferenced_vertices, r.unreferenced_vertices);  // 1
   EXPECT_EQ(d.reoriented_faces, 1);  // the square's second half
   EXPECT_TRUE(d.V.allFinite());
+}
+
+TEST(InspectMesh, FarVerticesAreSpikes) {
+  TriMesh m = icosphere(2);
+  EXPECT_EQ(count_far_vertices(m.V, m.F), 0);
+  m.V.row(5) *= 1e4;  // a stray point joined into the surface
+  EXPECT_EQ(count_far_vertices(m.V, m.F), 1);
+  EXPECT_EQ(inspect_mesh(m).far_vertices, 1);
+  EXPECT_EQ(denoise(m, method_defaults("aso")).far_vertices, 1);
+  m.V.row(5) /= 1e4 / 3;  // at radius 3: edges about 10x the median, under kFarVertexRatio
+  EXPECT_EQ(count_far_vertices(m.V, m.F), 0);
 }

@@ -24,9 +24,10 @@ struct DenoiseResult {
   int non_orientable_components = 0;
   /// What the input held of what scans and CAD exports often do (its topology's counts; the
   /// methods handle all of it): edges with one face, edges with three or more, components joined
-  /// through edges, faces of area <= 1e-12 mean edge length^2, vertices no face uses.
+  /// through edges, faces of area <= 1e-12 mean edge length^2, vertices no face uses; and
+  /// spikes (count_far_vertices), which skew every length parameter and should be removed first.
   int boundary_edges = 0, nonmanifold_edges = 0, components = 0, degenerate_faces = 0,
-      unreferenced_vertices = 0;
+      unreferenced_vertices = 0, far_vertices = 0;
   UnfoldReport unfold_input;   ///< the fold repair of the input (unfold both), else all zero
   UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both, new)
   /// Phases of the run (for benchmarks): "topology", "orient", "reorder", "unfold", then the
@@ -47,6 +48,7 @@ inline constexpr DenoiseCountField kDenoiseCountFields[] = {
     {"components", &DenoiseResult::components},
     {"degenerate_faces", &DenoiseResult::degenerate_faces},
     {"unreferenced_vertices", &DenoiseResult::unreferenced_vertices},
+    {"far_vertices", &DenoiseResult::far_vertices},
 };
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.

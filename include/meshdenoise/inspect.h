@@ -22,6 +22,7 @@ struct MeshReport {
   int degenerate_faces = 0;           ///< count_degenerate_faces
   int thin_faces = 0;                 ///< count_thin_faces
   int folded_faces = 0;               ///< count_folded_faces in the consistent winding
+  int far_vertices = 0;               ///< count_far_vertices: spikes to remove first
   int unreferenced_vertices = 0;
   double mean_edge_length = 0;  ///< mesh units, unique edges
   double bbox_diagonal = 0;     ///< mesh units
@@ -50,6 +51,7 @@ inline constexpr MeshReportField kMeshReportFields[] = {
     {"degenerate_faces", &MeshReport::degenerate_faces},
     {"thin_faces", &MeshReport::thin_faces},
     {"folded_faces", &MeshReport::folded_faces},
+    {"far_vertices", &MeshReport::far_vertices},
     {"unreferenced_vertices", &MeshReport::unreferenced_vertices},
     {"mean_edge_length", &MeshReport::mean_edge_length},
     {"bbox_diagonal", &MeshReport::bbox_diagonal},

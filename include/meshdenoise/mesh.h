@@ -66,5 +66,14 @@ int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol =
 inline constexpr double kThinFaceQuality = 0.3;
 /// Number of thin faces (kThinFaceQuality; degenerate ones included).
 int count_thin_faces(const VerticesRef& V, const FacesRef& F);
+/// A vertex is far (a spike: a scanner's stray point joined into the surface) when its every
+/// edge is longer than this many times the median edge length. Such vertices inflate the mean
+/// edge length, the unit of the noise level and of every length parameter, and no denoiser can
+/// tell where they belong: they should be removed first.
+inline constexpr double kFarVertexRatio = 100;
+/// Number of referenced vertices whose every edge is longer than kFarVertexRatio x the median
+/// edge length (over the faces' edges, each interior edge counted from both faces; zero-length
+/// edges skipped). Linear in the mesh size.
+int count_far_vertices(const VerticesRef& V, const FacesRef& F);
 
 }  // namespace meshdenoise

@@ -87,6 +87,8 @@ class Result:
     components: int
     degenerate_faces: int
     unreferenced_vertices: int
+    #: vertices whose every edge is over 100x the median edge length (spikes, to remove first)
+    far_vertices: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]
@@ -295,7 +297,7 @@ def info(V, F=None) -> Dict[str, Any]:
     """Counts and topology of a mesh: the keys of `meshdenoise info --json` that come from the
     mesh, MeshReport's (vertices, faces, edges, boundary_edges, nonmanifold_edges,
     inconsistent_edges, components, component_scale_spread, non_orientable_components,
-    degenerate_faces, thin_faces, folded_faces, unreferenced_vertices, mean_edge_length,
+    degenerate_faces, thin_faces, folded_faces, far_vertices, unreferenced_vertices, mean_edge_length,
     bbox_diagonal), then the noise estimate's (noise_level, ... estimate_faces; None where the
     mesh is too small to measure). What each means is in include/meshdenoise/inspect.h and
     estimate.h, whose tables kMeshReportFields and kEstimateFields name them. Of note:

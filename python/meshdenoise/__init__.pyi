@@ -65,6 +65,7 @@ class Result:
     components: int
     degenerate_faces: int
     unreferenced_vertices: int
+    far_vertices: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]
@@ -157,7 +158,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -249,7 +250,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -314,7 +315,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -382,7 +383,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -456,7 +457,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -526,7 +527,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
