@@ -210,12 +210,23 @@ def _denoise_parts(V, F, parts, method, progress, params, may_switch):
     return Result(**d, auto=auto)
 
 
+def _vertex_keywords():
+    return {p["keyword"] for p in _core.vertex_update_parameters()} | \
+        {p["name"] for p in _core.vertex_update_parameters()}
+
+
 def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -> NormalsResult:
     # The fold repair belongs to denoise() (md.unfold does it alone): not taken here, and auto's
     # choice of it not applied, so the parameters say what ran.
     if params.get("unfold") not in (None, "off"):
         raise InvalidParameterError("filter_normals: unfold applies to denoise() only; repair the "
                                     "mesh with md.unfold(V, F) before or after the stages")
+    # The vertex stage's keywords would be reported in parameters and not used.
+    vertex = sorted(k for k, v in params.items() if v is not None and k in _vertex_keywords())
+    if vertex:
+        raise InvalidParameterError(f"filter_normals: {', '.join(vertex)} belong to the vertex "
+                                    "stage, which filter_normals does not run (denoise() or "
+                                    "update_vertices() take them)")
     # Normals only: auto keeps the method (it could switch to one without a normal stage).
     method, core_preset, params, _ = _resolve_auto(V, F, method, preset, params, False,
                                                    "filter_normals")

@@ -208,3 +208,10 @@ def test_keywords_are_checked_before_the_auto_choice(noisy, monkeypatch):
         md.denoise(*noisy, alpha=-1)
     with pytest.raises(TypeError, match="unexpected keyword argument 'alhpa'"):
         md.filter_normals(*noisy, alhpa=3)
+
+
+def test_filter_normals_refuses_the_vertex_stages_keywords(noisy):
+    # It runs no vertex stage: such a keyword was reported in parameters and not used.
+    with pytest.raises(md.InvalidParameterError, match="vertex_iterations belong to the vertex stage"):
+        md.filter_normals(*noisy, preset=None, iterations=3, vertex_iterations=999)
+    assert md.filter_normals(*noisy, preset=None, iterations=3).iterations <= 3

@@ -84,9 +84,11 @@ def test_unknown_method_and_preset(noisy):
     V, F = noisy
     with pytest.raises(md.InvalidParameterError, match="unknown method 'gnf' \\(expected aso, "):
         md.denoise(V, F, method="gnf")
-    with pytest.raises(md.InvalidParameterError, match="aso: unknown preset 'organic'"):
+    with pytest.raises(md.InvalidParameterError, match="unknown preset 'organic' for method 'aso' "
+                       "\\(expected 'auto', 'cad', 'smooth', 'defaults' or None"):
         md.denoise(V, F, preset="organic")
-    with pytest.raises(md.InvalidParameterError, match="tv: unknown preset 'cad' \\(it has none\\)"):
+    with pytest.raises(md.InvalidParameterError, match="unknown preset 'cad' for method 'tv' "
+                       "\\(expected 'auto', 'defaults' or None"):
         md.denoise(V, F, method="tv", preset="cad")
     with pytest.raises(md.InvalidParameterError, match="has no normal-filtering stage"):
         md.filter_normals(V, F, method="l0")
