@@ -214,7 +214,8 @@ std::string rhm_scores(const Selection& s) {
 // first (the trial of ASO's candidates, whose results are the stand-ins, then RHM's settings
 // scored against them), the one auto puts against ASO's winner; below it the rule's.
 AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const Topology& topo,
-                     const MeshEstimate& e, const SelectOptions& select, AutoChoice c) {
+                     const MeshEstimate& e, const SelectOptions& select, AutoChoice c,
+                     const ProgressCallback& progress) {
   if (e.samples == 0 || !(e.noise_level >= select.method_min_noise)) {
     if (e.samples > 0) {
       char buf[96];
@@ -228,7 +229,7 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const Topology& to
   o.methods = SelectMethods::AsoAndRhm;  // RHM's settings are ranked in the method level
   o.criterion = SelectCriterion::Renoise;  // SURE's runs would not change RHM's ranking
   const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
-  c.selection = select_aso_options(V, F, topo, e, aso, o);
+  c.selection = select_aso_options(V, F, topo, e, aso, o, progress);
   const Selection& s = c.selection;
   if (s.rhm_chosen < 0) {
     c.reason += nothing_tried(select);
@@ -250,7 +251,7 @@ AutoChoice rhm_trial(const VerticesRef& V, const FacesRef& F, const Topology& to
 // rule's values where nothing is tried.
 AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                       const MeshEstimate& e, const SelectOptions& select, const TrialGrid& g,
-                      AutoChoice c) {
+                      AutoChoice c, const ProgressCallback& progress) {
   std::vector<SelectCandidate> settings;
   char buf[256];
   for (double a : g.a_values)
@@ -265,7 +266,7 @@ AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const Topology& t
       settings.push_back(std::move(t));
     }
   const AsoOptions aso = std::get<AsoOptions>(rule_choice(e, "aso").options);
-  c.selection = select_method_settings(V, F, topo, e, aso, settings, select);
+  c.selection = select_method_settings(V, F, topo, e, aso, settings, select, progress);
   const Selection& s = c.selection;
   if (s.patches == 0) {
     c.reason += nothing_tried(select);
@@ -295,7 +296,7 @@ AutoChoice grid_trial(const VerticesRef& V, const FacesRef& F, const Topology& t
 }
 
 AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string_view method,
-                            const SelectOptions& select) {
+                            const SelectOptions& select, const ProgressCallback& progress) {
   method_info(method);  // an unknown method fails before the estimate's cost
   select.validate();
   validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, not as a missing estimate
@@ -307,6 +308,7 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
   } catch (const InvalidMeshError&) {
     // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
   }
+  if (progress) progress(Progress{"auto", 0, 0, 0.0});  // the estimate done: a caller may cancel
   // Impulsive noise: noise_level reads the unmoved bulk (its large moves are dropped as
   // outliers), which sets too high an alpha and keeps the method level out; the RMS with the
   // outliers kept is what the rule, the re-noising and RHM's sigma-s need (docs/methods/auto.md,
@@ -323,12 +325,12 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   "RMS level %.3g used as the noise level; ", 100 * e.outlier_share, e.rms_level);
     c.reason = buf + c.reason;
   }
-  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, topo, e, select, c);
+  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, topo, e, select, c, progress);
   if (const TrialGrid* g = trial_grid(method_info(method).name); g && e.samples > 0)
-    return grid_trial(V, F, topo, e, select, *g, c);
+    return grid_trial(V, F, topo, e, select, *g, c, progress);
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
-  c.selection = select_aso_options(V, F, topo, e, *rule, select);
+  c.selection = select_aso_options(V, F, topo, e, *rule, select, progress);
   const Selection& s = c.selection;
   if (s.patches == 0) {
     c.reason += nothing_tried(select);
@@ -461,8 +463,9 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
 }
 
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method,
-                          const SelectOptions& select) {
-  return with_tangential_vertex_stage(with_fold_repair(choose_from_mesh(V, F, method, select)));
+                          const SelectOptions& select, const ProgressCallback& progress) {
+  return with_tangential_vertex_stage(
+      with_fold_repair(choose_from_mesh(V, F, method, select, progress)));
 }
 
 }  // namespace meshdenoise

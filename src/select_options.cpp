@@ -147,6 +147,10 @@ MethodOptions exact(MethodOptions x) {
   return x;
 }
 
+// The trial's parallel phases (candidates, re-noised stand-ins, SURE's perturbed runs), after
+// each of which select() reports progress; some inputs skip the later ones.
+constexpr int kSelectPhases = 3;
+
 // Runs job(j) for j in [0, count) over the threads, one job at a time each (the trial's runs are
 // small: parallel inside them, the threads would meet every few microseconds). Every library
 // result is the same for any number of threads, so the jobs' results do not depend on the
@@ -185,7 +189,11 @@ std::vector<double> ratio_scores(const std::vector<std::vector<double>>& r,
 // select_aso_options, and with `settings` select_method_settings (stage 2 ranks those alone).
 Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
                  const MeshEstimate& e, const AsoOptions& rule, const SelectOptions& o,
-                 const std::vector<SelectCandidate>& settings) {
+                 const std::vector<SelectCandidate>& settings, const ProgressCallback& progress) {
+  int phase = 0;  // after each parallel phase, where the caller may cancel
+  const auto checkpoint = [&] {
+    if (progress) progress(Progress{"auto", ++phase, kSelectPhases, 0.0});
+  };
   o.validate();
   rule.validate();
   validate_mesh(TriMeshRef{V, F});
@@ -311,6 +319,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
     D[p][i] = denoise(patches[p], exact(s.candidates[i].options)).V;
     correlation[p][i] = residual_correlation(patches[p], D[p][i]);
   });
+  checkpoint();
   std::vector<std::vector<TriMesh>> R(np);
   std::vector<std::vector<std::vector<double>>> memo(np);
   for (size_t p = 0; p < np; ++p) {
@@ -335,6 +344,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       memo[p][i][k] = normal_error(denoise(R[p][k], exact(s.candidates[i].options)).V, D[p][k],
                                    patches[p].F).msae;
     });
+    checkpoint();
   };
   auto renoise = [&](size_t i, size_t k) {  // mean over the patches, in patch order
     double sum = 0;
@@ -400,6 +410,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
       const Vertices D1 = denoise(Y[p], exact(s.candidates[i].options)).V;
       risk[p][q] = sure_risk(patches[p], D[p][i], D1, B[p], sd, eps, tangential ? 3 : 1);
     });
+    checkpoint();
     for (size_t q = 0; q < nc; ++q) {
       double sum = 0;
       for (size_t p = 0; p < np; ++p) sum += scale * risk[p][q];
@@ -524,14 +535,14 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
 
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
                              const AsoOptions& rule, const SelectOptions& o) {
-  return select(V, F, nullptr, e, rule, o, {});
+  return select(V, F, nullptr, e, rule, o, {}, {});
 }
 
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                              const MeshEstimate& e, const AsoOptions& rule,
-                             const SelectOptions& o) {
+                             const SelectOptions& o, const ProgressCallback& progress) {
   check_topology(topo, V, F, "select_aso_options");
-  return select(V, F, &topo, e, rule, o, {});
+  return select(V, F, &topo, e, rule, o, {}, progress);
 }
 
 Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const MeshEstimate& e,
@@ -540,17 +551,17 @@ Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const 
                                  const SelectOptions& o) {
   if (settings.empty())
     throw InvalidParameterError("select_method_settings: no settings to rank");
-  return select(V, F, nullptr, e, rule, o, settings);
+  return select(V, F, nullptr, e, rule, o, settings, {});
 }
 
 Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                  const MeshEstimate& e, const AsoOptions& rule,
                                  const std::vector<SelectCandidate>& settings,
-                                 const SelectOptions& o) {
+                                 const SelectOptions& o, const ProgressCallback& progress) {
   if (settings.empty())
     throw InvalidParameterError("select_method_settings: no settings to rank");
   check_topology(topo, V, F, "select_method_settings");
-  return select(V, F, &topo, e, rule, o, settings);
+  return select(V, F, &topo, e, rule, o, settings, progress);
 }
 
 }  // namespace meshdenoise

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
@@ -86,6 +87,28 @@ TEST(ChooseOptions, MeshPathIsEstimateThenRuleThenTrial) {
   const AutoChoice l = choose_options(m.V, m.F, "l0");
   EXPECT_EQ(l.selection.patches, 0);
   EXPECT_EQ(l.reason, choose_options(e, "l0").reason);
+}
+
+TEST(ChooseOptions, ReportsItsPhasesAndCanBeCancelled) {
+  // Stage "auto" after the estimate and after each parallel phase of the trial; a throw from
+  // the callback (Python: Ctrl-C) ends the choice there, and a later call gives the same result.
+  const TriMesh m = noisy(cad_part(12), 0.3);
+  std::vector<int> seen;
+  const AutoChoice a = choose_options(m.V, m.F, "aso", {}, [&](const Progress& p) {
+    EXPECT_EQ(p.stage, "auto");
+    seen.push_back(p.iteration);
+  });
+  ASSERT_GE(seen.size(), 3u);  // the estimate, then the trial's candidates and stand-ins at least
+  EXPECT_EQ(seen.front(), 0);
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<int>(i));
+  struct Stop {};
+  int calls = 0;
+  EXPECT_THROW(choose_options(m.V, m.F, "aso", {}, [&](const Progress&) {
+                 if (++calls == 2) throw Stop{};
+               }),
+               Stop);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(choose_options(m.V, m.F, "aso").reason, a.reason);
 }
 
 TEST(ChooseOptions, RhmFollowsTheLevelAndFromTheFloorTakesTheMethodLevelsSetting) {

@@ -13,6 +13,7 @@
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/methods.h"
+#include "meshdenoise/progress.h"
 #include "meshdenoise/select_options.h"
 
 namespace meshdenoise {
@@ -45,10 +46,13 @@ struct AutoChoice {
 /// Methods without a fitted rule keep their defaults, and `reason` says so; so does a mesh
 /// estimate() cannot measure (too small to fit: `estimate.samples` is 0), which is not tried
 /// either.
+/// `progress`, where given, is called with stage "auto" after the estimate and between the
+/// trial's phases (select_aso_options), so that a caller may cancel by throwing from it.
 /// Throws InvalidParameterError for an unknown method or bad select options, InvalidMeshError
 /// for an invalid mesh.
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F,
-                          std::string_view method = "aso", const SelectOptions& select = {});
+                          std::string_view method = "aso", const SelectOptions& select = {},
+                          const ProgressCallback& progress = {});
 
 /// The rule alone, for an estimate already at hand (choose_options is estimate(), this, then
 /// for ASO the selection); an estimate with samples 0 stands for none and gives the method's

@@ -13,6 +13,7 @@
 #include "meshdenoise/enum_names.h"
 #include "meshdenoise/estimate.h"
 #include "meshdenoise/mesh.h"
+#include "meshdenoise/progress.h"
 #include "meshdenoise/methods.h"
 #include "meshdenoise/parameters.h"
 
@@ -316,9 +317,13 @@ Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Mesh
                              const AsoOptions& rule, const SelectOptions& options = {});
 /// The same with (V, F)'s topology at hand (build_topology(F, #V)), from which the patches are
 /// cut; the overloads without it build it where the patches need it.
+/// `progress`, where given, is called with stage "auto" between the trial's phases (outside any
+/// parallel region; iteration = phases done of max_iterations), so that a caller may cancel by
+/// throwing from it (progress.h).
 Selection select_aso_options(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                              const MeshEstimate& e, const AsoOptions& rule,
-                             const SelectOptions& options = {});
+                             const SelectOptions& options = {},
+                             const ProgressCallback& progress = {});
 
 /// The trial for another method's own settings (`--method bnf-local` and the like under auto):
 /// ASO's five candidates run on the patches as in select_aso_options (stage 1 as there, with
@@ -338,6 +343,7 @@ Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const 
 Selection select_method_settings(const VerticesRef& V, const FacesRef& F, const Topology& topo,
                                  const MeshEstimate& e, const AsoOptions& rule,
                                  const std::vector<SelectCandidate>& settings,
-                                 const SelectOptions& options = {});
+                                 const SelectOptions& options = {},
+                                 const ProgressCallback& progress = {});
 
 }  // namespace meshdenoise

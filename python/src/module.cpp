@@ -1185,7 +1185,9 @@ py::dict py_choose_options(const py::handle& Vobj, const py::handle& Fobj, const
   const FacesView F = to_faces(Fobj, "F");
   SelectOptions select;
   if (!may_switch) select.methods = SelectMethods::Aso;
-  const AutoChoice c = without_gil([&] { return choose_options(V, F, method, select); });
+  // No callable: the bridge only checks for Ctrl-C between the choice's phases.
+  ProgressBridge bridge{py::none()};
+  const AutoChoice c = bridge.run([&] { return choose_options(V, F, method, select, bridge.callback()); });
   return meshdenoise::auto_choice_dict(c);
 }
 
