@@ -143,10 +143,14 @@ def _overload(function, m, head, result, first):
     if first and function == "denoise":  # None: ASO, and auto may switch method
         method = f"method: Optional[Literal[{m['name']!r}]] = None"
     # "auto" (the default) applies to every method; None gives the method's defaults.
-    presets = ["auto"] + [p["name"] for p in m["presets"]]
+    presets = ["auto"] + [p["name"] for p in m["presets"]] + ["defaults"]
     preset = "preset: Optional[Literal[" + ", ".join(repr(p) for p in presets) + "]] = 'auto'"
     args = ["V: Vertices", "F: Faces", method, preset, "progress: Optional[ProgressCallable] = None"]
-    keywords = _keywords(m["parameters"])
+    parameters = m["parameters"]
+    if function == "filter_normals":  # no vertex stage, no fold repair: refused at run time
+        stage = {p["keyword"] for p in _docs.VERTEX_PARAMETERS} | {"unfold"}
+        parameters = [p for p in parameters if p["keyword"] not in stage]
+    keywords = _keywords(parameters)
     if keywords:
         args += ["*"] + keywords
     lines = ["@overload", f"def {function}("]

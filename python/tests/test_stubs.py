@@ -30,11 +30,13 @@ def test_stub_parses_and_has_every_methods_keywords():
                 ann = ann.slice
             name = ast.literal_eval(ann.slice)
             overloads.setdefault(node.name, {})[name] = [a.arg for a in node.args.kwonlyargs]
+    # filter_normals runs no vertex stage and no fold repair, and refuses their keywords.
+    stage = {p["keyword"] for p in md._docs.VERTEX_PARAMETERS} | {"unfold"}
     for m in md.methods():
         keywords = [p["keyword"] for p in m["parameters"]]
         assert overloads["denoise"][m["name"]] == keywords
         if m["normal_filter"]:
-            assert overloads["filter_normals"][m["name"]] == keywords
+            assert overloads["filter_normals"][m["name"]] == [k for k in keywords if k not in stage]
 
 
 def test_docstrings_describe_every_parameter_from_the_tables():
