@@ -126,6 +126,19 @@ TEST_F(Render, ImageIsNotBlankAndIsShaded) {
   EXPECT_TRUE(is_background(img.at(199, 149)));
 }
 
+TEST_F(Render, AnyScaleGivesTheSameImage) {
+  // GL's floats and fixed clip bounds: the mesh is drawn in units of its box (a 1e-7 mesh came
+  // out blank, a 1e39 one failed with an OpenGL error).
+  const meshdenoise::TriMesh part = meshdenoise::cad_part(8);
+  ok("render clean.obj -o ref.ppm --size 120x90 -q");
+  const double ref = foreground_fraction(read_ppm(path("ref.ppm")));
+  for (const double scale : {1e-12, 1e-7, 1e20, 1e29}) {
+    meshdenoise::write_mesh(path("s.obj"), {(scale * part.V.array() + 2 * scale).matrix(), part.F});
+    ok("render s.obj -o s.ppm --size 120x90 -q");
+    EXPECT_NEAR(foreground_fraction(read_ppm(path("s.ppm"))), ref, 0.01) << scale;
+  }
+}
+
 TEST_F(Render, ErrorColouringDiffersFromPlain) {
   ok("render noisy.obj -o plain.ppm --size 200x200 -q");
   ok("render noisy.obj -o error.ppm --size 200x200 --error-against clean.obj -q");

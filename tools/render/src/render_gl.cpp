@@ -153,9 +153,13 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
   const int W = options.width * ss, H = options.height * ss;
   const Camera cam = make_camera(frame, view, options.width, options.height);
   const Eigen::Vector3d centre = 0.5 * (frame.min + frame.max);
+  // GL works in floats with fixed clip bounds: coordinates relative to the box centre in units
+  // of its half diagonal keep any mesh from 1e-30 to 1e30 in range (a 1e-7 mesh drew blank).
+  const double radius = 0.5 * (frame.max - frame.min).norm();
+  const double unit = radius > 0 ? 1 / radius : 1.0;
 
   // Unshared triangles with one normal per face: flat shading independent of GL's provoking
-  // vertex. Coordinates relative to the box centre keep float precision on far-off meshes.
+  // vertex.
   const Eigen::Index nf = F.rows();
   std::vector<float> xyz(nf * 9), nrm(nf * 9), rgb(nf * 9);
   const Vectors N = face_normals(V, F);
@@ -164,7 +168,7 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
                        ? options.face_colours[f]
                        : options.base_colour;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d p = V.row(F(f, k)).transpose() - centre;
+      const Eigen::Vector3d p = (V.row(F(f, k)).transpose() - centre) * unit;
       for (int d = 0; d < 3; ++d) {
         xyz[f * 9 + k * 3 + d] = static_cast<float>(p[d]);
         nrm[f * 9 + k * 3 + d] = static_cast<float>(N(f, d));
@@ -187,9 +191,9 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
   g.glEnable(GL_DEPTH_TEST);
   g.glMatrixMode(GL_PROJECTION);
   g.glLoadIdentity();
-  const double radius = 0.5 * (frame.max - frame.min).norm();
-  g.glOrtho(-cam.half_w, cam.half_w, -cam.half_h, cam.half_h, std::max(1e-6, cam.depth - 3 * radius - 1e-9),
-          cam.depth + 3 * radius + 1e-9);
+  const double depth = cam.depth * unit, r = radius * unit;  // r is 1 (0 for a point)
+  g.glOrtho(-cam.half_w * unit, cam.half_w * unit, -cam.half_h * unit, cam.half_h * unit,
+            std::max(1e-6, depth - 3 * r - 1e-9), depth + 3 * r + 1e-9);
 
   // Lights fixed to the camera: a key light from the upper left, a weak fill from the right.
   g.glMatrixMode(GL_MODELVIEW);
@@ -216,7 +220,7 @@ Image render_mesh(const Vertices& V, const Faces& F, const FrameBox& frame, cons
   g.glShadeModel(GL_FLAT);
 
   // View matrix (column major): rows of the eye basis, eye at target + z * depth.
-  const Eigen::Vector3d eye = cam.target - centre + cam.depth * cam.z;
+  const Eigen::Vector3d eye = (cam.target - centre) * unit + depth * cam.z;
   GLdouble m[16] = {cam.x[0], cam.y[0], cam.z[0], 0, cam.x[1], cam.y[1], cam.z[1], 0,
                     cam.x[2], cam.y[2], cam.z[2], 0, -cam.x.dot(eye), -cam.y.dot(eye),
                     -cam.z.dot(eye), 1};
