@@ -257,8 +257,18 @@ void finish_mesh(const std::string& path, MeshData& mesh, PolygonBuilder& polys,
     const Eigen::RowVector3d e1 = mesh.V.row(b) - mesh.V.row(a), e2 = mesh.V.row(c) - mesh.V.row(a);
     any_proper = a != b && b != c && a != c && e1.cross(e2).squaredNorm() > 0;
   }
-  if (!any_proper)
+  if (!any_proper) {
+    // Areas are products of four coordinates: below about 1e-75 across they underflow to 0.
+    const double extent =
+        mesh.V.rows() ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
+    if (extent > 0 && extent < 1e-60) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.3g", extent);
+      fail(path, std::string("the mesh is only ") + text +
+                     " across: face areas underflow double precision; scale it up");
+    }
     fail(path, "only degenerate faces (every face repeats a vertex or has zero area)");
+  }
 }
 
 namespace {

@@ -255,6 +255,10 @@ TEST_F(IoTest, CoordinatesTooLargeToComputeWith) {
   V[1][0] = 1e160;
   expect_error("a.obj", obj_text(V, kTetF), "vertex 1 has a coordinate of magnitude 1e+160, beyond 1e+30");
   expect_error("b.ply", ply_binary(V, kTetF, false), "vertex 1 has a coordinate of magnitude 1e+160");
+  Rows tiny = kTetV;
+  for (auto& row : tiny)
+    for (double& x : row) x *= 1e-85;
+  expect_error("t.obj", obj_text(tiny, kTetF), "the mesh is only 1e-85 across: face areas underflow");
   V[1][0] = -1e29;  // within the bound: read
   EXPECT_EQ(read_as("c.obj", obj_text(V, kTetF)).V(1, 0), -1e29);
   TriMesh m{Vertices(4, 3), Faces(1, 3)};
