@@ -182,6 +182,7 @@ def denoise(V, F, method=None, preset="auto", progress=None, **params) -> Result
     # method None: ASO, which auto may leave for another method (the CLI without --method).
     may_switch = method is None
     if preset == "auto":
+        F = _core.viewable_faces(F)  # int64 narrowed once, not for each call below
         parts = _core.scale_parts(V, F)
         if len(parts) > 1:
             return _denoise_parts(V, F, parts, method or "aso", progress, params, may_switch)

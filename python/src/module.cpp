@@ -661,6 +661,17 @@ py::dict py_denoise(const py::handle& Vobj, const py::handle& Fobj, const std::s
   return result_dict(std::move(r), options, preset, mesh.V, mesh.F);
 }
 
+// F as an int32 array the library views without a copy: F itself where it is one, else its
+// checked conversion (once, where md.denoise would convert it for each of its calls).
+py::object py_viewable_faces(const py::handle& Fobj) {
+  const FacesView F = to_faces(Fobj, "F");
+  if (py::isinstance<py::array>(Fobj)) {
+    const auto a = py::reinterpret_borrow<py::array>(Fobj);
+    if (a.dtype().itemsize() == 4 && FacesView::viewable(a)) return py::reinterpret_borrow<py::object>(Fobj);
+  }
+  return owned(Faces(F.ref()));
+}
+
 // scale_parts() as [{"faces": int32 array, "vertices": int32 array}], largest first.
 py::list py_scale_parts(const py::handle& Vobj, const py::handle& Fobj) {
   const VerticesView V = to_vertices(Vobj, "V");
@@ -1209,6 +1220,8 @@ PYBIND11_MODULE(_meshdenoise, m) {
         py::arg("params"), py::arg("progress"));
   m.def("check_keywords", &py_check_keywords, py::arg("method"), py::arg("params"),
         py::arg("function"), "Keyword and value checks of a method's parameters (no preset).");
+  m.def("viewable_faces", &py_viewable_faces, py::arg("F"),
+        "F as an int32 array viewed without a copy (F itself where it is one).");
   m.def("scale_parts", &py_scale_parts, py::arg("V"), py::arg("F"),
         "Parts of one scale each (scale_parts): [{faces, vertices}], largest first.");
   m.def("part_mesh", &py_part_mesh, py::arg("V"), py::arg("F"), py::arg("part"),

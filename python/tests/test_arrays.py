@@ -91,6 +91,8 @@ def test_contiguous_and_strided_inputs_are_viewed_not_copied(noisy):
     assert copies(lambda: md.msae(V[::-1], F32, V)) == 1            # reversed rows
     assert copies(lambda: md.msae(V, F32[:, ::-1], V)) == 1         # reversed columns
     assert copies(lambda: md.msae(V, F.astype(np.int64), V)) == 1   # int64 indices: narrowed
+    # once for the whole of md.denoise under auto (its estimate, parts check and run)
+    assert copies(lambda: md.denoise(V, F.astype(np.int64), iterations=2)) == 1
     raw = np.zeros(V.size * 8 + 1, dtype=np.uint8)
     misaligned = np.frombuffer(raw.data, dtype=np.float64, count=V.size, offset=1).reshape(V.shape)
     misaligned[:] = V
