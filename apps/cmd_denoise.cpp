@@ -84,15 +84,17 @@ Command register_denoise(CLI::App& parent) {
     std::vector<MeshPart> parts;       // under auto, parts of one scale each (parts.h)
     std::vector<AutoChoice> choices;   // one per part
     std::vector<MethodOptions> part_options;
+    std::vector<TriMesh> part_meshes;  // where there are several
     double seconds_auto = 0;
     if (a.method.is_auto()) {
       const auto t0 = std::chrono::steady_clock::now();
       SelectOptions select;  // the library's default: auto may switch method where another wins
       if (a.method.method_pinned()) select.methods = SelectMethods::Aso;
       parts = scale_parts(mesh);
-      for (const MeshPart& part : parts) {
-        const TriMesh m = parts.size() > 1 ? part_mesh(mesh, part) : TriMesh{};
-        const TriMeshRef ref = parts.size() > 1 ? TriMeshRef(m) : TriMeshRef(mesh);
+      if (parts.size() > 1)
+        for (const MeshPart& part : parts) part_meshes.push_back(part_mesh(mesh, part));
+      for (size_t i = 0; i < parts.size(); ++i) {
+        const TriMeshRef ref = parts.size() > 1 ? TriMeshRef(part_meshes[i]) : TriMeshRef(mesh);
         choices.push_back(choose_options(ref.V, ref.F, a.method.method(), select));
         part_options.push_back(a.method.build(choices.back().options));
       }
@@ -101,9 +103,8 @@ Command register_denoise(CLI::App& parent) {
       options = part_options.front();
     }
     // Of the first part where auto split the mesh (alpha_bbox is in that part's diagonal).
-    const TriMesh first = parts.size() > 1 ? part_mesh(mesh, parts.front()) : TriMesh{};
-    const MainParameters p = parts.size() > 1 ? main_parameters(options, first.V, first.F)
-                                              : main_parameters(options, mesh.V, mesh.F);
+    const TriMeshRef first = parts.size() > 1 ? TriMeshRef(part_meshes.front()) : TriMeshRef(mesh);
+    const MainParameters p = main_parameters(options, first.V, first.F);
     DenoiseResult result;
     std::vector<PartResult> part_results;
     {

@@ -121,17 +121,16 @@ std::vector<MeshPart> scale_parts(const TriMeshRef& mesh) {
     }
     group[s] = best;
   }
+  std::vector<int> part_of(static_cast<size_t>(nc));  // per component
+  for (int k = 0; k < nc; ++k)
+    part_of[static_cast<size_t>(k)] = group[static_cast<size_t>(set_of[static_cast<size_t>(k)])];
+  const auto part_of_face = [&](int f) { return static_cast<size_t>(part_of[static_cast<size_t>(topo.face_component[f])]); };
   std::vector<MeshPart> parts(static_cast<size_t>(ng));
-  for (int f = 0; f < static_cast<int>(mesh.F.rows()); ++f)
-    parts[static_cast<size_t>(group[static_cast<size_t>(set_of[static_cast<size_t>(topo.face_component[f])])])]
-        .faces.push_back(f);
-  std::vector<int> last(static_cast<size_t>(topo.num_vertices), -1);
+  for (int f = 0; f < static_cast<int>(mesh.F.rows()); ++f) parts[part_of_face(f)].faces.push_back(f);
   for (int v = 0; v < topo.num_vertices; ++v) {
     const int b = topo.vertex_face_offsets[static_cast<size_t>(v)];
     if (b == topo.vertex_face_offsets[static_cast<size_t>(v) + 1]) continue;  // unreferenced
-    const int f = topo.vertex_faces[static_cast<size_t>(b)];
-    parts[static_cast<size_t>(group[static_cast<size_t>(set_of[static_cast<size_t>(topo.face_component[f])])])]
-        .vertices.push_back(v);
+    parts[part_of_face(topo.vertex_faces[static_cast<size_t>(b)])].vertices.push_back(v);
   }
   std::stable_sort(parts.begin(), parts.end(),
                    [](const MeshPart& a, const MeshPart& b) { return a.faces.size() > b.faces.size(); });
