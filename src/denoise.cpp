@@ -60,7 +60,7 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   result.nonmanifold_edges = topo.num_nonmanifold_edges;
   result.components = topo.num_components;
   result.unreferenced_vertices = topo.num_unreferenced_vertices;
-  result.degenerate_faces = count_degenerate_faces(V, F);
+  result.degenerate_faces = count_degenerate_faces(V, F, topo);
   result.far_vertices = count_far_vertices(V, F);
   result.profile.add_seconds("topology", clock.lap());
   Faces oriented;  // the caller's faces, consistently wound, when that needed flips

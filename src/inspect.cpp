@@ -21,11 +21,11 @@ MeshReport inspect_mesh(const TriMeshRef& mesh) {
   r.unreferenced_vertices = topo.num_unreferenced_vertices;
   Faces oriented = mesh.F;  // only to learn whether a consistent orientation exists
   r.non_orientable_components = orient_consistently(mesh.V, oriented, topo).non_orientable_components;
-  r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F);
+  r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F, topo);
   r.thin_faces = count_thin_faces(mesh.V, mesh.F);
   r.folded_faces = count_folded_faces(mesh.V, oriented, topo);  // as denoise() judges them
   r.far_vertices = count_far_vertices(mesh.V, mesh.F);
-  r.mean_edge_length = mean_edge_length(mesh.V, mesh.F);
+  r.mean_edge_length = mean_edge_length(mesh.V, mesh.F, topo);
   r.bbox_diagonal = bounding_box_diagonal(mesh.V, mesh.F);
   try {
     r.estimate = estimate(mesh.V, mesh.F, topo);

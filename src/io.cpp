@@ -291,14 +291,11 @@ MeshData read_input(Input& in, Format format, ReadReport* report) {
   }
   in.check_unchanged();
   // The readers reject non-finite values; finite ones too large to compute with are named here.
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-    if (mesh.V.row(v).cwiseAbs().maxCoeff() > kMaxCoordinate) {
-      char value[64];
-      std::snprintf(value, sizeof value, "%.6g, beyond %g", mesh.V.row(v).cwiseAbs().maxCoeff(), kMaxCoordinate);
-      fail(in.path(), "vertex " + std::to_string(v) + " has a coordinate of magnitude " + value +
-                          ": face areas and normals would overflow; scale the mesh "
-                          "down or remove the far-off vertices");
-    }
+  try {
+    check_coordinate_range(mesh.V);
+  } catch (const InvalidMeshError& e) {
+    fail(in.path(), e.what());
+  }
   if (report) *report = std::move(r);
   return mesh;
 }

@@ -1,5 +1,7 @@
 #include "meshdenoise/mesh.h"
 
+#include "mesh_detail.h"
+
 #include <cstdio>
 
 #include <Eigen/Geometry>
@@ -21,18 +23,23 @@ namespace {
 constexpr Eigen::Index kParallelFaces = 20000;
 }  // namespace
 
+void check_coordinate_range(const VerticesRef& V) {
+  if (V.rows() == 0 || !(V.cwiseAbs().maxCoeff() > kMaxCoordinate)) return;  // one pass
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double largest = V.row(v).cwiseAbs().maxCoeff();
+    if (!(largest > kMaxCoordinate)) continue;
+    char value[64];
+    std::snprintf(value, sizeof value, "%.6g, beyond %g", largest, kMaxCoordinate);
+    throw InvalidMeshError("vertex " + std::to_string(v) + " has a coordinate of magnitude " +
+                           value + ": face areas and normals would overflow double precision; "
+                           "scale the mesh down or remove the far-off vertices");
+  }
+}
+
 void validate_mesh(const TriMeshRef& mesh) {
   if (mesh.F.rows() == 0) throw InvalidMeshError("mesh has no faces");
   if (!mesh.V.allFinite()) throw InvalidMeshError("mesh has non-finite (NaN or inf) coordinates");
-  const double largest = mesh.V.rows() ? mesh.V.cwiseAbs().maxCoeff() : 0.0;
-  if (largest > kMaxCoordinate) {
-    char value[64];
-    std::snprintf(value, sizeof value, "%.6g, beyond %g", largest, kMaxCoordinate);
-    throw InvalidMeshError(std::string("mesh has a coordinate of magnitude ") + value +
-                           ": face areas and normals would "
-                           "overflow double precision; scale the mesh down or remove the "
-                           "far-off vertices");
-  }
+  check_coordinate_range(mesh.V);
   const int n = static_cast<int>(mesh.V.rows());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -213,13 +220,17 @@ int count_far_vertices(const VerticesRef& V, const FacesRef& F) {
   return n;
 }
 
-int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol) {
-  const double l = mean_edge_length(V, F);
+int detail::count_faces_of_area_at_most(const VerticesRef& V, const FacesRef& F, double area) {
   const Eigen::VectorXd A = face_areas(V, F);
   int n = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (!(A(f) > tol * l * l)) ++n;
+    if (!(A(f) > area)) ++n;
   return n;
+}
+
+int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, double tol) {
+  const double l = mean_edge_length(V, F);
+  return detail::count_faces_of_area_at_most(V, F, tol * l * l);
 }
 
 }  // namespace meshdenoise

@@ -1,5 +1,7 @@
 #include "meshdenoise/topology.h"
 
+#include "mesh_detail.h"
+
 #include <algorithm>
 #include <array>
 #include <memory>
@@ -191,6 +193,31 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
     t.face_component(f) = id[r];
   }
   return t;
+}
+
+double mean_edge_length(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
+  check_topology(topo, V, F, "mean_edge_length");
+  // mean_edge_length(V, F) takes each edge at its first occurrence (F(f, k), F(f, k + 1)),
+  // face by face: the edge opposite corner k + 2.
+  std::vector<char> seen(static_cast<size_t>(topo.num_edges()), 0);
+  double sum = 0;
+  long long count = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int i = std::min(F(f, k), F(f, (k + 1) % 3)), j = std::max(F(f, k), F(f, (k + 1) % 3));
+      char& s = seen[static_cast<size_t>(topo.face_edges(f, (k + 2) % 3))];
+      if (i == j || s) continue;
+      s = 1;
+      sum += (V.row(i) - V.row(j)).norm();
+      ++count;
+    }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                           double tol) {
+  const double l = mean_edge_length(V, F, topo);
+  return detail::count_faces_of_area_at_most(V, F, tol * l * l);
 }
 
 ComponentEdgeLengths component_edge_lengths(const VerticesRef& V, const Topology& topo) {

@@ -181,3 +181,16 @@ TEST(Topology, AnIndexOutOfRangeNamesTheFirstFaceWithOne) {
     EXPECT_STREQ(e.what(), "face 25000 has a vertex index out of range");
   }
 }
+
+TEST(Topology, MeanEdgeLengthFromTheTopologyIsBitwiseTheSame) {
+  // A shuffled noisy sphere (edges first met in scattered order) with a face repeating a vertex
+  // and an edge shared by three faces: the same sum in the same order as mean_edge_length(V, F).
+  TriMesh m = test::shuffled(test::with_noise(icosphere(3), 5, 0.3), 9);
+  m.F.conservativeResize(m.F.rows() + 2, 3);
+  m.F.row(m.F.rows() - 2) << m.F(0, 0), m.F(0, 0), m.F(3, 1);
+  m.F.row(m.F.rows() - 1) << m.F(0, 0), m.F(0, 1), m.F(7, 2);
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  EXPECT_EQ(mean_edge_length(m.V, m.F, t), mean_edge_length(m.V, m.F));
+  EXPECT_EQ(count_degenerate_faces(m.V, m.F, t), count_degenerate_faces(m.V, m.F));
+  EXPECT_EQ(count_degenerate_faces(m.V, m.F, t), 1);
+}

@@ -41,6 +41,10 @@ struct TriMeshRef {
 /// sums of them. No physical mesh comes near it.
 inline constexpr double kMaxCoordinate = 1e30;
 
+/// Throws InvalidMeshError, naming the first such vertex, where a coordinate of V is beyond
+/// kMaxCoordinate in magnitude (NaN passes: validate_mesh's finiteness check names it).
+void check_coordinate_range(const VerticesRef& V);
+
 /// Throws InvalidMeshError unless F indexes V in range, V is finite with no coordinate beyond
 /// kMaxCoordinate in magnitude, and F is non-empty.
 void validate_mesh(const TriMeshRef& mesh);

@@ -48,6 +48,13 @@ Topology build_topology(const FacesRef& F, int num_vertices);
 void check_topology(const Topology& topo, const VerticesRef& V, const FacesRef& F,
                     std::string_view who);
 
+/// mean_edge_length(V, F) bit for bit (the same lengths summed in the same order), read off the
+/// topology's edges instead of sorting F's: for callers that have built it.
+double mean_edge_length(const VerticesRef& V, const FacesRef& F, const Topology& topo);
+/// count_degenerate_faces(V, F, tol) with the topology at hand (its mean edge length above).
+int count_degenerate_faces(const VerticesRef& V, const FacesRef& F, const Topology& topo,
+                           double tol = 1e-12);
+
 /// Per component of topo (face_component's ids), #components each: its faces, and the number and
 /// summed length (mesh units) of its unique edges (those of a face repeating a vertex skipped).
 struct ComponentEdgeLengths {
