@@ -212,8 +212,7 @@ def _denoise_parts(V, F, parts, method, progress, params, may_switch):
 
 
 def _vertex_keywords():
-    return {p["keyword"] for p in _core.vertex_update_parameters()} | \
-        {p["name"] for p in _core.vertex_update_parameters()}
+    return {p[k] for p in _docs.VERTEX_PARAMETERS for k in ("keyword", "name")}
 
 
 def filter_normals(V, F, method="aso", preset="auto", progress=None, **params) -> NormalsResult:
