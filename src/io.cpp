@@ -85,7 +85,7 @@ Input Input::memory(string_view bytes, std::string path) {
 Input::Input(Input&& o) noexcept
     : path_(std::move(o.path_)), fd_(o.fd_), size_(o.size_), consumed_(o.consumed_),
       own_(std::move(o.own_)), cap_(o.cap_), buf_(o.buf_), pos_(o.pos_), end_(o.end_),
-      read_total_(o.read_total_), line_(o.line_) {
+      read_total_(o.read_total_), line_(o.line_), eol_(o.eol_) {
   o.fd_ = -1;
 }
 
@@ -123,9 +123,18 @@ bool Input::fill(size_t want) {
 }
 
 bool Input::line(string_view& out) {
+  if (eol_ == 0) {
+    // A '\r' not followed by '\n' before the first '\n' makes '\r' the terminator.
+    const string_view head = peek(4096);
+    const size_t cr = head.find('\r');
+    eol_ = cr != string_view::npos && cr < head.find('\n') && cr + 1 < head.size() &&
+                   head[cr + 1] != '\n'
+               ? '\r'
+               : '\n';
+  }
   size_t scanned = pos_;
   for (;;) {
-    const void* nl = scanned < end_ ? std::memchr(buf_ + scanned, '\n', end_ - scanned) : nullptr;
+    const void* nl = scanned < end_ ? std::memchr(buf_ + scanned, eol_, end_ - scanned) : nullptr;
     if (nl) {
       const size_t e = static_cast<size_t>(static_cast<const char*>(nl) - buf_);
       out = string_view(buf_ + pos_, e - pos_);

@@ -103,7 +103,9 @@ class Input {
   /// Lines handed out so far (the number of the last line returned by line()).
   size_t line_number() const { return line_; }
 
-  /// The next line without its '\n'; false at the end of the input.
+  /// The next line without its terminator; false at the end of the input. Lines end in '\n'
+  /// (a '\r' before it is left to the tokenizers), or in a lone '\r' when that is what ends
+  /// the first line (classic Mac OS text).
   bool line(string_view& out);
   /// The next n bytes, contiguous; nullptr (nothing consumed) when fewer than n remain.
   const char* bytes(size_t n);
@@ -128,6 +130,7 @@ class Input {
   size_t pos_ = 0, end_ = 0;  // buf_[pos_, end_) is read but not yet handed out
   std::uint64_t read_total_ = 0;  // bytes read from the fd
   size_t line_ = 0;
+  char eol_ = 0;  // the line terminator, decided at the first line()
 };
 
 /// Whitespace-separated tokens of an Input, read across lines (the ascii PLY and STL bodies).

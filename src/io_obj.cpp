@@ -25,6 +25,12 @@ string_view trim(string_view s) {
   return s;
 }
 
+// A line ending in '\\' goes on in the next one (a comment's does not).
+bool continues(string_view line) {
+  line = trim(line);
+  return !line.empty() && line.back() == '\\';
+}
+
 // `l` and `p` with relative indices made absolute: "l -2 -1" -> "l 5 6". False when a relative
 // index points before the first vertex (or texture vertex).
 bool absolute_indices(string_view line, long long nv, long long nvt, std::string& out) {
@@ -91,8 +97,19 @@ void read_obj(Input& in, MeshData& mesh, ReadReport& report) {
   };
 
   string_view line;
+  std::string joined;  // a statement continued over lines by a trailing '\\'
   while (in.line(line)) {
     const size_t line_no = in.line_number();
+    if (continues(line) && trim(line).front() != '#') {
+      joined.clear();
+      for (bool more = true; more;) {
+        more = continues(line);
+        const string_view part = more ? trim(line).substr(0, trim(line).size() - 1) : line;
+        joined.append(part.data(), part.size()).push_back(' ');
+        if (more && !in.line(line)) break;
+      }
+      line = joined;
+    }
     Tokens t{line};
     string_view key, tok;
     // A token starting with '#' ends the statement.

@@ -119,6 +119,27 @@ void read_stl(Input& in, MeshData& mesh, ReadReport& report) {
     return finish(path, mesh, weld, polys, report);
   }
 
+  // Not a binary STL of the right size. Control bytes (binary STL headers are often padded with
+  // NULs) mean binary data whose triangle count does not match the size, even when the header
+  // starts with "solid" as many writers make it.
+  const auto binary_size_problem = [&](const std::string& lead) {
+    const std::uint32_t n = le32(head + 80);
+    fail(path, lead + "binary STL header declares " + std::to_string(n) +
+                   " triangles, which need " + std::to_string(84 + 50ULL * n) +
+                   " bytes, but the file has " + std::to_string(in.size()) +
+                   " (truncated, or not an STL file)");
+  };
+  if (in.size() >= 84) {
+    const string_view start = in.peek(4096);
+    if (std::any_of(start.begin(), start.end(), [](char c) {
+          const auto u = static_cast<unsigned char>(c);
+          return (u < 0x20 && !is_space(c)) || u == 0x7f;
+        }))
+      binary_size_problem(start.substr(0, 5) == "solid"
+                              ? "starts with 'solid' but holds binary data; its "
+                              : "");
+  }
+
   // ascii
   TokenStream tokens(in);
   string_view tok;
@@ -131,10 +152,7 @@ void read_stl(Input& in, MeshData& mesh, ReadReport& report) {
   };
   if (!token() || tok != "solid") {
     if (in.size() < 84) fail(path, "neither ascii STL (no 'solid') nor binary STL (too short)");
-    const std::uint32_t n = le32(head + 80);
-    fail(path, "binary STL header declares " + std::to_string(n) + " triangles, which need " +
-                   std::to_string(84 + 50ULL * n) + " bytes, but the file has " +
-                   std::to_string(in.size()) + " (truncated, or not an STL file)");
+    binary_size_problem("");
   }
   // Grammar: (solid NAME (facet ... vertex x y z x3 ... endfacet)* endsolid NAME)+
   skip_name();

@@ -276,6 +276,45 @@ TEST_F(IoTest, Utf8ByteOrderMarkBeforeATextHeader) {
     EXPECT_EQ(read_as(name, bom + text).F.rows(), 4) << name;
 }
 
+TEST_F(IoTest, ClassicMacLineEndings) {
+  // Lines ended by a lone '\r' read as with '\n' (or "\r\n"): the same mesh.
+  auto with = [](std::string text, const std::string& eol) {
+    std::string out;
+    for (char c : text) c == '\n' ? out += eol : out += c;
+    return out;
+  };
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"a.obj", obj_text(kLongV, kTetF)},
+                                   {"b.off", off_text(kLongV, kTetF)},
+                                   {"c.ply", ply_ascii(kLongV, kTetF)},
+                                   {"d.stl", stl_ascii(kLongV, kTetF)}}) {
+    const TriMesh lf = read_as(name, text);
+    for (const std::string eol : {"\r", "\r\n"}) {
+      const TriMesh m = read_as(name, with(text, eol));
+      EXPECT_EQ(m.V, lf.V) << name;
+      EXPECT_EQ(m.F, lf.F) << name;
+    }
+  }
+  // Line numbers in messages count '\r'-ended lines.
+  expect_error("e.obj", "v 0 0 0\rv 1 0 0\rv 0 1\rf 1 2 3\r", "line 3: vertex has fewer than 3");
+}
+
+TEST_F(IoTest, ObjLineContinuation) {
+  // A trailing backslash continues a statement on the next line (not a comment's).
+  const std::string text =
+      "# a comment \\\nv 0 0 0\nv 1 \\\n 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 \\\n3\nf 1 3 4\n"
+      "f 1 4 2 \\\n\nf 2 4 3\n";
+  ReadReport r;
+  const TriMesh m = read_as("a.obj", text, &r);
+  ASSERT_EQ(m.V.rows(), 4);
+  ASSERT_EQ(m.F.rows(), 4);
+  EXPECT_EQ(m.V(1, 0), 1);
+  EXPECT_EQ(m.V(1, 1), 0);
+  EXPECT_EQ(m.F.row(0), Eigen::RowVector3i(0, 1, 2));
+  EXPECT_EQ(m.F.row(2), Eigen::RowVector3i(0, 3, 1));
+  // A continued statement's error names its first line.
+  expect_error("b.obj", "v 0 0 \\\n\nv 1 0 0\n", "line 1: vertex has fewer than 3");
+}
+
 TEST_F(IoTest, TruncatedTextFiles) {
   const std::string obj = obj_text(kTetV, kTetF);
   expect_error("a.obj", obj.substr(0, obj.size() - 3), "face has 2 corners");
@@ -306,6 +345,11 @@ TEST_F(IoTest, TruncatedBinaryFiles) {
   expect_error("d.stl", stl.substr(0, stl.size() - 7),
                "declares 4 triangles, which need 284 bytes, but the file has 277");
   expect_error("e.stl", stl.substr(0, 50), "too short");
+  // Binary STL headers often start with "solid", like an ascii file.
+  const std::string solid = stl_binary(kTetV, kTetF, "solid part");
+  expect_error("f.stl", solid.substr(0, solid.size() - 7),
+               "starts with 'solid' but holds binary data; its binary STL header declares 4 "
+               "triangles, which need 284 bytes, but the file has 277");
 }
 
 TEST_F(IoTest, HeadersThatLieAboutCounts) {
