@@ -53,10 +53,11 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
         while (k < 3 && F(g, k) != v) ++k;
         return k;
       };
+      // The first slot of face g at v (set by the loop below), or -1 if g is not at v: O(1), so
+      // a vertex of valence n costs O(n), not O(n^2).
       auto slot_of = [&](int g) {
-        for (int s = begin; s < end; ++s)
-          if (vf[s] == g) return s;
-        return -1;
+        const int k = corner_of(g);
+        return k < 3 ? slot[3 * g + k] : -1;
       };
       for (int s = begin; s < end; ++s) {
         const int g = vf[s];
