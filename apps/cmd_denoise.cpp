@@ -115,8 +115,9 @@ Command register_denoise(CLI::App& parent) {
     }
     if (result.far_vertices > 0)
       print_warnings(a.input, {std::to_string(result.far_vertices) + " far vertices (every edge over " +
-                               fmt(kFarVertexRatio) + "x the median edge length): spikes skew the "
-                               "noise level and every length parameter; remove them first"});
+                               fmt(kFarVertexRatio) + "x the median edge length: spikes); their " +
+                               std::to_string(result.held_out_faces) +
+                               " faces were held out and left as they were"});
     WriteOptions wo;
     wo.binary = a.binary;
     const SignalsHeld held;  // Ctrl-C from here on takes effect once the file is complete

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/parts.h"
 #include "rhm_candidates.h"
 #include "tangential_noise.h"
 
@@ -464,6 +465,17 @@ AutoChoice choose_options(const MeshEstimate& estimate, std::string_view method)
 
 AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_view method,
                           const SelectOptions& select, const ProgressCallback& progress) {
+  validate_mesh(TriMeshRef{V, F});
+  // Spikes held out, as denoise() holds them out (denoise.h): the choice is the near part's.
+  const std::vector<char> far = far_vertex_flags(V, F);
+  if (std::find(far.begin(), far.end(), 1) != far.end()) {
+    const MeshPart near = near_part(TriMeshRef{V, F}, far);
+    if (!near.faces.empty()) {
+      const TriMesh part = part_mesh(TriMeshRef{V, F}, near);
+      return with_tangential_vertex_stage(
+          with_fold_repair(choose_from_mesh(part.V, part.F, method, select, progress)));
+    }
+  }
   return with_tangential_vertex_stage(
       with_fold_repair(choose_from_mesh(V, F, method, select, progress)));
 }

@@ -1,8 +1,10 @@
 #include "meshdenoise/denoise.h"
 
+#include <algorithm>
 #include <type_traits>
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/parts.h"
 #include "meshdenoise/topology.h"
 #include "reorder.h"
 #include "timer.h"
@@ -36,12 +38,10 @@ PositionResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology
   return rhm_denoise(V, F, t, o, p);
 }
 
-}  // namespace
 
-DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
-                      const ProgressCallback& progress) {
-  validate_mesh(mesh);
-  validate(options);
+// denoise() on a valid mesh with valid options, its far vertices counted by the caller.
+DenoiseResult denoise_checked(const TriMeshRef& mesh, const MethodOptions& options,
+                              const ProgressCallback& progress, int far_vertices) {
   const detail::Timer total;
   detail::Timer clock;
   DenoiseResult result;
@@ -61,7 +61,7 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   result.components = topo.num_components;
   result.unreferenced_vertices = topo.num_unreferenced_vertices;
   result.degenerate_faces = count_degenerate_faces(V, F, topo);
-  result.far_vertices = count_far_vertices(V, F);
+  result.far_vertices = far_vertices;
   result.profile.add_seconds("topology", clock.lap());
   Faces oriented;  // the caller's faces, consistently wound, when that needed flips
   if (topo.num_inconsistent_edges > 0) {
@@ -144,6 +144,42 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   result.profile.add_seconds("reorder", clock.lap());
   result.seconds = total.seconds();
   return result;
+}
+
+}  // namespace
+
+DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
+                      const ProgressCallback& progress) {
+  validate_mesh(mesh);
+  validate(options);
+  const detail::Timer total;
+  const std::vector<char> far = far_vertex_flags(mesh.V, mesh.F);
+  const int n_far = static_cast<int>(std::count(far.begin(), far.end(), 1));
+  const MeshPart near = n_far > 0 ? near_part(mesh, far) : MeshPart{};
+  if (near.faces.empty()) return denoise_checked(mesh, options, progress, n_far);
+  // Spikes held out: the rest is denoised as a mesh of its own, then put back in place.
+  const TriMesh part = part_mesh(mesh, near);
+  DenoiseResult r = denoise_checked(part, options, progress, 0);
+  Vertices V = mesh.V;
+  for (size_t i = 0; i < near.vertices.size(); ++i)
+    V.row(near.vertices[i]) = r.V.row(static_cast<Eigen::Index>(i));
+  if (r.normals.rows() > 0) {
+    Vectors N = face_normals(V, mesh.F);
+    for (size_t i = 0; i < near.faces.size(); ++i)
+      N.row(near.faces[i]) = r.normals.row(static_cast<Eigen::Index>(i));
+    r.normals = std::move(N);
+  }
+  r.V = std::move(V);
+  const Topology topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
+  r.boundary_edges = topo.num_boundary_edges;
+  r.nonmanifold_edges = topo.num_nonmanifold_edges;
+  r.components = topo.num_components;
+  r.unreferenced_vertices = topo.num_unreferenced_vertices;
+  r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F, topo);
+  r.far_vertices = n_far;
+  r.held_out_faces = static_cast<int>(mesh.F.rows()) - static_cast<int>(near.faces.size());
+  r.seconds = total.seconds();
+  return r;
 }
 
 }  // namespace meshdenoise

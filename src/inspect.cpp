@@ -1,6 +1,7 @@
 #include "meshdenoise/inspect.h"
 
 #include "meshdenoise/errors.h"
+#include "meshdenoise/parts.h"
 #include "meshdenoise/topology.h"
 #include "meshdenoise/unfold.h"
 
@@ -28,7 +29,15 @@ MeshReport inspect_mesh(const TriMeshRef& mesh) {
   r.mean_edge_length = mean_edge_length(mesh.V, mesh.F, topo);
   r.bbox_diagonal = bounding_box_diagonal(mesh.V, mesh.F);
   try {
-    r.estimate = estimate(mesh.V, mesh.F, topo);
+    if (r.far_vertices > 0) {  // as choose_options() measures it: without the spikes' faces
+      const MeshPart near = near_part(mesh, far_vertex_flags(mesh.V, mesh.F));
+      if (!near.faces.empty()) {
+        const TriMesh part = part_mesh(mesh, near);
+        r.estimate = estimate(part.V, part.F);
+      }
+    } else {
+      r.estimate = estimate(mesh.V, mesh.F, topo);
+    }
   } catch (const InvalidMeshError&) {
   }
   return r;

@@ -197,7 +197,7 @@ int count_thin_faces(const VerticesRef& V, const FacesRef& F) {
   return n;
 }
 
-int count_far_vertices(const VerticesRef& V, const FacesRef& F) {
+std::vector<char> far_vertex_flags(const VerticesRef& V, const FacesRef& F) {
   std::vector<double> lengths;
   lengths.reserve(static_cast<size_t>(F.rows()) * 3);
   std::vector<double> shortest(static_cast<size_t>(V.rows()), INFINITY);
@@ -210,14 +210,19 @@ int count_far_vertices(const VerticesRef& V, const FacesRef& F) {
       shortest[static_cast<size_t>(a)] = std::min(shortest[static_cast<size_t>(a)], l);
       shortest[static_cast<size_t>(b)] = std::min(shortest[static_cast<size_t>(b)], l);
     }
-  if (lengths.empty()) return 0;
+  std::vector<char> far(static_cast<size_t>(V.rows()), 0);
+  if (lengths.empty()) return far;
   const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
   std::nth_element(lengths.begin(), mid, lengths.end());
   const double bound = kFarVertexRatio * *mid;
-  int n = 0;
-  for (const double l : shortest)
-    if (std::isfinite(l) && l > bound) ++n;
-  return n;
+  for (size_t v = 0; v < shortest.size(); ++v)
+    far[v] = std::isfinite(shortest[v]) && shortest[v] > bound;
+  return far;
+}
+
+int count_far_vertices(const VerticesRef& V, const FacesRef& F) {
+  const std::vector<char> far = far_vertex_flags(V, F);
+  return static_cast<int>(std::count(far.begin(), far.end(), 1));
 }
 
 int detail::count_faces_of_area_at_most(const VerticesRef& V, const FacesRef& F, double area) {

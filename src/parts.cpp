@@ -137,6 +137,23 @@ std::vector<MeshPart> scale_parts(const TriMeshRef& mesh) {
   return parts;
 }
 
+MeshPart near_part(const TriMeshRef& mesh, const std::vector<char>& far) {
+  if (far.size() != static_cast<size_t>(mesh.V.rows()))
+    throw InvalidParameterError("near_part: one flag per vertex is needed");
+  MeshPart p;
+  std::vector<char> used(far.size(), 0);
+  for (int f = 0; f < static_cast<int>(mesh.F.rows()); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    if (far[static_cast<size_t>(a)] || far[static_cast<size_t>(b)] || far[static_cast<size_t>(c)])
+      continue;
+    p.faces.push_back(f);
+    used[static_cast<size_t>(a)] = used[static_cast<size_t>(b)] = used[static_cast<size_t>(c)] = 1;
+  }
+  for (size_t v = 0; v < used.size(); ++v)
+    if (used[v]) p.vertices.push_back(static_cast<int>(v));
+  return p;
+}
+
 TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part) {
   std::vector<int> index(static_cast<size_t>(mesh.V.rows()), -1);
   TriMesh m{Vertices(static_cast<Eigen::Index>(part.vertices.size()), 3),
@@ -172,6 +189,9 @@ DenoiseResult denoise_parts(const TriMeshRef& mesh, const std::vector<MeshPart>&
   DenoiseResult whole;
   whole.V = mesh.V;
   std::vector<PartResult> done;
+  std::vector<char> in_part(static_cast<size_t>(mesh.F.rows()), 0);
+  for (const MeshPart& part : parts)
+    for (const int f : part.faces) in_part[static_cast<size_t>(f)] = 1;
   for (size_t i = 0; i < parts.size(); ++i) {
     const MeshPart& part = parts[i];
     const TriMesh m = part_mesh(mesh, part);
@@ -197,6 +217,11 @@ DenoiseResult denoise_parts(const TriMeshRef& mesh, const std::vector<MeshPart>&
     if (parts_out) done.push_back(std::move(pr));
   }
   if (parts_out) *parts_out = std::move(done);
+  if (whole.normals.rows() > 0 && std::count(in_part.begin(), in_part.end(), 0) > 0) {
+    const Vectors own = face_normals(whole.V, mesh.F);
+    for (size_t f = 0; f < in_part.size(); ++f)
+      if (!in_part[f]) whole.normals.row(static_cast<Eigen::Index>(f)) = own.row(static_cast<Eigen::Index>(f));
+  }
   return whole;
 }
 

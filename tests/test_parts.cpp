@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/parts.h"
@@ -107,4 +108,47 @@ TEST(DenoiseParts, EachPartAsIfAloneAndTheRestUnchanged) {
   EXPECT_TRUE(r.V.row(r.V.rows() - 1) == Eigen::RowVector3d(7, 7, 7));
   EXPECT_DOUBLE_EQ(r.seconds, each[0].result.seconds + each[1].result.seconds);
   EXPECT_THROW(denoise_parts(m, parts, {aso}), InvalidParameterError);
+}
+
+TEST(FarVertices, SpikesAreHeldOutAndTheRestIsDenoisedAsWithoutThem) {
+  TriMesh m = test::with_noise(icosphere(3), 2, 0.3);
+  m.V.row(7) *= 1e4;  // a stray point joined into the surface: its faces are huge
+  const std::vector<char> far = far_vertex_flags(m.V, m.F);
+  ASSERT_EQ(std::count(far.begin(), far.end(), 1), 1);
+  ASSERT_TRUE(far[7]);
+  const MeshPart near = near_part(m, far);
+  const TriMesh part = part_mesh(m, near);
+  const int held = static_cast<int>(m.F.rows() - part.F.rows());
+  ASSERT_EQ(held, 5);  // the faces around an icosphere corner
+  ASSERT_EQ(part.V.rows(), m.V.rows() - 1);
+  for (const char* method : {"aso", "rhm", "bnf-global", "l0"}) {
+    const DenoiseResult r = denoise(m, method_defaults(method));
+    const DenoiseResult alone = denoise(part, method_defaults(method));
+    for (size_t i = 0; i < near.vertices.size(); ++i)
+      ASSERT_EQ(r.V.row(near.vertices[i]), alone.V.row(static_cast<Eigen::Index>(i))) << method;
+    EXPECT_EQ(r.V.row(7), m.V.row(7)) << method;  // the spike stays where it was
+    EXPECT_EQ(r.far_vertices, 1) << method;
+    EXPECT_EQ(r.held_out_faces, held) << method;
+    EXPECT_EQ(r.boundary_edges, 0) << method;  // the whole input's counts, not the part's
+    EXPECT_EQ(r.components, 1) << method;
+    EXPECT_EQ(alone.boundary_edges, held) << method;  // the hole around the spike
+    if (alone.normals.rows() > 0) {
+      const Vectors own = face_normals(r.V, m.F);
+      std::vector<char> kept(static_cast<size_t>(m.F.rows()), 0);
+      for (size_t i = 0; i < near.faces.size(); ++i) {
+        kept[static_cast<size_t>(near.faces[i])] = 1;
+        ASSERT_EQ(r.normals.row(near.faces[i]), alone.normals.row(static_cast<Eigen::Index>(i)));
+      }
+      for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+        if (!kept[static_cast<size_t>(f)]) EXPECT_EQ(r.normals.row(f), own.row(f)) << method;
+    }
+  }
+  // auto's choice is the near part's too.
+  const AutoChoice c = choose_options(m.V, m.F), c_alone = choose_options(part.V, part.F);
+  EXPECT_EQ(c.reason, c_alone.reason);
+  EXPECT_EQ(c.estimate.noise_level, c_alone.estimate.noise_level);
+  // Without far vertices nothing is held out.
+  const DenoiseResult plain = denoise(part, method_defaults("aso"));
+  EXPECT_EQ(plain.far_vertices, 0);
+  EXPECT_EQ(plain.held_out_faces, 0);
 }

@@ -25,9 +25,9 @@ struct DenoiseResult {
   /// What the input held of what scans and CAD exports often do (its topology's counts; the
   /// methods handle all of it): edges with one face, edges with three or more, components joined
   /// through edges, faces of area <= 1e-12 mean edge length^2, vertices no face uses; and
-  /// spikes (count_far_vertices), which skew every length parameter and should be removed first.
+  /// spikes (count_far_vertices), whose faces are held out (held_out_faces: left as they are).
   int boundary_edges = 0, nonmanifold_edges = 0, components = 0, degenerate_faces = 0,
-      unreferenced_vertices = 0, far_vertices = 0;
+      unreferenced_vertices = 0, far_vertices = 0, held_out_faces = 0;
   UnfoldReport unfold_input;   ///< the fold repair of the input (unfold both), else all zero
   UnfoldReport unfold_output;  ///< the fold repair of the result (unfold output, both, new)
   /// Phases of the run (for benchmarks): "topology", "orient", "reorder", "unfold", then the
@@ -49,6 +49,7 @@ inline constexpr DenoiseCountField kDenoiseCountFields[] = {
     {"degenerate_faces", &DenoiseResult::degenerate_faces},
     {"unreferenced_vertices", &DenoiseResult::unreferenced_vertices},
     {"far_vertices", &DenoiseResult::far_vertices},
+    {"held_out_faces", &DenoiseResult::held_out_faces},
 };
 
 /// Denoises a mesh. Faces are processed consistently oriented, but the result keeps F as given.
@@ -57,6 +58,10 @@ inline constexpr DenoiseCountField kDenoiseCountFields[] = {
 /// update_vertices, l0_denoise, rhm_denoise) renumber the same way from the same (V, F) and
 /// return in the caller's order too, so the stages called one after the other on the
 /// consistently wound faces give denoise()'s normals and V bit for bit.
+/// A mesh with far vertices (far_vertex_flags: a scanner's spikes) is denoised without the faces
+/// that use them (near_part, parts.h), bit for bit as that part alone; the far vertices keep
+/// their positions, the held-out faces' normals are their own in the result, and the counts are
+/// the whole input's.
 /// Throws InvalidMeshError, InvalidParameterError.
 DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
                       const ProgressCallback& progress = {});

@@ -1,6 +1,8 @@
 // Triangle mesh as flat arrays, and per-element geometry.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products are used everywhere on rows of these arrays
 
@@ -72,12 +74,16 @@ inline constexpr double kThinFaceQuality = 0.3;
 int count_thin_faces(const VerticesRef& V, const FacesRef& F);
 /// A vertex is far (a spike: a scanner's stray point joined into the surface) when its every
 /// edge is longer than this many times the median edge length. Such vertices inflate the mean
-/// edge length, the unit of the noise level and of every length parameter, and no denoiser can
-/// tell where they belong: they should be removed first.
+/// edge length, the unit of the noise level and of every length parameter, their huge faces
+/// outweigh the rest in every area-weighted sum, and no denoiser can tell where they belong:
+/// denoise(), choose_options() and inspect_mesh()'s estimate hold their faces out (parts.h,
+/// near_part), so they stay where they are and the rest is treated as if they were not there.
 inline constexpr double kFarVertexRatio = 100;
-/// Number of referenced vertices whose every edge is longer than kFarVertexRatio x the median
-/// edge length (over the faces' edges, each interior edge counted from both faces; zero-length
-/// edges skipped). Linear in the mesh size.
+/// Flags (#V; 1: far) of the referenced vertices whose every edge is longer than
+/// kFarVertexRatio x the median edge length (over the faces' edges, each interior edge counted
+/// from both faces; zero-length edges skipped). Linear in the mesh size.
+std::vector<char> far_vertex_flags(const VerticesRef& V, const FacesRef& F);
+/// Number of far vertices (far_vertex_flags).
 int count_far_vertices(const VerticesRef& V, const FacesRef& F);
 
 }  // namespace meshdenoise

@@ -40,6 +40,11 @@ std::vector<MeshPart> scale_parts(const TriMeshRef& mesh);
 /// face order follow the input's, so a part that was a mesh of its own comes back as it was.
 TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part);
 
+/// The faces without a far vertex (far_vertex_flags(), `far` #V) and the vertices they use:
+/// what denoise(), choose_options() and inspect_mesh()'s estimate work on where a mesh has far
+/// vertices. Every face and referenced vertex where none is far.
+MeshPart near_part(const TriMeshRef& mesh, const std::vector<char>& far);
+
 /// What denoise_parts() did on one part.
 struct PartResult {
   int faces = 0, vertices = 0;
@@ -50,7 +55,7 @@ struct PartResult {
 /// Denoises each part (part_mesh) with its options and puts the results together: V is the
 /// input's with each part's vertices replaced (unreferenced vertices stay), normals likewise per
 /// face (empty where no part's method has a normal stage; zero rows for the faces of a part
-/// whose method has none), iterations and residual those of the first part, seconds, counts,
+/// whose method has none, the result's own face normals for faces in no part), iterations and residual those of the first part, seconds, counts,
 /// fold repair reports and stage profiles summed. `parts_out` (optional) receives each part's
 /// own result. progress reports each part's stages in turn. Throws what denoise() throws.
 /// options.size() must equal parts.size() (InvalidParameterError otherwise).

@@ -87,8 +87,10 @@ class Result:
     components: int
     degenerate_faces: int
     unreferenced_vertices: int
-    #: vertices whose every edge is over 100x the median edge length (spikes, to remove first)
+    #: vertices whose every edge is over 100x the median edge length (a scanner's spikes), and
+    #: the faces that use them: held out, left as they were, the rest denoised without them
     far_vertices: int
+    held_out_faces: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]

@@ -66,6 +66,7 @@ class Result:
     degenerate_faces: int
     unreferenced_vertices: int
     far_vertices: int
+    held_out_faces: int
     method: str
     preset: Optional[str]
     parameters: Dict[str, Any]
@@ -158,7 +159,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -250,7 +251,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -315,7 +316,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -383,7 +384,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -457,7 +458,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,
@@ -527,7 +528,7 @@ def denoise(
     Result: V (n, 3), normals ((m, 3) filtered face normals, None for l0 and rhm), iterations,
     residual, seconds, seconds_normals, seconds_vertices, reoriented_faces,
     non_orientable_components, boundary_edges, nonmanifold_edges, components, degenerate_faces,
-    unreferenced_vertices, far_vertices (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
+    unreferenced_vertices, far_vertices, held_out_faces (what the input held, as `meshdenoise denoise --json` reports it), method, preset, parameters (every parameter's value, None where it
     does not apply: the `parameters` object of `meshdenoise denoise --json`), alpha_bbox,
     unfold_input and unfold_output (the fold repair's {folded_faces, folded_faces_left,
     moved_vertices, rounds} where parameter unfold ran it, else None), auto ({noise_level,

@@ -44,7 +44,7 @@ def compare(tmp_path, V, F, method, params=None, preset="auto"):
     assert r.method == j["method"] and r.preset == j["preset"]
     for key in ("reoriented_faces", "non_orientable_components", "boundary_edges",
                 "nonmanifold_edges", "components", "degenerate_faces", "unreferenced_vertices",
-                "far_vertices"):
+                "far_vertices", "held_out_faces"):
         assert getattr(r, key) == j[key], key
     assert (r.alpha_bbox is None and j["alpha_bbox"] is None) or r.alpha_bbox == j["alpha_bbox"]
     # The same stages (their times differ between runs) and the same counts but thread drops.
