@@ -145,7 +145,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
   const Eigen::Index nf = F.rows();
   // Unit mean edge length: areas scale by 1/l^2, lengths by 1/l; normals are unchanged.
   const double l = mean_edge_length(V, F);
-  if (!(l > 0)) throw InvalidMeshError("ASO: mesh has zero mean edge length");
+  if (!(l > 0)) throw InvalidMeshError("the mesh has zero mean edge length (all its vertices in one place)");
   Block3 Nin;  // row-major internally: a face's normal is one cache line, not three
   Eigen::VectorXd area;
   std::optional<detail::NormalSystem> system_storage;

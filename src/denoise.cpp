@@ -151,6 +151,7 @@ DenoiseResult denoise_checked(const TriMeshRef& mesh, const MethodOptions& optio
 DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
                       const ProgressCallback& progress) {
   validate_mesh(mesh);
+  check_has_proper_face(mesh);
   validate(options);
   const detail::Timer total;
   const std::vector<char> far = far_vertex_flags(mesh.V, mesh.F);

@@ -260,23 +260,10 @@ void finish_mesh(const std::string& path, MeshData& mesh, PolygonBuilder& polys,
   mesh.polygon_sizes = std::move(polys.sizes);
   // Zero-area faces among good ones are kept (faces must keep their indices); a mesh with no
   // proper face at all cannot be processed.
-  bool any_proper = false;
-  for (Eigen::Index f = 0; f < mesh.F.rows() && !any_proper; ++f) {
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    const Eigen::RowVector3d e1 = mesh.V.row(b) - mesh.V.row(a), e2 = mesh.V.row(c) - mesh.V.row(a);
-    any_proper = a != b && b != c && a != c && e1.cross(e2).squaredNorm() > 0;
-  }
-  if (!any_proper) {
-    // Areas are products of four coordinates: below about 1e-75 across they underflow to 0.
-    const double extent =
-        mesh.V.rows() ? (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff() : 0;
-    if (extent > 0 && extent < 1e-60) {
-      char text[64];
-      std::snprintf(text, sizeof text, "%.3g", extent);
-      fail(path, std::string("the mesh is only ") + text +
-                     " across: face areas underflow double precision; scale it up");
-    }
-    fail(path, "only degenerate faces (every face repeats a vertex or has zero area)");
+  try {
+    check_has_proper_face(TriMeshRef{mesh.V, mesh.F});
+  } catch (const InvalidMeshError& e) {
+    fail(path, e.what());
   }
 }
 

@@ -36,20 +36,45 @@ void check_coordinate_range(const VerticesRef& V) {
   }
 }
 
+void check_face_indices(const FacesRef& F, Eigen::Index num_vertices) {
+  // One pass for the common case; the face is looked for only on failure.
+  if (F.rows() == 0 || (F.minCoeff() >= 0 && F.maxCoeff() < num_vertices)) return;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) < 0 || F(f, k) >= num_vertices)
+        throw InvalidMeshError("face " + std::to_string(f) + " references vertex " +
+                               std::to_string(F(f, k)) + ", but the mesh has " +
+                               std::to_string(num_vertices) + " vertices");
+}
+
 void validate_mesh(const TriMeshRef& mesh) {
   if (mesh.F.rows() == 0) throw InvalidMeshError("mesh has no faces");
   if (!mesh.V.allFinite()) throw InvalidMeshError("mesh has non-finite (NaN or inf) coordinates");
   check_coordinate_range(mesh.V);
-  const int n = static_cast<int>(mesh.V.rows());
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= n)
-        throw InvalidMeshError("face " + std::to_string(f) + " references vertex " +
-                               std::to_string(mesh.F(f, k)) + ", but the mesh has " +
-                               std::to_string(n) + " vertices");
+  check_face_indices(mesh.F, mesh.V.rows());
+}
+
+void check_has_proper_face(const TriMeshRef& mesh) {
+  const VerticesRef& V = mesh.V;
+  const FacesRef& F = mesh.F;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const Eigen::RowVector3d e1 = V.row(b) - V.row(a), e2 = V.row(c) - V.row(a);
+    if (a != b && b != c && a != c && e1.cross(e2).squaredNorm() > 0) return;
+  }
+  // Areas are products of four coordinates: below about 1e-75 across they underflow to 0.
+  const double extent = V.rows() ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff() : 0;
+  if (extent > 0 && extent < 1e-60) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g", extent);
+    throw InvalidMeshError(std::string("the mesh is only ") + text +
+                           " across: face areas underflow double precision; scale it up");
+  }
+  throw InvalidMeshError("only degenerate faces (every face repeats a vertex or has zero area)");
 }
 
 Vectors face_normals(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   Vectors N(F.rows(), 3);
 #pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -62,6 +87,7 @@ Vectors face_normals(const VerticesRef& V, const FacesRef& F) {
 }
 
 Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   Eigen::VectorXd A(F.rows());
 #pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -72,6 +98,7 @@ Eigen::VectorXd face_areas(const VerticesRef& V, const FacesRef& F) {
 }
 
 Vectors face_centroids(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   Vectors C(F.rows(), 3);
 #pragma omp parallel for schedule(static) if (F.rows() >= kParallelFaces)
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -80,6 +107,7 @@ Vectors face_centroids(const VerticesRef& V, const FacesRef& F) {
 }
 
 Vectors vertex_normals(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   Vectors N = Vectors::Zero(V.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -98,6 +126,7 @@ Vectors vertex_normals(const VerticesRef& V, const FacesRef& F) {
 // smaller vertex (counting sort, so each group is in occurrence order), and a short sort per
 // vertex finds the first one of each edge: no hash set, which took 0.5 s at 1.1M faces.
 double mean_edge_length(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   const Eigen::Index nf = F.rows();
   const size_t n = static_cast<size_t>(nf) * 3;
   const int nv = static_cast<int>(V.rows());
@@ -176,6 +205,7 @@ double mean_edge_length(const VerticesRef& V, const FacesRef& F) {
 }
 
 double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   if (F.rows() == 0) return 0;
   Eigen::RowVector3d lo = V.row(F(0, 0)), hi = lo;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -187,6 +217,7 @@ double bounding_box_diagonal(const VerticesRef& V, const FacesRef& F) {
 }
 
 int count_thin_faces(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   int n = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -198,6 +229,7 @@ int count_thin_faces(const VerticesRef& V, const FacesRef& F) {
 }
 
 std::vector<char> far_vertex_flags(const VerticesRef& V, const FacesRef& F) {
+  check_face_indices(F, V.rows());
   std::vector<double> lengths;
   lengths.reserve(static_cast<size_t>(F.rows()) * 3);
   std::vector<double> shortest(static_cast<size_t>(V.rows()), INFINITY);

@@ -1,6 +1,7 @@
 #include "meshdenoise/neighborhoods.h"
 
 #include "huge_pages.h"
+#include "meshdenoise/errors.h"
 #include "neighborhoods_detail.h"
 
 #include <algorithm>
@@ -33,6 +34,11 @@ VertexNeighbors vertex_neighbors(const Topology& topo) {
 }
 
 FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
+  if (topo.num_faces != F.rows())
+    throw InvalidParameterError("face_vertex_rings: the topology was built for " +
+                                std::to_string(topo.num_faces) + " faces, the mesh has " +
+                                std::to_string(F.rows()));
+  check_face_indices(F, topo.num_vertices);
   const int nf = static_cast<int>(F.rows()), nv = topo.num_vertices;
   const std::vector<int>& vo = topo.vertex_face_offsets;
   const std::vector<int>& vf = topo.vertex_faces;
@@ -133,6 +139,7 @@ FaceRings face_vertex_rings(const FacesRef& F, const Topology& topo) {
 }
 
 double mean_centroid_distance(const VerticesRef& V, const FacesRef& F, const Topology& topo) {
+  check_topology(topo, V, F, "mean_centroid_distance");
   const Vectors C = face_centroids(V, F);
   std::vector<double> terms;
   const double d = detail::mean_adjacent_distance([&](int f) { return C.row(f); },

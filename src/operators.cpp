@@ -1,5 +1,7 @@
 #include "meshdenoise/operators.h"
 
+#include "meshdenoise/errors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,7 +10,9 @@ namespace meshdenoise {
 
 FaceOperator::FaceOperator(RegularizerOperator kind, const VerticesRef& V, const FacesRef& F,
                            const Topology& topo)
-    : kind_(kind), num_faces_(static_cast<int>(F.rows())) {
+    : kind_(kind), num_faces_(static_cast<int>(F.rows())), num_edges_(topo.num_edges()) {
+  check_topology(topo, V, F, "FaceOperator");
+  check_face_indices(F, V.rows());
   const int nf = num_faces_;
   auto edge_length = [&](int e) { return (V.row(topo.edges(e, 0)) - V.row(topo.edges(e, 1))).norm(); };
   std::vector<double> measure;
@@ -72,6 +76,9 @@ FaceOperator::FaceOperator(RegularizerOperator kind, const VerticesRef& V, const
 }
 
 void FaceOperator::set_weights(const Eigen::VectorXd& edge_weights) {
+  if (edge_weights.size() != num_edges_)
+    throw InvalidParameterError("FaceOperator::set_weights: " + std::to_string(edge_weights.size()) +
+                                " weights for " + std::to_string(num_edges_) + " edges");
   double* values = matrix_.valuePtr();
   std::fill(values, values + matrix_.nonZeros(), 0.0);
   for (size_t i = 0; i < terms_.size(); ++i) {
@@ -88,6 +95,10 @@ Eigen::VectorXd edge_weights(const Topology& topo, const Vectors& normals, doubl
 }
 
 void edge_weights(const Topology& topo, const Vectors& normals, double sigma, Eigen::VectorXd& w) {
+  if (normals.rows() != topo.num_faces)
+    throw InvalidParameterError("edge_weights: " + std::to_string(normals.rows()) +
+                                " normals for " + std::to_string(topo.num_faces) + " faces");
+  if (!(sigma > 0)) throw InvalidParameterError("edge_weights: sigma must be > 0 (inf: uniform)");
   const int ne = topo.num_edges();
   w.setZero(ne);
   const bool uniform = std::isinf(sigma);

@@ -155,6 +155,15 @@ MeshPart near_part(const TriMeshRef& mesh, const std::vector<char>& far) {
 }
 
 TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part) {
+  for (const int v : part.vertices)
+    if (v < 0 || v >= mesh.V.rows())
+      throw InvalidParameterError("part_mesh: the part's vertex " + std::to_string(v) +
+                                  " is not one of the mesh's " + std::to_string(mesh.V.rows()));
+  for (const int f : part.faces)
+    if (f < 0 || f >= mesh.F.rows())
+      throw InvalidParameterError("part_mesh: the part's face " + std::to_string(f) +
+                                  " is not one of the mesh's " + std::to_string(mesh.F.rows()));
+  check_face_indices(mesh.F, mesh.V.rows());
   std::vector<int> index(static_cast<size_t>(mesh.V.rows()), -1);
   TriMesh m{Vertices(static_cast<Eigen::Index>(part.vertices.size()), 3),
             Faces(static_cast<Eigen::Index>(part.faces.size()), 3)};
@@ -190,11 +199,10 @@ DenoiseResult denoise_parts(const TriMeshRef& mesh, const std::vector<MeshPart>&
   whole.V = mesh.V;
   std::vector<PartResult> done;
   std::vector<char> in_part(static_cast<size_t>(mesh.F.rows()), 0);
-  for (const MeshPart& part : parts)
-    for (const int f : part.faces) in_part[static_cast<size_t>(f)] = 1;
   for (size_t i = 0; i < parts.size(); ++i) {
     const MeshPart& part = parts[i];
-    const TriMesh m = part_mesh(mesh, part);
+    const TriMesh m = part_mesh(mesh, part);  // checks the part's ids
+    for (const int f : part.faces) in_part[static_cast<size_t>(f)] = 1;
     PartResult pr{static_cast<int>(m.F.rows()), static_cast<int>(m.V.rows()), options[i],
                   denoise(m, options[i], progress)};
     const DenoiseResult& r = pr.result;

@@ -152,3 +152,20 @@ TEST(FarVertices, SpikesAreHeldOutAndTheRestIsDenoisedAsWithoutThem) {
   EXPECT_EQ(plain.far_vertices, 0);
   EXPECT_EQ(plain.held_out_faces, 0);
 }
+
+TEST(Denoise, AMeshWithNoProperFaceIsAnError) {
+  // As the readers refuse such a file; md.denoise had returned the input unchanged.
+  TriMesh line{Vertices(3, 3), Faces(1, 3)};
+  line.V << 0, 0, 0, 1, 0, 0, 2, 0, 0;  // collinear: zero area
+  line.F << 0, 1, 2;
+  for (const char* method : {"aso", "rhm", "l0", "bnf-local", "tv"})
+    EXPECT_THROW(denoise(line, method_defaults(method)), InvalidMeshError) << method;
+  TriMesh tiny = icosphere(1);
+  tiny.V *= 1e-100;
+  try {
+    denoise(tiny, method_defaults("rhm"));
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidMeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("face areas underflow"), std::string::npos) << e.what();
+  }
+}

@@ -62,7 +62,8 @@ inline constexpr DenoiseCountField kDenoiseCountFields[] = {
 /// that use them (near_part, parts.h), bit for bit as that part alone; the far vertices keep
 /// their positions, the held-out faces' normals are their own in the result, and the counts are
 /// the whole input's.
-/// Throws InvalidMeshError, InvalidParameterError.
+/// Throws InvalidMeshError (also for a mesh with no proper face: check_has_proper_face),
+/// InvalidParameterError.
 DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
                       const ProgressCallback& progress = {});
 

@@ -13,9 +13,11 @@ namespace meshdenoise {
 template <class E>
 struct EnumNames;  // static constexpr std::array<std::string_view, N> names;
 
+/// The name of `value`; "(out of range)" for a value cast from an integer no name has.
 template <class E>
 constexpr std::string_view enum_name(E value) {
-  return EnumNames<E>::names[static_cast<std::size_t>(value)];
+  const auto i = static_cast<std::size_t>(value);  // a negative value wraps to a large one
+  return i < EnumNames<E>::names.size() ? EnumNames<E>::names[i] : "(out of range)";
 }
 
 /// The value named `name`, or nullopt.

@@ -47,9 +47,19 @@ inline constexpr double kMaxCoordinate = 1e30;
 /// kMaxCoordinate in magnitude (NaN passes: validate_mesh's finiteness check names it).
 void check_coordinate_range(const VerticesRef& V);
 
+/// Throws InvalidMeshError, naming the first such face, unless every index of F is in
+/// [0, num_vertices). Every function of this header that takes F calls it (the others of the
+/// library validate_mesh or check_topology); non-finite coordinates give non-finite results.
+void check_face_indices(const FacesRef& F, Eigen::Index num_vertices);
+
 /// Throws InvalidMeshError unless F indexes V in range, V is finite with no coordinate beyond
 /// kMaxCoordinate in magnitude, and F is non-empty.
 void validate_mesh(const TriMeshRef& mesh);
+
+/// Throws InvalidMeshError unless some face has three distinct corners and a non-zero area:
+/// there is nothing to denoise otherwise (also where a mesh under about 1e-60 across makes
+/// every area underflow, which the message then says). denoise() and the readers call it.
+void check_has_proper_face(const TriMeshRef& mesh);
 
 /// #F x 3 unit face normals (right-hand rule over F's winding); zero rows for degenerate faces.
 Vectors face_normals(const VerticesRef& V, const FacesRef& F);

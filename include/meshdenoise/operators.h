@@ -47,6 +47,7 @@ class FaceOperator {
   const Eigen::VectorXd& measure() const { return measure_; }
   /// Sets the values for edge weights w (#E, one per unique edge; only interior ones are read).
   /// The pattern is identical for every w, including structurally kept zeros. Initially all zero.
+  /// InvalidParameterError unless w has #E entries.
   void set_weights(const Eigen::VectorXd& edge_weights);
   /// Rows x #F matrix for the weights last set.
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& matrix() const { return matrix_; }
@@ -57,6 +58,7 @@ class FaceOperator {
   };
   RegularizerOperator kind_;
   int num_faces_ = 0;
+  int num_edges_ = 0;  // of the topology: the length set_weights() takes
   std::vector<Term> terms_;
   Eigen::VectorXd measure_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> matrix_;
@@ -65,6 +67,7 @@ class FaceOperator {
 
 /// Edge weights w(e) = exp(-|n1 - n2|^2 / (2 sigma^2)) from per-face normals (#F x 3) for every
 /// manifold-interior edge; 0 for boundary and non-manifold edges. sigma = inf gives all ones.
+/// InvalidParameterError unless normals has #F rows and sigma > 0.
 Eigen::VectorXd edge_weights(const Topology& topo, const Vectors& normals, double sigma);
 /// The same, written into w (resized to #E) to reuse its storage across iterations.
 void edge_weights(const Topology& topo, const Vectors& normals, double sigma, Eigen::VectorXd& w);

@@ -38,6 +38,7 @@ std::vector<MeshPart> scale_parts(const TriMeshRef& mesh);
 
 /// The part as a mesh of its own: V rows part.vertices, F of part.faces renumbered. Vertex and
 /// face order follow the input's, so a part that was a mesh of its own comes back as it was.
+/// InvalidParameterError for ids outside the mesh or a face using a vertex outside the part.
 TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part);
 
 /// The faces without a far vertex (far_vertex_flags(), `far` #V) and the vertices they use:
