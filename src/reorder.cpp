@@ -9,6 +9,11 @@
 namespace meshdenoise::detail {
 namespace {
 
+// Passes run in parallel from this many items; below it a parallel region costs more than the
+// pass (the auto trial's patches, and every call while the cores are contended). The results
+// do not depend on it.
+constexpr long kParallelItems = 20000;
+
 // Spreads the low 21 bits of x to every third bit.
 std::uint64_t spread3(std::uint64_t x) {
   x &= 0x1fffff;
@@ -33,7 +38,7 @@ void radix_sort(std::vector<std::uint64_t>& key, std::vector<int>& index) {
   std::vector<int> index2(n);
   std::vector<size_t> count(kDigits * static_cast<size_t>(chunks));
   for (int shift = 0; shift < 64; shift += 16) {
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (chunks > 1)
     for (int c = 0; c < chunks; ++c) {
       size_t* cc = count.data() + kDigits * static_cast<size_t>(c);
       std::fill(cc, cc + kDigits, 0);
@@ -53,7 +58,7 @@ void radix_sort(std::vector<std::uint64_t>& key, std::vector<int>& index) {
       sum += total;
     }
     if (trivial) continue;  // every key has this digit
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (chunks > 1)
     for (int c = 0; c < chunks; ++c) {
       size_t* cc = count.data() + kDigits * static_cast<size_t>(c);
       for (size_t i = chunk_begin(c); i < chunk_begin(c + 1); ++i) {
@@ -83,7 +88,7 @@ struct MortonFrame {
     if (nf == 0) return;
     double mn[3], mx[3];
     for (int c = 0; c < 3; ++c) mn[c] = mx[c] = centroid(V, F, 0, c);
-#pragma omp parallel for schedule(static) reduction(min : mn[:3]) reduction(max : mx[:3])
+#pragma omp parallel for schedule(static) reduction(min : mn[:3]) reduction(max : mx[:3]) if (nf >= kParallelItems)
     for (Eigen::Index f = 0; f < nf; ++f)
       for (int c = 0; c < 3; ++c) {
         const double x = centroid(V, F, f, c);
@@ -125,7 +130,7 @@ bool in_locality_order(const VerticesRef& V, const FacesRef& F) {
   constexpr Eigen::Index kChunk = 1 << 14;  // faces per task; each key computed once
   const Eigen::Index chunks = (F.rows() + kChunk - 1) / kChunk;
   bool sorted = true;
-#pragma omp parallel for schedule(static) reduction(&& : sorted)
+#pragma omp parallel for schedule(static) reduction(&& : sorted) if (chunks > 1)
   for (Eigen::Index t = 0; t < chunks; ++t) {
     const Eigen::Index begin = std::max<Eigen::Index>(t * kChunk, 1);
     const Eigen::Index end = std::min(F.rows(), (t + 1) * kChunk);
@@ -147,12 +152,12 @@ MeshOrder locality_order(const VerticesRef& V, const FacesRef& F) {
   std::vector<std::uint64_t> key(static_cast<size_t>(nf));
   order.face_order.resize(static_cast<size_t>(nf));
   bool sorted = true;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelItems)
   for (Eigen::Index f = 0; f < nf; ++f) {
     key[static_cast<size_t>(f)] = frame.key(V, F, f);
     order.face_order[static_cast<size_t>(f)] = static_cast<int>(f);
   }
-#pragma omp parallel for schedule(static) reduction(&& : sorted)
+#pragma omp parallel for schedule(static) reduction(&& : sorted) if (key.size() >= static_cast<size_t>(kParallelItems))
   for (size_t f = 1; f < key.size(); ++f) sorted = sorted && key[f - 1] <= key[f];
   if (!sorted) radix_sort(key, order.face_order);  // stable: a sorted input stays as it is
 
@@ -177,14 +182,14 @@ MeshOrder locality_order(const VerticesRef& V, const FacesRef& F) {
 // they run in parallel.
 Vertices reorder_vertices(const VerticesRef& V, const MeshOrder& order) {
   Vertices out(V.rows(), 3);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (V.rows() >= kParallelItems)
   for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(i) = V.row(order.vertex_order[static_cast<size_t>(i)]);
   return out;
 }
 
 Faces reorder_faces(const FacesRef& F, const MeshOrder& order) {
   Faces out(F.rows(), 3);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (F.rows() >= kParallelItems)
   for (Eigen::Index i = 0; i < F.rows(); ++i)
     for (int k = 0; k < 3; ++k)
       out(i, k) = order.vertex_rank[static_cast<size_t>(F(order.face_order[static_cast<size_t>(i)], k))];
@@ -193,21 +198,21 @@ Faces reorder_faces(const FacesRef& F, const MeshOrder& order) {
 
 Vertices vertices_to_input_order(const Vertices& V, const MeshOrder& order) {
   Vertices out(V.rows(), 3);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (V.rows() >= kParallelItems)
   for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order.vertex_order[static_cast<size_t>(i)]) = V.row(i);
   return out;
 }
 
 Vectors faces_to_input_order(const Vectors& N, const MeshOrder& order) {
   Vectors out(N.rows(), 3);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N.rows() >= kParallelItems)
   for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(order.face_order[static_cast<size_t>(i)]) = N.row(i);
   return out;
 }
 
 Vectors faces_from_input_order(const Vectors& N, const MeshOrder& order) {
   Vectors out(N.rows(), 3);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N.rows() >= kParallelItems)
   for (Eigen::Index i = 0; i < N.rows(); ++i) out.row(i) = N.row(order.face_order[static_cast<size_t>(i)]);
   return out;
 }

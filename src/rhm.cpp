@@ -43,7 +43,7 @@ VertexRings vertex_rings(const Topology& topo) {
   VertexRings r{vertex_neighbors(topo), std::vector<char>(static_cast<size_t>(nv), 0)};
   for (int e = 0; e < ne; ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a != b && topo.edge_valence(e) != 2) r.fixed[a] = r.fixed[b] = 1;
+    if (a != b && (topo.is_boundary_edge(e) || topo.is_nonmanifold_edge(e))) r.fixed[a] = r.fixed[b] = 1;
   }
   for (int v = 0; v < nv; ++v)
     if (r.offsets[v] == r.offsets[v + 1]) r.fixed[v] = 1;

@@ -14,6 +14,11 @@
 namespace meshdenoise {
 namespace {
 
+// Passes run in parallel from this many items; below it a parallel region costs more than the
+// pass (the auto trial's patches, and every call while the cores are contended). The results
+// do not depend on it.
+constexpr long kParallelItems = 20000;
+
 struct HalfEdge {
   int lo, hi, face, corner;
 };
@@ -25,6 +30,52 @@ int find_root(std::vector<int>& parent, int x) {
 
 // Directed edge of face f opposite corner k goes F(f,k+1) -> F(f,k+2).
 int edge_from(const FacesRef& F, int f, int k) { return F(f, (k + 1) % 3); }
+
+bool repeats_a_vertex(const FacesRef& F, int f) {
+  return F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2);
+}
+
+// A face that repeats a vertex ([a, a, b], as vertex clustering leaves them) has no area and
+// lies along its edges twice: counted as incidences, it made a real edge (a, b) non-manifold and
+// its self-loop (a, a) a boundary. Its incidences are therefore dropped from edge_faces (it keeps
+// its face_edges and gets no face_neighbors), and the counts and the pairing are redone. Meshes
+// without such faces (nearly all) are left as built.
+void without_repeated_vertex_faces(const FacesRef& F, Topology& t) {
+  const int nf = t.num_faces, ne = t.num_edges();
+  bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any) if (nf >= kParallelItems)
+  for (int f = 0; f < nf; ++f) any = any || repeats_a_vertex(F, f);
+  if (!any) return;
+  std::vector<int> offsets(static_cast<size_t>(ne) + 1, 0), faces;
+  faces.reserve(t.edge_faces.size());
+  t.face_neighbors.setConstant(-1);
+  int boundary = 0, nonmanifold = 0, inconsistent = 0;
+  auto corner_of = [&](int f, int e) {  // a face with three distinct corners has e once
+    int k = 0;
+    while (k < 3 && t.face_edges(f, k) != e) ++k;
+    return k;
+  };
+  for (int e = 0; e < ne; ++e) {
+    const size_t begin = faces.size();
+    for (int i = t.edge_face_offsets[static_cast<size_t>(e)]; i < t.edge_face_offsets[static_cast<size_t>(e) + 1]; ++i)
+      if (!repeats_a_vertex(F, t.edge_faces[static_cast<size_t>(i)])) faces.push_back(t.edge_faces[static_cast<size_t>(i)]);
+    const size_t valence = faces.size() - begin;
+    offsets[static_cast<size_t>(e) + 1] = static_cast<int>(faces.size());
+    if (valence == 1) ++boundary;
+    if (valence > 2) ++nonmanifold;
+    if (valence == 2) {
+      const int f = faces[begin], g = faces[begin + 1], kf = corner_of(f, e), kg = corner_of(g, e);
+      t.face_neighbors(f, kf) = g;
+      t.face_neighbors(g, kg) = f;
+      if (edge_from(F, f, kf) == edge_from(F, g, kg)) ++inconsistent;
+    }
+  }
+  t.edge_face_offsets = std::move(offsets);
+  t.edge_faces = std::move(faces);
+  t.num_boundary_edges = boundary;
+  t.num_nonmanifold_edges = nonmanifold;
+  t.num_inconsistent_edges = inconsistent;
+}
 
 }  // namespace
 
@@ -39,7 +90,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   // atomically, in any order), then each bucket (a vertex's few edges) sorted by the whole key.
   std::vector<int> start(static_cast<size_t>(num_vertices) + 1, 0);
   int first_bad = nf;
-#pragma omp parallel for schedule(static) reduction(min : first_bad)
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (nf >= kParallelItems)
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k);
@@ -61,7 +112,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   detail::advise_huge_pages(he.get(), nh * sizeof(HalfEdge));
   {
     std::vector<int> next(start.begin(), start.end() - 1);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelItems)
     for (int f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3), lo = std::min(a, b);
@@ -74,7 +125,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   auto before = [](const HalfEdge& x, const HalfEdge& y) {
     return x.hi != y.hi ? x.hi < y.hi : x.face != y.face ? x.face < y.face : x.corner < y.corner;
   };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (num_vertices >= kParallelItems)
   for (int v = 0; v < num_vertices; ++v)
     for (int i = start[static_cast<size_t>(v)] + 1; i < start[static_cast<size_t>(v) + 1]; ++i) {
       const HalfEdge x = he[static_cast<size_t>(i)];
@@ -98,7 +149,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
     chunk_begin[static_cast<size_t>(c)] = i;
   }
   std::vector<int> chunk_edges(static_cast<size_t>(chunks) + 1, 0);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (chunks > 1)
   for (int c = 0; c < chunks; ++c) {
     int count = 0;
     for (size_t i = chunk_begin[static_cast<size_t>(c)]; i < chunk_begin[static_cast<size_t>(c) + 1]; ++i)
@@ -114,7 +165,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   t.edge_face_offsets.resize(static_cast<size_t>(ne) + 1);
   t.edge_face_offsets[static_cast<size_t>(ne)] = static_cast<int>(nh);
   int boundary = 0, nonmanifold = 0, inconsistent = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : boundary, nonmanifold, inconsistent)
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : boundary, nonmanifold, inconsistent) if (chunks > 1)
   for (int c = 0; c < chunks; ++c) {
     int e = chunk_edges[static_cast<size_t>(c)];
     const size_t end = chunk_begin[static_cast<size_t>(c) + 1];
@@ -143,11 +194,12 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   t.num_boundary_edges = boundary;
   t.num_nonmanifold_edges = nonmanifold;
   t.num_inconsistent_edges = inconsistent;
+  without_repeated_vertex_faces(F, t);
 
   // Vertex -> faces (CSR), each vertex's faces in increasing order (a face twice if it has the
   // vertex at two corners): positions claimed atomically, then each list sorted.
   t.vertex_face_offsets.assign(static_cast<size_t>(num_vertices) + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelItems)
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
 #pragma omp atomic
@@ -158,7 +210,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   detail::resize_with_huge_pages(t.vertex_faces, static_cast<size_t>(nf) * 3);
   {
     std::vector<int> fill(t.vertex_face_offsets.begin(), t.vertex_face_offsets.end() - 1);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelItems)
     for (int f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         int slot;
@@ -168,7 +220,7 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
       }
   }
   int unreferenced = 0;
-#pragma omp parallel for schedule(static) reduction(+ : unreferenced)
+#pragma omp parallel for schedule(static) reduction(+ : unreferenced) if (num_vertices >= kParallelItems)
   for (int v = 0; v < num_vertices; ++v) {
     const auto b = t.vertex_faces.begin() + t.vertex_face_offsets[static_cast<size_t>(v)];
     const auto e = t.vertex_faces.begin() + t.vertex_face_offsets[static_cast<size_t>(v) + 1];
@@ -177,14 +229,30 @@ Topology build_topology(const FacesRef& F, int num_vertices) {
   }
   t.num_unreferenced_vertices = unreferenced;
 
-  // Components through any shared edge.
+  // Components through any shared edge; a face that repeats a vertex, listed at no edge, joins
+  // the faces at its vertices.
   std::vector<int> parent(nf);
   std::iota(parent.begin(), parent.end(), 0);
   for (int e = 0; e < t.num_edges(); ++e) {
+    if (t.edge_valence(e) == 0) continue;
     const int first = t.edge_faces[t.edge_face_offsets[e]];
     for (int k = t.edge_face_offsets[e] + 1; k < t.edge_face_offsets[e + 1]; ++k)
       parent[find_root(parent, t.edge_faces[k])] = find_root(parent, first);
   }
+  if (static_cast<int>(t.edge_faces.size()) < 3 * nf)
+    for (int f = 0; f < nf; ++f) {
+      if (!repeats_a_vertex(F, f)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(f, k);
+        for (int i = t.vertex_face_offsets[static_cast<size_t>(v)];
+             i < t.vertex_face_offsets[static_cast<size_t>(v) + 1]; ++i) {
+          const int g = t.vertex_faces[static_cast<size_t>(i)];
+          if (repeats_a_vertex(F, g)) continue;
+          parent[find_root(parent, f)] = find_root(parent, g);  // one face there is enough
+          break;
+        }
+      }
+    }
   t.face_component.resize(nf);
   std::vector<int> id(nf, -1);
   for (int f = 0; f < nf; ++f) {
@@ -229,7 +297,9 @@ ComponentEdgeLengths component_edge_lengths(const VerticesRef& V, const Topology
     ++c.faces[static_cast<size_t>(topo.face_component[f])];
   for (int e = 0; e < topo.num_edges(); ++e) {
     const int a = topo.edges(e, 0), b = topo.edges(e, 1);
-    if (a == b) continue;  // a face repeating a vertex; mean_edge_length skips it too
+    // A self-loop (a face repeating a vertex; mean_edge_length skips it too), or an edge that
+    // only such faces have: no face is listed there to name its component.
+    if (a == b || topo.edge_valence(e) == 0) continue;
     const int first = topo.edge_faces[static_cast<size_t>(topo.edge_face_offsets[e])];
     const size_t k = static_cast<size_t>(topo.face_component[first]);
     c.length_sum[k] += (V.row(a) - V.row(b)).norm();
@@ -253,6 +323,8 @@ double component_scale_spread(const VerticesRef& V, const Topology& topo, int mi
 }
 
 OrientationReport orient_consistently(const VerticesRef& V, Faces& F, const Topology& topo) {
+  check_topology(topo, V, F, "orient_consistently");
+  check_face_indices(F, V.rows());
   OrientationReport report;
   const int nf = static_cast<int>(F.rows());
   const Eigen::VectorXd area = face_areas(V, F);

@@ -112,7 +112,8 @@ class Folds {
 std::vector<char> pinned_vertices(const Topology& topo) {
   std::vector<char> pinned(topo.num_vertices, 0);
   for (int e = 0; e < topo.num_edges(); ++e)
-    if (topo.edge_valence(e) != 2) pinned[topo.edges(e, 0)] = pinned[topo.edges(e, 1)] = 1;
+    if (topo.is_boundary_edge(e) || topo.is_nonmanifold_edge(e))
+      pinned[topo.edges(e, 0)] = pinned[topo.edges(e, 1)] = 1;
   return pinned;
 }
 

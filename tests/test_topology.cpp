@@ -100,7 +100,8 @@ TEST(Topology, ComponentScaleSpreadComparesTheComponentsMeanEdgeLengths) {
 // The edges are numbered in (lo, hi) order and each edge lists its faces in (face, corner)
 // order, as a comparison sort of the half-edges by (lo, hi, face, corner) gives them; the
 // counting sort that builds them must agree with that sort exactly, also with repeated
-// half-edges (non-manifold edges, faces repeating a vertex) and unreferenced vertices.
+// half-edges (non-manifold edges) and unreferenced vertices. Faces repeating a vertex are listed
+// at no edge (their face_edges still name the edges along them).
 namespace {
 // Random faces over nv - 5 vertices (the last 5 unreferenced; many non-manifold edges and
 // repeated corners), against a comparison sort of the half-edges and plain loops.
@@ -111,12 +112,14 @@ void expect_sorted_half_edge_order(int nv, int nf) {
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) F(f, k) = next() % (nv - 5);
   struct H { int lo, hi, face, corner; };
-  std::vector<H> he;
+  std::vector<H> he, repeating;
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
-      he.push_back({std::min(a, b), std::max(a, b), f, k});
+      const bool repeats = F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2);
+      (repeats ? repeating : he).push_back({std::min(a, b), std::max(a, b), f, k});
     }
+  ASSERT_GT(repeating.size(), 0u);
   std::sort(he.begin(), he.end(), [](const H& x, const H& y) {
     return std::tie(x.lo, x.hi, x.face, x.corner) < std::tie(y.lo, y.hi, y.face, y.corner);
   });
@@ -144,6 +147,12 @@ void expect_sorted_half_edge_order(int nv, int nf) {
     }
   }
   EXPECT_EQ(i, he.size());
+  for (const H& h : repeating) {
+    const int e = t.face_edges(h.face, h.corner);
+    EXPECT_EQ(t.edges(e, 0), h.lo);
+    EXPECT_EQ(t.edges(e, 1), h.hi);
+    EXPECT_EQ(t.face_neighbors(h.face, h.corner), -1);
+  }
   EXPECT_EQ(t.num_boundary_edges, boundary);
   EXPECT_EQ(t.num_nonmanifold_edges, nonmanifold);
   EXPECT_GT(t.num_nonmanifold_edges, 0);
@@ -193,4 +202,32 @@ TEST(Topology, MeanEdgeLengthFromTheTopologyIsBitwiseTheSame) {
   EXPECT_EQ(mean_edge_length(m.V, m.F, t), mean_edge_length(m.V, m.F));
   EXPECT_EQ(count_degenerate_faces(m.V, m.F, t), count_degenerate_faces(m.V, m.F));
   EXPECT_EQ(count_degenerate_faces(m.V, m.F, t), 1);
+}
+
+TEST(Topology, FacesThatRepeatAVertexAreListedAtNoEdge) {
+  // A closed icosphere with faces [a, a, b] on one of its edges, [c, c, d] on a new edge and
+  // [e, e, e], as vertex clustering leaves them: still closed, manifold and one component.
+  const TriMesh s = icosphere(2);
+  const Topology plain = build_topology(s.F, static_cast<int>(s.V.rows()));
+  const int a = plain.edges(10, 0), b = plain.edges(10, 1);
+  const int c = s.F(20, 0), d = s.F(40, 2);  // not an edge of the sphere
+  Faces F(s.F.rows() + 3, 3);
+  F.topRows(s.F.rows()) = s.F;
+  F.bottomRows(3) << a, a, b, c, d, c, 7, 7, 7;
+  const Topology t = build_topology(F, static_cast<int>(s.V.rows()));
+  EXPECT_EQ(t.num_boundary_edges, 0);
+  EXPECT_EQ(t.num_nonmanifold_edges, 0);
+  EXPECT_EQ(t.num_inconsistent_edges, 0);
+  EXPECT_EQ(t.num_components, 1);  // the added faces join the faces at their vertices
+  EXPECT_EQ(t.edge_faces.size(), plain.edge_faces.size());
+  // The sphere's own faces keep their neighbours; the added ones have none.
+  EXPECT_EQ(t.face_neighbors.topRows(s.F.rows()), plain.face_neighbors);
+  EXPECT_TRUE((t.face_neighbors.bottomRows(3).array() == -1).all());
+  for (int e = 0; e < t.num_edges(); ++e) {
+    const bool loop = t.edges(e, 0) == t.edges(e, 1);
+    const bool new_edge = t.edges(e, 0) == std::min(c, d) && t.edges(e, 1) == std::max(c, d);
+    EXPECT_EQ(t.edge_valence(e), loop || new_edge ? 0 : 2) << e;
+  }
+  // Each added face still names its edges.
+  for (int k = 0; k < 3; ++k) EXPECT_GE(t.face_edges(s.F.rows(), k), 0);
 }

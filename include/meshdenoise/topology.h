@@ -18,7 +18,9 @@ struct Topology {
   /// #F x 3: face_edges(f,k) is the edge opposite corner k, i.e. between F(f,k+1) and F(f,k+2).
   Eigen::Matrix<int, Eigen::Dynamic, 3> face_edges;
   /// CSR edge -> incident faces: faces of edge e are edge_faces[edge_face_offsets[e] ..
-  /// edge_face_offsets[e+1]). Size #E+1 and sum of incidences (3 #F).
+  /// edge_face_offsets[e+1]). Size #E+1 and sum of incidences (3 #F, less 3 per face that
+  /// repeats a vertex: such a face, of no area, is listed at no edge, so its edges keep the
+  /// valence of the other faces; a self-loop edge (a, a) has valence 0).
   std::vector<int> edge_face_offsets, edge_faces;
   /// #F x 3: the face across face_edges(f,k) when that edge is manifold-interior (exactly two
   /// faces), else -1. Operators couple faces only through this table, so they never cross a
@@ -29,8 +31,8 @@ struct Topology {
   /// #F connected component id per face (components joined through any shared edge), 0-based.
   Eigen::VectorXi face_component;
   int num_components = 0;
-  int num_boundary_edges = 0;      ///< edges with exactly one face
-  int num_nonmanifold_edges = 0;   ///< edges with three or more faces
+  int num_boundary_edges = 0;      ///< edges with exactly one face (edge_valence)
+  int num_nonmanifold_edges = 0;   ///< edges with three or more faces (edge_valence)
   int num_inconsistent_edges = 0;  ///< interior edges whose two faces traverse it the same way
   int num_unreferenced_vertices = 0;
 
