@@ -143,9 +143,21 @@ std::vector<int> listed_corners(const FacesRef& F, const Topology& topo) {
 // Zhang et al. 2018: per face, the mean-centred corners P are projected onto the target plane; a
 // face flipped against its target is collapsed onto its best-fitting line in that plane, an
 // orientation-neutral target that lets the neighbours pull it back.
-Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
+Vertices zhang2018(const VerticesRef& Vin, const FacesRef& F, const Topology& topo,
                    const Vectors& targets, const VertexUpdateOptions& o,
                    const ProgressCallback& progress, StageProfile& profile) {
+  // Solved about the referenced vertices' centroid: the right-hand side w V0 + B and the CG's
+  // residual cancel to about w (w ~ 1e-3) of their terms, so in absolute coordinates a mesh
+  // 1e8 from the origin lost ~3000x the round-off of its coordinates (a flat plane moved 5e-5).
+  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+  long referenced = 0;
+  for (Eigen::Index v = 0; v < Vin.rows(); ++v)
+    if (topo.vertex_face_offsets[static_cast<size_t>(v)] < topo.vertex_face_offsets[static_cast<size_t>(v) + 1])
+      centre += Vin.row(v), ++referenced;
+  if (referenced > 0) centre /= static_cast<double>(referenced);
+  const Vertices centred = Vin.rowwise() - centre;
+  const VerticesRef V0 = centred;
+
   detail::ThreadBudget threads;  // fewer threads while the cores are contended (same bits)
   detail::Timer clock;
   const Eigen::Index nv = V0.rows(), nf = F.rows();
@@ -227,7 +239,11 @@ Vertices zhang2018(const VerticesRef& V0, const FacesRef& F, const Topology& top
   }
   profile.add_count("thread drops", threads.drops());
   if (cg) profile.add_count("cg iterations", cg_iterations);
-  return X;
+  Vertices out = X.rowwise() + centre;
+  for (Eigen::Index v = 0; v < Vin.rows(); ++v)  // unreferenced: exactly where they were
+    if (topo.vertex_face_offsets[static_cast<size_t>(v)] == topo.vertex_face_offsets[static_cast<size_t>(v) + 1])
+      out.row(v) = Vin.row(v);
+  return out;
 }
 
 // Sun et al. 2007: x_i += 1/|F(i)| sum_j n_j (n_j . (c_j - x_i)), all from the previous positions.

@@ -269,8 +269,8 @@ TEST(L0, BoundaryNonManifoldDegenerateAndComponents) {
   fin << 5, 0, 0, 6, 0, 0, 5.5, 1, 0, 5.5, -1, 0, 5.5, 0, 1, 5.5, 1.0, 0.0;  // 5 duplicates 2
   const int nf = 5;
   Faces finF(nf, 3);
-  // Three faces on (0,1); face 3 has zero area; face 4 repeats a vertex, which also makes (0,4)
-  // non-manifold.
+  // Three faces on (0,1); face 3 has zero area; face 4 repeats a vertex (listed at no edge, so
+  // (0,4) keeps the one face 2 gives it).
   finF << 0, 1, 2, 1, 0, 3, 0, 1, 4, 2, 1, 5, 0, 0, 4;
   const int ng = static_cast<int>(g.V.rows()), nc = static_cast<int>(c.V.rows());
   Vertices V(ng + nc + fin.rows() + 1, 3);
@@ -283,7 +283,7 @@ TEST(L0, BoundaryNonManifoldDegenerateAndComponents) {
   // Non-manifold edges get no row; the fin's edge (1,2) does (faces 0 and 3, four distinct
   // vertices, one triangle of zero area).
   const Topology t = build_topology(F, static_cast<int>(V.rows()));
-  EXPECT_EQ(t.num_nonmanifold_edges, 2);
+  EXPECT_EQ(t.num_nonmanifold_edges, 1);
   int interior = 0;
   for (int e = 0; e < t.num_edges(); ++e) interior += t.edge_valence(e) == 2;
   EXPECT_EQ(report.operator_edges, interior);
@@ -331,4 +331,21 @@ TEST(L0, FandiskPair) {
   EXPECT_NEAR(before, 0.302, 0.002);
   EXPECT_LT(paper, 0.9 * before) << "paper lambda: " << before << " -> " << paper;
   EXPECT_LT(strong, before / 20) << "lambda 0.2: " << before << " -> " << strong;
+}
+
+TEST(L0, AnUnreferencedVertexFarAwayChangesNothing) {
+  // The centroid, and with it |b| and the CG's stopping point, are the referenced vertices':
+  // one unreferenced vertex at 1e20 had moved the rest by 29% of the bounding box diagonal.
+  const TriMesh m = cube(4);
+  const Vertices V = add_noise(m, 0.2, 4);
+  const Vertices plain = run(V, m.F);
+  const double lbar = mean_edge_length(V, m.F);
+  for (const double x : {1e3, 1e8, 1e20}) {
+    Vertices W(V.rows() + 1, 3);
+    W << V, Eigen::RowVector3d(x, 0, 0);
+    const Vertices out = run(W, m.F);
+    EXPECT_EQ(out.row(V.rows()), W.row(V.rows())) << x;  // exactly where it was
+    // The same up to round-off (the sums' order differs), where it had moved by 0.17 l at 1e8.
+    EXPECT_LT((out.topRows(V.rows()) - plain).rowwise().norm().maxCoeff(), 1e-6 * lbar) << x;
+  }
 }

@@ -69,6 +69,20 @@ TEST(VertexUpdate, FaceRepeatingAVertexKeepsTheFixedPoint) {
   EXPECT_LT(max_row_distance(update_with_own_normals(m), m.V), 1e-10 * l);
 }
 
+TEST(VertexUpdate, FarFromTheOriginTheFixedPointHoldsToItsRoundOff) {
+  // Georeferenced scans sit 1e6-1e8 from the origin with millimetre edges. Solved in absolute
+  // coordinates, the right-hand side's cancellation lost ~3000x the coordinates' round-off
+  // (a flat plane at 1e8 moved 4.7e-5 = 9.5e-4 l).
+  for (const double offset : {1e6, 1e8})
+    for (const VertexSolver solver : {VertexSolver::Cholesky, VertexSolver::ConjugateGradient}) {
+      TriMesh m = with_noise(cube(6), 3);
+      m.V.col(0).array() += offset;
+      m.V.col(2).array() -= 0.5 * offset;
+      const double ulp = std::nextafter(offset, INFINITY) - offset;
+      EXPECT_LE(max_row_distance(update_with_own_normals(m, solver), m.V), 8 * ulp) << offset;
+    }
+}
+
 TEST(VertexUpdate, CgOwnNormalsAreAFixedPoint) {
   // Every step's right-hand side is zero up to round-off, so the steps are too.
   const TriMesh m = with_noise(cube(6), 3);
