@@ -309,7 +309,13 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
   } catch (const InvalidMeshError&) {
     // Too small to fit, or a zero mean edge length: the method's own checks decide what to do.
   }
-  if (progress) progress(Progress{"auto", 0, 0, 0.0});  // the estimate done: a caller may cancel
+  if (progress) progress(Progress{"auto", 1, 0, 0.0});  // the estimate done: a caller may cancel
+  // The trial's steps follow the estimate's.
+  const ProgressCallback trial_progress =
+      progress ? ProgressCallback([&progress](const Progress& p) {
+                   progress(Progress{p.stage, p.iteration + 1, p.max_iterations, p.residual});
+                 })
+               : ProgressCallback{};
   // Impulsive noise: noise_level reads the unmoved bulk (its large moves are dropped as
   // outliers), which sets too high an alpha and keeps the method level out; the RMS with the
   // outliers kept is what the rule, the re-noising and RHM's sigma-s need (docs/methods/auto.md,
@@ -326,12 +332,12 @@ AutoChoice choose_from_mesh(const VerticesRef& V, const FacesRef& F, std::string
                   "RMS level %.3g used as the noise level; ", 100 * e.outlier_share, e.rms_level);
     c.reason = buf + c.reason;
   }
-  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, topo, e, select, c, progress);
+  if (std::holds_alternative<RhmOptions>(c.options)) return rhm_trial(V, F, topo, e, select, c, trial_progress);
   if (const TrialGrid* g = trial_grid(method_info(method).name); g && e.samples > 0)
-    return grid_trial(V, F, topo, e, select, *g, c, progress);
+    return grid_trial(V, F, topo, e, select, *g, c, trial_progress);
   const AsoOptions* rule = std::get_if<AsoOptions>(&c.options);
   if (!rule || e.samples == 0) return c;
-  c.selection = select_aso_options(V, F, topo, e, *rule, select, progress);
+  c.selection = select_aso_options(V, F, topo, e, *rule, select, trial_progress);
   const Selection& s = c.selection;
   if (s.patches == 0) {
     c.reason += nothing_tried(select);

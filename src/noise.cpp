@@ -70,6 +70,7 @@ std::uint64_t Random::next_u64() {  // xoshiro256**
 double Random::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
 std::uint64_t Random::below(std::uint64_t n) {
+  if (n == 0) throw InvalidParameterError("Random::below: the range [0, n) is empty (n = 0)");
   // Reject the lowest (2^64 mod n) values so that r % n is exactly uniform.
   const std::uint64_t threshold = (0 - n) % n;
   for (;;) {

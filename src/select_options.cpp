@@ -149,7 +149,6 @@ MethodOptions exact(MethodOptions x) {
 
 // The trial's parallel phases (candidates, re-noised stand-ins, SURE's perturbed runs), after
 // each of which select() reports progress; some inputs skip the later ones.
-constexpr int kSelectPhases = 3;
 
 // Runs job(j) for j in [0, count) over the threads, one job at a time each (the trial's runs are
 // small: parallel inside them, the threads would meet every few microseconds). Every library
@@ -192,7 +191,7 @@ Selection select(const VerticesRef& V, const FacesRef& F, const Topology* topo,
                  const std::vector<SelectCandidate>& settings, const ProgressCallback& progress) {
   int phase = 0;  // after each parallel phase, where the caller may cancel
   const auto checkpoint = [&] {
-    if (progress) progress(Progress{"auto", ++phase, kSelectPhases, 0.0});
+    if (progress) progress(Progress{"auto", ++phase, 0, 0.0});
   };
   o.validate();
   rule.validate();

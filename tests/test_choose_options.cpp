@@ -96,11 +96,11 @@ TEST(ChooseOptions, ReportsItsPhasesAndCanBeCancelled) {
   std::vector<int> seen;
   const AutoChoice a = choose_options(m.V, m.F, "aso", {}, [&](const Progress& p) {
     EXPECT_EQ(p.stage, "auto");
+    EXPECT_EQ(p.max_iterations, 0);  // not known beforehand
     seen.push_back(p.iteration);
   });
   ASSERT_GE(seen.size(), 3u);  // the estimate, then the trial's candidates and stand-ins at least
-  EXPECT_EQ(seen.front(), 0);
-  for (size_t i = 1; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<int>(i));
+  for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<int>(i) + 1);  // 1-based
   struct Stop {};
   int calls = 0;
   EXPECT_THROW(choose_options(m.V, m.F, "aso", {}, [&](const Progress&) {

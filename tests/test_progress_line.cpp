@@ -17,6 +17,11 @@ TEST(ProgressLine, BarIterationAndTimeLeft) {
             "vertices [----------] 1/30, residual 0.5, 20.0 s");
 }
 
+TEST(ProgressLine, NoBoundNoBar) {
+  // Stage "auto" does not know its number of steps.
+  EXPECT_EQ(progress_line(Progress{"auto", 3, 0, 0.0}, 1.25, 0.4), "auto step 3, 1.2 s");
+}
+
 TEST(ProgressLine, NoEstimateAtTheEnds) {
   EXPECT_EQ(progress_line(Progress{"normals", 70, 70, 0.0}, 5.0, 0.1, 4),
             "normals [####] 70/70, residual 0, 5.0 s");

@@ -51,7 +51,7 @@ class Random {
   std::uint64_t next_u64();
   /// Uniform double in [0, 1) with 53 random bits.
   double uniform();
-  /// Uniform integer in [0, n), unbiased (rejection). n must be > 0.
+  /// Uniform integer in [0, n), unbiased (rejection). InvalidParameterError for n = 0.
   std::uint64_t below(std::uint64_t n);
   /// Standard normal N(0, 1): Marsaglia's polar method, the spare value kept for the next call.
   double gaussian();

@@ -7,9 +7,12 @@
 namespace meshdenoise {
 
 struct Progress {
-  std::string_view stage;  ///< "normals", "vertices", or "positions" (L0, which has no other)
-  int iteration = 0;       ///< 1-based iteration just finished
-  int max_iterations = 0;  ///< upper bound for this stage
+  /// "normals", "vertices", "positions" (L0, which has no other), or "auto" (choose_options and
+  /// select_*: the estimate and each parallel phase of the trial, whose number is not known
+  /// beforehand)
+  std::string_view stage;
+  int iteration = 0;       ///< 1-based iteration (for "auto": step) just finished
+  int max_iterations = 0;  ///< upper bound for this stage; 0 where none is known ("auto")
   double residual = 0;     ///< stage-specific convergence measure (see the method's docs)
 };
 

@@ -85,7 +85,7 @@ inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::p
                   {.name = "vertex-fidelity",
                    .doc = "weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation "
                           "free (regularised internally)",
-                   .range = closed_open(0, std::numeric_limits<double>::infinity()),
+                   .range = closed(0, 1e6),  // beyond, w #F/#V overflows the system
                    .applies_when = "vertex-update zhang"}),
         parameter(&O::solver,
                   {.name = "vertex-solver",
