@@ -38,8 +38,13 @@ target_include_directories(meshdenoise PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_include_directories(meshdenoise PRIVATE ${CHOLMOD_INCLUDE_DIR})
+# Installed, CHOLMOD is named for the linker's search path (-lcholmod), not by this machine's
+# path to it, so that the package moves to a system that keeps it elsewhere.
 target_link_libraries(meshdenoise PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL Threads::Threads OpenMP::OpenMP_CXX ${CHOLMOD_LIBRARY})
+  PRIVATE CGAL::CGAL Threads::Threads OpenMP::OpenMP_CXX
+          $<BUILD_INTERFACE:${CHOLMOD_LIBRARY}> $<INSTALL_INTERFACE:cholmod>)
+# The public headers use C++20 (designated initialisers): consumers get it from the target.
+target_compile_features(meshdenoise PUBLIC cxx_std_20)
 target_compile_options(meshdenoise PRIVATE -Wall -Wextra)
 # Eigen's own OpenMP kernels are too fine-grained here (per CG product); the library
 # parallelises coarser loops itself.
