@@ -133,6 +133,7 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                       const AsoOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "aso_filter_normals");
+  validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, named
   if (!detail::in_locality_order(V, F))
     return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder&) {

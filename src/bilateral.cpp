@@ -61,6 +61,7 @@ NormalFilterResult bnf_local_filter_normals(const VerticesRef& V, const FacesRef
                                             const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_local_filter_normals");
+  validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, named
   if (!detail::in_locality_order(V, F))
     return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder&) {
@@ -184,6 +185,7 @@ NormalFilterResult bnf_global_filter_normals(const VerticesRef& V, const FacesRe
                                              const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V, F, "bnf_global_filter_normals");
+  validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, named
   if (!detail::in_locality_order(V, F))
     return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder&) {

@@ -251,6 +251,7 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
                     const L0Options& options, const ProgressCallback& progress) {
   options.validate();
   check_topology(topo, V, F, "l0_denoise");
+  validate_mesh(TriMeshRef{V, F});  // a bad mesh fails here, named
   if (!detail::in_locality_order(V, F))
     return detail::run_reordered(V, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder&) {

@@ -58,6 +58,7 @@ PositionResult rhm_denoise(const VerticesRef& V0, const FacesRef& F, const Topol
                            const RhmOptions& o, const ProgressCallback& progress) {
   o.validate();
   check_topology(topo, V0, F, "rhm_denoise");
+  validate_mesh(TriMeshRef{V0, F});  // a bad mesh fails here, named
   if (!detail::in_locality_order(V0, F))
     return detail::run_reordered(V0, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder&) {

@@ -24,10 +24,17 @@ void validate(const VertexUpdateOptions& o, const FacesRef& F, const Vectors& ta
   o.validate();
   if (targets.rows() != F.rows())
     throw InvalidParameterError("target normals must have one row per face");
-  for (Eigen::Index f = 0; f < targets.rows(); ++f)
+  for (Eigen::Index f = 0; f < targets.rows(); ++f) {
     if (!targets.row(f).allFinite())
       throw InvalidParameterError("target normal of face " + std::to_string(f) +
                                   " is not finite (NaN or inf)");
+    // Unit or zero (no target): a longer one scales the face's projection, and x1000 had
+    // given an all-NaN result.
+    const double n = targets.row(f).norm();
+    if (n != 0 && std::abs(n - 1) > 1e-3)
+      throw InvalidParameterError("target normal of face " + std::to_string(f) + " has length " +
+                                  std::to_string(n) + "; unit (or zero) normals are expected");
+  }
 }
 
 using RowVertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
@@ -288,6 +295,7 @@ PositionResult update_vertices(const VerticesRef& V0, const FacesRef& F, const T
                                const ProgressCallback& progress) {
   validate(options, F, target_normals);
   check_topology(topo, V0, F, "update_vertices");
+  validate_mesh(TriMeshRef{V0, F});
   if (!detail::in_locality_order(V0, F))
     return detail::run_reordered(V0, F, [&](const Vertices& V2, const Faces& F2, const Topology& t2,
                                          const detail::MeshOrder& order) {

@@ -1,7 +1,14 @@
 // Public functions given arrays that do not fit together throw the library's errors, not crash.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "meshdenoise/aso.h"
+#include "meshdenoise/bilateral.h"
 #include "meshdenoise/denoise.h"
+#include "meshdenoise/l0.h"
+#include "meshdenoise/rhm.h"
+#include "meshdenoise/vertex_update.h"
 #include "meshdenoise/errors.h"
 #include "meshdenoise/mesh.h"
 #include "meshdenoise/neighborhoods.h"
@@ -67,4 +74,28 @@ TEST(BadArguments, PartIdsOutsideTheMeshAreRefused) {
   MeshPart q{{0, static_cast<int>(m.F.rows())}, {}};
   EXPECT_THROW(part_mesh(m, q), InvalidParameterError);
   EXPECT_THROW(denoise_parts(m, {q}, {method_defaults("aso")}), InvalidParameterError);
+}
+
+TEST(BadArguments, StageFunctionsRefuseNonFiniteCoordinatesAndUpdateVerticesNonUnitTargets) {
+  const TriMesh m = icosphere(2);
+  const Topology t = build_topology(m.F, static_cast<int>(m.V.rows()));
+  Vertices bad = m.V;
+  bad(5, 2) = std::nan("");
+  const Vectors N = face_normals(m.V, m.F);
+  EXPECT_THROW(aso_filter_normals(bad, m.F, t, AsoOptions{}), InvalidMeshError);
+  EXPECT_THROW(bnf_local_filter_normals(bad, m.F, t, BnfLocalOptions{}), InvalidMeshError);
+  EXPECT_THROW(bnf_global_filter_normals(bad, m.F, t, BnfGlobalOptions{}), InvalidMeshError);
+  EXPECT_THROW(l0_denoise(bad, m.F, t, L0Options{}), InvalidMeshError);
+  EXPECT_THROW(rhm_denoise(bad, m.F, t, RhmOptions{}), InvalidMeshError);
+  EXPECT_THROW(update_vertices(bad, m.F, t, N, VertexUpdateOptions{}), InvalidMeshError);
+  // Targets: unit or zero. x1000 had given an all-NaN result, x2 had moved a clean mesh.
+  for (const double s : {2.0, 1000.0, 0.5}) {
+    Vectors T = N;
+    T.row(3) *= s;
+    EXPECT_THROW(update_vertices(m.V, m.F, t, T, VertexUpdateOptions{}), InvalidParameterError) << s;
+  }
+  Vectors T = N;
+  T.row(3).setZero();  // no target for that face
+  T.row(4) *= 1 + 1e-6;  // unit within round-off of a float32 normal
+  EXPECT_NO_THROW(update_vertices(m.V, m.F, t, T, VertexUpdateOptions{}));
 }

@@ -102,7 +102,8 @@ inline const std::vector<Parameter<VertexUpdateOptions>>& VertexUpdateOptions::p
 /// Moves V0 so that the faces' normals approach target_normals (#F x 3, unit). Residual (and
 /// progress): RMS over faces of |n_f - target_f|. Faces whose target is zero keep their current
 /// shape (Zhang2018) or exert no pull (Sun2007).
-/// Throws InvalidParameterError, also for a target that is not finite.
+/// Throws InvalidParameterError, also for a target that is not finite or neither zero nor unit
+/// (within 1e-3); InvalidMeshError for an invalid mesh (validate_mesh).
 PositionResult update_vertices(const VerticesRef& V0, const FacesRef& F, const Topology& topo,
                                const Vectors& target_normals, const VertexUpdateOptions& options,
                                const ProgressCallback& progress = {});

@@ -205,7 +205,7 @@ def denoise(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -270,7 +270,7 @@ def denoise(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 10, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -335,7 +335,7 @@ def denoise(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 10, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -409,7 +409,7 @@ def denoise(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -624,7 +624,7 @@ def filter_normals(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 30, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -663,7 +663,7 @@ def filter_normals(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 10, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -702,7 +702,7 @@ def filter_normals(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 10, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -750,7 +750,7 @@ def filter_normals(
           vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
       vertex_iterations : int, default 20, range [1, 10000]
           (N) vertex update iterations.
-      vertex_fidelity : float, default 0.001, range [0, inf)
+      vertex_fidelity : float, default 0.001, range [0, 1e6]
           weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
       vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
           linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
@@ -782,7 +782,7 @@ def update_vertices(
             vertex update: zhang (Zhang et al. 2018) or sun (Sun et al. 2007).
         vertex_iterations : int, default 30, range [1, 10000]
             (N) vertex update iterations.
-        vertex_fidelity : float, default 0.001, range [0, inf)
+        vertex_fidelity : float, default 0.001, range [0, 1e6]
             weight w of |X - X0|^2, w = fidelity x #F/#V; 0 leaves translation free (regularised internally); only with vertex_update='zhang'.
         vertex_solver : str, default 'auto', one of 'auto', 'cholesky', 'cg'
             linear solver of the zhang update: cholesky (one factorisation, exact solves), cg (each step by incomplete-Cholesky CG to 0.1 x its initial residual: no factorisation, about 3x faster at 1M faces, MSAE within 0.1%), or auto: cg from 100000 vertices, cholesky below; only with vertex_update='zhang'.
