@@ -157,9 +157,17 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   const std::vector<char> far = far_vertex_flags(mesh.V, mesh.F);
   const int n_far = static_cast<int>(std::count(far.begin(), far.end(), 1));
   const MeshPart near = n_far > 0 ? near_part(mesh, far) : MeshPart{};
-  if (near.faces.empty()) return denoise_checked(mesh, options, progress, n_far);
+  TriMesh part;
+  if (!near.faces.empty()) {
+    part = part_mesh(mesh, near);
+    try {
+      check_has_proper_face(part);
+    } catch (const InvalidMeshError&) {
+      part = TriMesh{};  // nothing to denoise without the spikes: the whole mesh as it is
+    }
+  }
+  if (part.F.rows() == 0) return denoise_checked(mesh, options, progress, n_far);
   // Spikes held out: the rest is denoised as a mesh of its own, then put back in place.
-  const TriMesh part = part_mesh(mesh, near);
   DenoiseResult r = denoise_checked(part, options, progress, 0);
   Vertices V = mesh.V;
   for (size_t i = 0; i < near.vertices.size(); ++i)

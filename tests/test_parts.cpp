@@ -169,3 +169,15 @@ TEST(Denoise, AMeshWithNoProperFaceIsAnError) {
     EXPECT_NE(std::string(e.what()).find("face areas underflow"), std::string::npos) << e.what();
   }
 }
+
+TEST(FarVertices, NothingIsHeldOutWhenTheRestHasNoProperFace) {
+  // Face 0 is collinear; face 1, the only proper one, uses the far vertex 3.
+  TriMesh m{Vertices(4, 3), Faces(2, 3)};
+  m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1e4, 0;
+  m.F << 0, 1, 2, 0, 1, 3;
+  ASSERT_EQ(count_far_vertices(m.V, m.F), 1);
+  const DenoiseResult r = denoise(m, method_defaults("bnf-local"));
+  EXPECT_EQ(r.far_vertices, 1);
+  EXPECT_EQ(r.held_out_faces, 0);
+  EXPECT_TRUE(r.V.allFinite());
+}
