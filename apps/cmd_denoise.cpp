@@ -113,7 +113,7 @@ Command register_denoise(CLI::App& parent) {
                    ? denoise_parts(mesh, parts, part_options, progress.callback(), &part_results)
                    : denoise(mesh, options, progress.callback());
     }
-    if (result.far_vertices > 0)
+    if (result.far_vertices > 0 && !a.json)  // --json has far_vertices and held_out_faces
       print_warnings(a.input, {std::to_string(result.far_vertices) + " far vertices (every edge over " +
                                fmt(kFarVertexRatio) + "x the median edge length: spikes); their " +
                                std::to_string(result.held_out_faces) +
@@ -214,6 +214,9 @@ Command register_denoise(CLI::App& parent) {
                   << " boundary edges, " << result.nonmanifold_edges << " non-manifold edges, "
                   << result.degenerate_faces << " degenerate faces, "
                   << result.unreferenced_vertices << " unreferenced vertices (all handled)\n";
+      if (result.far_vertices > 0)
+        std::cout << "  " << result.far_vertices << " far vertices: their " << result.held_out_faces
+                  << " faces held out, left as they were\n";
       if (result.reoriented_faces > 0 || result.non_orientable_components > 0)
         std::cout << "  " << result.reoriented_faces
                   << " faces processed with reversed winding for consistent orientation; "

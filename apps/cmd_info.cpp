@@ -97,8 +97,8 @@ Command register_info(CLI::App& parent) {
                 << "  unreferenced vertices   " << r.unreferenced_vertices << "\n"
                 << "  far vertices            " << r.far_vertices
                 << (r.far_vertices > 0 ? " (every edge over " + fmt(kFarVertexRatio) +
-                                             "x the median: spikes that skew the noise level and "
-                                             "every parameter; remove them first)"
+                                             "x the median: spikes; the estimate below and "
+                                             "denoise leave out the faces that use them)"
                                        : std::string())
                 << "\n";
       if (report.format == "stl")

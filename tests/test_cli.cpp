@@ -341,6 +341,23 @@ TEST_F(Cli, NoiseIsSeededAndReportsItsParameters) {
   EXPECT_NE(read_text(path("a.obj")), read_text(path("c.obj")));
 }
 
+TEST_F(Cli, DenoiseHoldsOutASpikeAndSaysSo) {
+  // A cube with one vertex joined to it by a face far away: a scanner's stray point.
+  std::string obj = cube_obj(4);
+  obj += "v 1000 0 0\nf 1 2 " + std::to_string(6 * 16 + 3) + "\n";
+  write_text(path("spike.obj"), obj);
+  const Json j = run_json("denoise " + qpath("spike.obj") + " -o " + qpath("out.obj") +
+                          " --preset cad --json");
+  EXPECT_EQ(num(j, "far_vertices"), 1);
+  EXPECT_EQ(num(j, "held_out_faces"), 1);
+  const std::string out = read_text(path("out.obj"));
+  EXPECT_NE(out.find("\nv 1000 0 0\n"), std::string::npos);  // the spike left where it was
+  const CliRun r = run("denoise " + qpath("spike.obj") + " -o " + qpath("out2.obj"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 far vertices"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("held out"), std::string::npos) << r.err;
+}
+
 // Ctrl-C during a run: the process ends by SIGINT and leaves neither the output nor a temporary
 // file. A 173K-face cube on one thread runs ASO's cad preset (70 iterations) for seconds; the
 // signal comes after half a second, once the input has been read.
