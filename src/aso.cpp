@@ -1,5 +1,7 @@
 #include "meshdenoise/aso.h"
 
+#include "meshdenoise/parts.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -126,6 +128,14 @@ AsoOptions AsoOptions::preset(std::string_view name) {
 }
 
 double alpha_bbox_equivalent(double alpha, const VerticesRef& V, const FacesRef& F) {
+  const std::vector<char> far = far_vertex_flags(V, F);
+  if (std::find(far.begin(), far.end(), 1) != far.end()) {
+    const MeshPart near = near_part(TriMeshRef{V, F}, far);
+    if (!near.faces.empty()) {
+      const TriMesh part = part_mesh(TriMeshRef{V, F}, near);
+      return alpha * bounding_box_diagonal(part.V, part.F) / mean_edge_length(part.V, part.F);
+    }
+  }
   return alpha * bounding_box_diagonal(V, F) / mean_edge_length(V, F);
 }
 

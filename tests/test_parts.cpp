@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "meshdenoise/aso.h"
 #include "meshdenoise/choose_options.h"
 #include "meshdenoise/denoise.h"
 #include "meshdenoise/errors.h"
@@ -143,7 +144,8 @@ TEST(FarVertices, SpikesAreHeldOutAndTheRestIsDenoisedAsWithoutThem) {
         if (!kept[static_cast<size_t>(f)]) EXPECT_EQ(r.normals.row(f), own.row(f)) << method;
     }
   }
-  // auto's choice is the near part's too.
+  // So are auto's choice and the paper-unit alpha reported beside it.
+  EXPECT_EQ(alpha_bbox_equivalent(4, m.V, m.F), alpha_bbox_equivalent(4, part.V, part.F));
   const AutoChoice c = choose_options(m.V, m.F), c_alone = choose_options(part.V, part.F);
   EXPECT_EQ(c.reason, c_alone.reason);
   EXPECT_EQ(c.estimate.noise_level, c_alone.estimate.noise_level);

@@ -174,7 +174,8 @@ NormalFilterResult aso_filter_normals(const VerticesRef& V, const FacesRef& F, c
                                       const AsoOptions& options,
                                       const ProgressCallback& progress = {});
 
-/// The paper's alpha (unit bounding-box diagonal) equivalent to alpha at unit mean edge length.
+/// The paper's alpha (unit bounding-box diagonal) equivalent to alpha at unit mean edge length,
+/// measured as denoise() runs: without the faces at far vertices (near_part, parts.h).
 double alpha_bbox_equivalent(double alpha, const VerticesRef& V, const FacesRef& F);
 
 }  // namespace meshdenoise
