@@ -128,14 +128,9 @@ AsoOptions AsoOptions::preset(std::string_view name) {
 }
 
 double alpha_bbox_equivalent(double alpha, const VerticesRef& V, const FacesRef& F) {
-  const std::vector<char> far = far_vertex_flags(V, F);
-  if (std::find(far.begin(), far.end(), 1) != far.end()) {
-    const MeshPart near = near_part(TriMeshRef{V, F}, far);
-    if (!near.faces.empty()) {
-      const TriMesh part = part_mesh(TriMeshRef{V, F}, near);
-      return alpha * bounding_box_diagonal(part.V, part.F) / mean_edge_length(part.V, part.F);
-    }
-  }
+  const FarHoldOut far = hold_out_far_faces(TriMeshRef{V, F});
+  if (far.held_out())
+    return alpha * bounding_box_diagonal(far.mesh.V, far.mesh.F) / mean_edge_length(far.mesh.V, far.mesh.F);
   return alpha * bounding_box_diagonal(V, F) / mean_edge_length(V, F);
 }
 

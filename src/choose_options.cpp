@@ -473,15 +473,10 @@ AutoChoice choose_options(const VerticesRef& V, const FacesRef& F, std::string_v
                           const SelectOptions& select, const ProgressCallback& progress) {
   validate_mesh(TriMeshRef{V, F});
   // Spikes held out, as denoise() holds them out (denoise.h): the choice is the near part's.
-  const std::vector<char> far = far_vertex_flags(V, F);
-  if (std::find(far.begin(), far.end(), 1) != far.end()) {
-    const MeshPart near = near_part(TriMeshRef{V, F}, far);
-    if (!near.faces.empty()) {
-      const TriMesh part = part_mesh(TriMeshRef{V, F}, near);
-      return with_tangential_vertex_stage(
-          with_fold_repair(choose_from_mesh(part.V, part.F, method, select, progress)));
-    }
-  }
+  const FarHoldOut far = hold_out_far_faces(TriMeshRef{V, F});
+  if (far.held_out())
+    return with_tangential_vertex_stage(
+        with_fold_repair(choose_from_mesh(far.mesh.V, far.mesh.F, method, select, progress)));
   return with_tangential_vertex_stage(
       with_fold_repair(choose_from_mesh(V, F, method, select, progress)));
 }

@@ -1,6 +1,5 @@
 #include "meshdenoise/denoise.h"
 
-#include <algorithm>
 #include <type_traits>
 
 #include "meshdenoise/errors.h"
@@ -39,6 +38,15 @@ PositionResult run_stage(const VerticesRef& V, const FacesRef& F, const Topology
 }
 
 
+// What the input held, from its topology (DenoiseResult's counts but orientation and spikes).
+void count_input(const VerticesRef& V, const FacesRef& F, const Topology& topo, DenoiseResult& r) {
+  r.boundary_edges = topo.num_boundary_edges;
+  r.nonmanifold_edges = topo.num_nonmanifold_edges;
+  r.components = topo.num_components;
+  r.unreferenced_vertices = topo.num_unreferenced_vertices;
+  r.degenerate_faces = count_degenerate_faces(V, F, topo);
+}
+
 // denoise() on a valid mesh with valid options, its far vertices counted by the caller.
 DenoiseResult denoise_checked(const TriMeshRef& mesh, const MethodOptions& options,
                               const ProgressCallback& progress, int far_vertices) {
@@ -56,11 +64,7 @@ DenoiseResult denoise_checked(const TriMeshRef& mesh, const MethodOptions& optio
 
   // Filters need consistent winding; the result keeps the caller's F.
   Topology topo = build_topology(F, nv);
-  result.boundary_edges = topo.num_boundary_edges;
-  result.nonmanifold_edges = topo.num_nonmanifold_edges;
-  result.components = topo.num_components;
-  result.unreferenced_vertices = topo.num_unreferenced_vertices;
-  result.degenerate_faces = count_degenerate_faces(V, F, topo);
+  count_input(V, F, topo, result);
   result.far_vertices = far_vertices;
   result.profile.add_seconds("topology", clock.lap());
   Faces oriented;  // the caller's faces, consistently wound, when that needed flips
@@ -154,21 +158,18 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
   check_has_proper_face(mesh);
   validate(options);
   const detail::Timer total;
-  const std::vector<char> far = far_vertex_flags(mesh.V, mesh.F);
-  const int n_far = static_cast<int>(std::count(far.begin(), far.end(), 1));
-  const MeshPart near = n_far > 0 ? near_part(mesh, far) : MeshPart{};
-  TriMesh part;
-  if (!near.faces.empty()) {
-    part = part_mesh(mesh, near);
+  FarHoldOut far = hold_out_far_faces(mesh);
+  if (far.held_out()) {
     try {
-      check_has_proper_face(part);
+      check_has_proper_face(far.mesh);
     } catch (const InvalidMeshError&) {
-      part = TriMesh{};  // nothing to denoise without the spikes: the whole mesh as it is
+      far.mesh = TriMesh{};  // nothing to denoise without the spikes: the whole mesh as it is
     }
   }
-  if (part.F.rows() == 0) return denoise_checked(mesh, options, progress, n_far);
+  if (!far.held_out()) return denoise_checked(mesh, options, progress, far.far_vertices);
   // Spikes held out: the rest is denoised as a mesh of its own, then put back in place.
-  DenoiseResult r = denoise_checked(part, options, progress, 0);
+  const MeshPart& near = far.near;
+  DenoiseResult r = denoise_checked(far.mesh, options, progress, 0);
   Vertices V = mesh.V;
   for (size_t i = 0; i < near.vertices.size(); ++i)
     V.row(near.vertices[i]) = r.V.row(static_cast<Eigen::Index>(i));
@@ -179,13 +180,8 @@ DenoiseResult denoise(const TriMeshRef& mesh, const MethodOptions& options,
     r.normals = std::move(N);
   }
   r.V = std::move(V);
-  const Topology topo = build_topology(mesh.F, static_cast<int>(mesh.V.rows()));
-  r.boundary_edges = topo.num_boundary_edges;
-  r.nonmanifold_edges = topo.num_nonmanifold_edges;
-  r.components = topo.num_components;
-  r.unreferenced_vertices = topo.num_unreferenced_vertices;
-  r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F, topo);
-  r.far_vertices = n_far;
+  count_input(mesh.V, mesh.F, build_topology(mesh.F, static_cast<int>(mesh.V.rows())), r);  // the whole input's
+  r.far_vertices = far.far_vertices;
   r.held_out_faces = static_cast<int>(mesh.F.rows()) - static_cast<int>(near.faces.size());
   r.seconds = total.seconds();
   return r;

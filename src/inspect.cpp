@@ -25,19 +25,15 @@ MeshReport inspect_mesh(const TriMeshRef& mesh) {
   r.degenerate_faces = count_degenerate_faces(mesh.V, mesh.F, topo);
   r.thin_faces = count_thin_faces(mesh.V, mesh.F);
   r.folded_faces = count_folded_faces(mesh.V, oriented, topo);  // as denoise() judges them
-  r.far_vertices = count_far_vertices(mesh.V, mesh.F);
+  const FarHoldOut far = hold_out_far_faces(mesh);
+  r.far_vertices = far.far_vertices;
   r.mean_edge_length = mean_edge_length(mesh.V, mesh.F, topo);
   r.bbox_diagonal = bounding_box_diagonal(mesh.V, mesh.F);
   try {
-    if (r.far_vertices > 0) {  // as choose_options() measures it: without the spikes' faces
-      const MeshPart near = near_part(mesh, far_vertex_flags(mesh.V, mesh.F));
-      if (!near.faces.empty()) {
-        const TriMesh part = part_mesh(mesh, near);
-        r.estimate = estimate(part.V, part.F);
-      }
-    } else {
+    if (far.held_out())  // as choose_options() measures it: without the spikes' faces
+      r.estimate = estimate(far.mesh.V, far.mesh.F);
+    else if (far.far_vertices == 0)
       r.estimate = estimate(mesh.V, mesh.F, topo);
-    }
   } catch (const InvalidMeshError&) {
   }
   return r;

@@ -271,20 +271,17 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   // From the owning copy: a column sum over V's free strides would round differently. The
   // centroid and the system are the referenced vertices': an unreferenced one far away would
   // otherwise move the origin and dominate |b|, and with it the CG's stopping point.
-  std::vector<char> used;
+  const bool all_referenced = topo.num_unreferenced_vertices == 0;
   Row3 centre = result.V.colwise().mean();
-  if (topo.num_unreferenced_vertices > 0) {
-    used.assign(static_cast<size_t>(n), 0);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) used[static_cast<size_t>(F(f, k))] = 1;
+  if (!all_referenced) {
     Row3 sum = Row3::Zero();
     for (int v = 0; v < n; ++v)
-      if (used[static_cast<size_t>(v)]) sum += result.V.row(v);
+      if (topo.is_referenced(v)) sum += result.V.row(v);
     centre = sum / static_cast<double>(n - topo.num_unreferenced_vertices);
   }
   Vertices P0 = (V.rowwise() - centre) / lbar;
-  for (int v = 0; v < static_cast<int>(used.size()); ++v)
-    if (!used[static_cast<size_t>(v)]) P0.row(v).setZero();  // put back unchanged at the end
+  for (int v = 0; !all_referenced && v < n; ++v)
+    if (!topo.is_referenced(v)) P0.row(v).setZero();  // put back unchanged at the end
   const std::vector<Quad> quads = operator_quads(F, topo);
   const double gamma = mean_dihedral_angle(P0, F, quads);
   const double lambda = options.lambda * gamma;
@@ -385,8 +382,8 @@ L0Result l0_denoise(const VerticesRef& V, const FacesRef& F, const Topology& top
   }
   profile.add_count("thread drops", threads.drops());
   result.V = (P * lbar).rowwise() + centre;
-  for (int v = 0; v < static_cast<int>(used.size()); ++v)
-    if (!used[static_cast<size_t>(v)]) result.V.row(v) = V.row(v);
+  for (int v = 0; !all_referenced && v < n; ++v)
+    if (!topo.is_referenced(v)) result.V.row(v) = V.row(v);
   return result;
 }
 

@@ -127,11 +127,10 @@ std::vector<MeshPart> scale_parts(const TriMeshRef& mesh) {
   const auto part_of_face = [&](int f) { return static_cast<size_t>(part_of[static_cast<size_t>(topo.face_component[f])]); };
   std::vector<MeshPart> parts(static_cast<size_t>(ng));
   for (int f = 0; f < static_cast<int>(mesh.F.rows()); ++f) parts[part_of_face(f)].faces.push_back(f);
-  for (int v = 0; v < topo.num_vertices; ++v) {
-    const int b = topo.vertex_face_offsets[static_cast<size_t>(v)];
-    if (b == topo.vertex_face_offsets[static_cast<size_t>(v) + 1]) continue;  // unreferenced
-    parts[part_of_face(topo.vertex_faces[static_cast<size_t>(b)])].vertices.push_back(v);
-  }
+  for (int v = 0; v < topo.num_vertices; ++v)
+    if (topo.is_referenced(v))
+      parts[part_of_face(topo.vertex_faces[static_cast<size_t>(topo.vertex_face_offsets[static_cast<size_t>(v)])])]
+          .vertices.push_back(v);
   std::stable_sort(parts.begin(), parts.end(),
                    [](const MeshPart& a, const MeshPart& b) { return a.faces.size() > b.faces.size(); });
   return parts;
@@ -152,6 +151,17 @@ MeshPart near_part(const TriMeshRef& mesh, const std::vector<char>& far) {
   for (size_t v = 0; v < used.size(); ++v)
     if (used[v]) p.vertices.push_back(static_cast<int>(v));
   return p;
+}
+
+FarHoldOut hold_out_far_faces(const TriMeshRef& mesh) {
+  FarHoldOut h;
+  const std::vector<char> far = far_vertex_flags(mesh.V, mesh.F);
+  h.far_vertices = static_cast<int>(std::count(far.begin(), far.end(), 1));
+  if (h.far_vertices == 0) return h;
+  h.near = near_part(mesh, far);
+  if (h.near.faces.empty()) h.near = MeshPart{};
+  else h.mesh = part_mesh(mesh, h.near);
+  return h;
 }
 
 TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part) {

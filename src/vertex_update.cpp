@@ -158,9 +158,8 @@ Vertices zhang2018(const VerticesRef& Vin, const FacesRef& F, const Topology& to
   // 1e8 from the origin lost ~3000x the round-off of its coordinates (a flat plane moved 5e-5).
   Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
   long referenced = 0;
-  for (Eigen::Index v = 0; v < Vin.rows(); ++v)
-    if (topo.vertex_face_offsets[static_cast<size_t>(v)] < topo.vertex_face_offsets[static_cast<size_t>(v) + 1])
-      centre += Vin.row(v), ++referenced;
+  for (int v = 0; v < topo.num_vertices; ++v)
+    if (topo.is_referenced(v)) centre += Vin.row(v), ++referenced;
   if (referenced > 0) centre /= static_cast<double>(referenced);
   const Vertices centred = Vin.rowwise() - centre;
   const VerticesRef V0 = centred;
@@ -247,9 +246,8 @@ Vertices zhang2018(const VerticesRef& Vin, const FacesRef& F, const Topology& to
   profile.add_count("thread drops", threads.drops());
   if (cg) profile.add_count("cg iterations", cg_iterations);
   Vertices out = X.rowwise() + centre;
-  for (Eigen::Index v = 0; v < Vin.rows(); ++v)  // unreferenced: exactly where they were
-    if (topo.vertex_face_offsets[static_cast<size_t>(v)] == topo.vertex_face_offsets[static_cast<size_t>(v) + 1])
-      out.row(v) = Vin.row(v);
+  for (int v = 0; v < topo.num_vertices; ++v)  // unreferenced: exactly where they were
+    if (!topo.is_referenced(v)) out.row(v) = Vin.row(v);
   return out;
 }
 

@@ -46,6 +46,17 @@ TriMesh part_mesh(const TriMeshRef& mesh, const MeshPart& part);
 /// vertices. Every face and referenced vertex where none is far.
 MeshPart near_part(const TriMeshRef& mesh, const std::vector<char>& far);
 
+/// A mesh's spikes and what is left without them: far_vertex_flags() counted, and where some
+/// vertex is far and near_part() keeps faces, that part and its part_mesh(). The one place
+/// denoise(), choose_options(), inspect_mesh() and alpha_bbox_equivalent() decide what to hold out.
+struct FarHoldOut {
+  int far_vertices = 0;
+  MeshPart near;  ///< empty unless held_out()
+  TriMesh mesh;   ///< part_mesh(mesh, near); empty unless held_out()
+  bool held_out() const { return mesh.F.rows() > 0; }
+};
+FarHoldOut hold_out_far_faces(const TriMeshRef& mesh);
+
 /// What denoise_parts() did on one part.
 struct PartResult {
   int faces = 0, vertices = 0;

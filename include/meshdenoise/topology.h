@@ -38,6 +38,7 @@ struct Topology {
 
   int num_edges() const { return static_cast<int>(edges.rows()); }
   int edge_valence(int e) const { return edge_face_offsets[e + 1] - edge_face_offsets[e]; }
+  bool is_referenced(int v) const { return vertex_face_offsets[v] < vertex_face_offsets[v + 1]; }
   bool is_boundary_edge(int e) const { return edge_valence(e) == 1; }
   bool is_nonmanifold_edge(int e) const { return edge_valence(e) > 2; }
 };
